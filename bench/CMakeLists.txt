@@ -1,0 +1,23 @@
+find_package(benchmark REQUIRED)
+# KDL with kdl_parser: an independent implementation of FK and Jacobians (test oracle, benchmark peer).
+include(${PROJECT_SOURCE_DIR}/cmake/FindKdlOracle.cmake)
+
+# One benchmark executable per bench/*.cpp topic; bench/support holds shared fixtures.
+file(GLOB HOLOTRACK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+file(GLOB HOLOTRACK_BENCH_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+if(HOLOTRACK_BENCH_SUPPORT)
+  add_library(holotrack_bench_support STATIC ${HOLOTRACK_BENCH_SUPPORT})
+  target_link_libraries(holotrack_bench_support PUBLIC holotrack benchmark::benchmark)
+  target_include_directories(holotrack_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+foreach(src ${HOLOTRACK_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE holotrack holotrack_warnings benchmark::benchmark NLopt::nlopt)
+  if(TARGET holotrack_bench_support)
+    target_link_libraries(${name} PRIVATE holotrack_bench_support)
+  endif()
+  if(TARGET holotrack::kdl_oracle)
+    target_link_libraries(${name} PRIVATE holotrack::kdl_oracle)
+  endif()
+endforeach()

@@ -1,0 +1,85 @@
+#include "holotrack/model/robot.hpp"
+
+#include <cmath>
+
+#include "holotrack/error.hpp"
+
+namespace holotrack::model {
+
+const char* to_string(JointType type) {
+  switch (type) {
+    case JointType::Revolute: return "revolute";
+    case JointType::Prismatic: return "prismatic";
+  }
+  return "unknown";
+}
+
+void validate_limits(const JointLimits& limits, int dof, const std::string& source) {
+  const auto n = static_cast<Eigen::Index>(dof);
+  if (limits.position_lower.size() != n || limits.position_upper.size() != n || limits.velocity_max.size() != n)
+    throw Error({source, 0, "limits"}, "expected " + std::to_string(dof) + " values per limit vector");
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lo = limits.position_lower[i], hi = limits.position_upper[i], v = limits.velocity_max[i];
+    const std::string key = "limits[" + std::to_string(i + 1) + "]";
+    if (std::isnan(lo) || std::isnan(hi) || !(lo <= hi))
+      throw Error({source, 0, key}, "expected lower <= upper, got " + std::to_string(lo) + " > " + std::to_string(hi));
+    if (std::isnan(v) || !(v > 0.0))
+      throw Error({source, 0, key}, "expected a velocity limit > 0, got " + std::to_string(v));
+  }
+}
+
+Robot::Robot(std::string name, std::vector<Joint> joints, std::vector<LinkPlacement> links, JointLimits limits,
+             std::string source)
+    : name_(std::move(name)), joints_(std::move(joints)), links_(std::move(links)), limits_(std::move(limits)),
+      source_(std::move(source)) {
+  if (joints_.empty()) throw Error({source_, 0, "chain"}, "expected at least one moving joint, got none");
+  if (links_.empty()) throw Error({source_, 0, "chain"}, "expected the chain's links");
+  for (auto& j : joints_) {
+    const double norm = j.axis_in_joint.norm();
+    if (!(norm > 1e-12) || !std::isfinite(norm))
+      throw Error({source_, 0, j.name}, "expected a non-zero finite joint axis");
+    j.axis_in_joint /= norm;
+  }
+  validate_limits(limits_, dof(), source_);
+}
+
+Robot Robot::with_limits(JointLimits limits) const {
+  validate_limits(limits, dof(), source_);
+  Robot copy = *this;
+  copy.limits_ = std::move(limits);
+  return copy;
+}
+
+PointOnLink Robot::point_on_link(const std::string& point_name, const std::string& link,
+                                 const Eigen::Vector3d& offset_in_link_m, const Eigen::Matrix3d& link_R_point) const {
+  for (const auto& placement : links_) {
+    if (placement.link != link) continue;
+    PointOnLink p;
+    p.name = point_name;
+    p.frame = placement.frame;
+    p.offset_in_frame_m = placement.frame_T_link * offset_in_link_m;
+    p.frame_R_point = placement.frame_T_link.linear() * link_R_point;
+    return p;
+  }
+  std::string known;
+  for (const auto& placement : links_) known += (known.empty() ? "" : ", ") + placement.link;
+  throw Error({source_, 0, point_name}, "link '" + link + "' is not on the chain (links: " + known + ")");
+}
+
+PointOnLink Robot::point_on_frame(const std::string& point_name, int frame, const Eigen::Vector3d& offset_in_frame_m) const {
+  if (frame < 0 || frame > dof())
+    throw Error({source_, 0, point_name}, "expected a frame 0.." + std::to_string(dof()) + ", got " + std::to_string(frame));
+  PointOnLink p;
+  p.name = point_name;
+  p.frame = frame;
+  p.offset_in_frame_m = offset_in_frame_m;
+  return p;
+}
+
+int Robot::joint_index(const std::string& joint_name) const {
+  for (int i = 0; i < dof(); ++i)
+    if (joints_[static_cast<std::size_t>(i)].name == joint_name) return i;
+  return -1;
+}
+
+}  // namespace holotrack::model
