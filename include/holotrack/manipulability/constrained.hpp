@@ -1,0 +1,64 @@
+#pragma once
+// The constrained Jacobian and the constrained manipulability indexes w_b (eq 2.68) and w_r (eq 2.69),
+// with exact gradients, in the consistent reading of thesis 2.5 that holotrack defines (docs/constrained.md):
+//   A   = D Phi_cb J_b                      (m x b: joint velocities 1..b -> constrained velocity, eq 2.43)
+//   Z   = orthonormal basis of null(A)      (b x (b-m)), so theta'_1..b = Z u_f + A^+ v_d
+//   J_r = [ S J_e1 Z , S J_e2 ]             (k x (n-m), k = 3 position-only or 6)
+//   w_b = vol(S J_b), J_b the Jacobian of F_b's origin over joints 1..b;  w_r = vol(J_r)
+// vol() is sqrt(det(J J^T)) for wide J (sqrt(det(J^T J)) for tall J; see gram_volume.hpp).
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+#include "holotrack/kinematics/workspace.hpp"
+#include "holotrack/manipulability/gram_volume.hpp"
+#include "holotrack/task/constraint.hpp"
+
+namespace holotrack::manipulability {
+
+class ConstrainedJacobian {
+ public:
+  // Allocates every buffer; the constraint must be valid (task::validate).
+  ConstrainedJacobian(const model::Robot& robot, const model::PointOnLink& tip,
+                      const task::HolonomicConstraint& constraint, bool position_only);
+
+  // Everything at the configuration of `kin` (compute_forward must have run). With gradients,
+  // also dw_b/dq and dw_r/dq over all n joints. No allocation, no throw.
+  void compute(const kinematics::Workspace& kin, bool with_gradients);
+
+  int dof() const { return n_; }
+  int b() const { return b_; }
+  int m() const { return m_; }
+  int task_rows() const { return k_; }
+
+  const kinematics::Matrix6X& tip_jacobian() const { return Je_; }        // 6 x n, base frame
+  const kinematics::Matrix6X& tip_jacobian_derivatives() const { return dJe_; }  // valid with gradients
+  const Eigen::MatrixXd& constraint_rows() const { return A_; }           // A, m x b
+  const Eigen::MatrixXd& null_basis() const { return Z_; }                // Z, b x (b-m)
+  const Eigen::MatrixXd& constrained_jacobian() const { return Jr_; }     // J_r, k x (n-m)
+  double w_b() const { return w_b_; }
+  double w_r() const { return w_r_; }
+  const Eigen::VectorXd& grad_w_b() const { return grad_w_b_; }
+  const Eigen::VectorXd& grad_w_r() const { return grad_w_r_; }
+  // dA/dq_j (m x b), for j = 0..n-1; valid with gradients.
+  Eigen::Ref<const Eigen::MatrixXd> constraint_rows_derivative(int j) const { return dA_.middleCols(j * b_, b_); }
+  // Smallest over largest |R_ii| of the QR of A^T: near 0 when the constraint rows are degenerate.
+  double constraint_conditioning() const { return conditioning_; }
+
+  // x = A^+ y (minimum-norm joint velocities 1..b giving constrained velocity y). No allocation.
+  void apply_pseudoinverse(const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> x) const;
+
+ private:
+  const model::Robot* robot_;
+  int n_, b_, m_, k_;
+  model::PointOnLink tip_, constraint_point_, frame_b_origin_;
+  Eigen::MatrixXd D_;
+  kinematics::Matrix6X Je_, dJe_, Jc_, dJc_, Jb_, dJb_;
+  Eigen::MatrixXd W_, Wz_, A_, dA_, Z_, dZ_, Jr_, dJr_, tmp_mb_;
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
+  mutable Eigen::VectorXd qr_work_, y_work_;
+  GramVolume vol_b_, vol_r_;
+  double w_b_ = 0.0, w_r_ = 0.0, conditioning_ = 0.0;
+  Eigen::VectorXd grad_w_b_, grad_w_r_;
+};
+
+}  // namespace holotrack::manipulability

@@ -1,0 +1,126 @@
+#include "holotrack/manipulability/constrained.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/kinematics/hessian.hpp"
+#include "holotrack/kinematics/jacobian.hpp"
+
+namespace holotrack::manipulability {
+
+ConstrainedJacobian::ConstrainedJacobian(const model::Robot& robot, const model::PointOnLink& tip,
+                                         const task::HolonomicConstraint& constraint, bool position_only)
+    : robot_(&robot),
+      n_(robot.dof()),
+      b_(constraint.frame()),
+      m_(constraint.rows()),
+      k_(position_only ? 3 : 6),
+      tip_(tip),
+      constraint_point_(constraint.point),
+      frame_b_origin_(robot.point_on_frame("F_b", constraint.frame(), Eigen::Vector3d::Zero())),
+      D_(constraint.D),
+      Je_(kinematics::Matrix6X::Zero(6, n_)),
+      dJe_(kinematics::Matrix6X::Zero(6, n_ * n_)),
+      Jc_(kinematics::Matrix6X::Zero(6, n_)),
+      dJc_(kinematics::Matrix6X::Zero(6, n_ * n_)),
+      Jb_(kinematics::Matrix6X::Zero(6, n_)),
+      dJb_(kinematics::Matrix6X::Zero(6, n_ * n_)),
+      W_(Eigen::MatrixXd::Zero(m_, 6)),
+      Wz_(Eigen::MatrixXd::Zero(m_, 6)),
+      A_(Eigen::MatrixXd::Zero(m_, b_)),
+      dA_(Eigen::MatrixXd::Zero(m_, n_ * b_)),
+      Z_(Eigen::MatrixXd::Zero(b_, b_ - m_)),
+      dZ_(Eigen::MatrixXd::Zero(b_, b_ - m_)),
+      Jr_(Eigen::MatrixXd::Zero(k_, n_ - m_)),
+      dJr_(Eigen::MatrixXd::Zero(k_, n_ - m_)),
+      tmp_mb_(Eigen::MatrixXd::Zero(m_, b_ - m_)),
+      qr_(b_, m_),
+      qr_work_(Eigen::VectorXd::Zero(std::max(b_, n_))),
+      y_work_(Eigen::VectorXd::Zero(b_)),
+      vol_b_(k_, b_),
+      vol_r_(k_, n_ - m_),
+      grad_w_b_(Eigen::VectorXd::Zero(n_)),
+      grad_w_r_(Eigen::VectorXd::Zero(n_)) {}
+
+void ConstrainedJacobian::compute(const kinematics::Workspace& kin, bool with_gradients) {
+  const model::Robot& robot = *robot_;
+  kinematics::point_jacobian(robot, kin, tip_, Je_);
+  kinematics::point_jacobian(robot, kin, constraint_point_, Jc_);
+  kinematics::point_jacobian(robot, kin, frame_b_origin_, Jb_);
+
+  // A = D Phi_cb J_b (eq 2.43): D acts on the twist of F_c expressed in F_c.
+  const Eigen::Matrix3d Rc_t = kinematics::point_rotation(kin, constraint_point_).transpose();
+  W_.leftCols<3>().noalias() = D_.leftCols<3>() * Rc_t;
+  W_.rightCols<3>().noalias() = D_.rightCols<3>() * Rc_t;
+  A_.noalias() = W_ * Jc_.leftCols(b_);
+
+  // Z: the last b-m columns of Q in A^T = Q R.
+  qr_.compute(A_.transpose());
+  const auto& R = qr_.matrixQR();
+  double r_min = INFINITY, r_max = 0.0;
+  for (int i = 0; i < m_; ++i) {
+    r_min = std::min(r_min, std::abs(R(i, i)));
+    r_max = std::max(r_max, std::abs(R(i, i)));
+  }
+  conditioning_ = r_max > 0.0 ? r_min / r_max : 0.0;
+  Z_.setZero();
+  Z_.bottomRows(b_ - m_).setIdentity();
+  auto q_work = qr_work_.head(Z_.cols());
+  qr_.householderQ().applyThisOnTheLeft(Z_, q_work);
+
+  const auto Jb_sel = Jb_.topRows(k_).leftCols(b_);
+  w_b_ = vol_b_.compute(Jb_sel, with_gradients);  // eq 2.68 with S of eq 4.1 when position-only
+  const auto Je_sel = Je_.topRows(k_);
+  Jr_.leftCols(b_ - m_).noalias() = Je_sel.leftCols(b_) * Z_;  // eq 2.48, J_e1 Z
+  Jr_.rightCols(n_ - b_) = Je_sel.rightCols(n_ - b_);           // J_e2
+  w_r_ = vol_r_.compute(Jr_, with_gradients);                     // eq 2.69
+  if (!with_gradients) return;
+
+  kinematics::point_jacobian_derivatives(robot, kin, tip_, dJe_);
+  kinematics::point_jacobian_derivatives(robot, kin, constraint_point_, dJc_);
+  kinematics::point_jacobian_derivatives(robot, kin, frame_b_origin_, dJb_);
+  for (int j = 0; j < n_; ++j) {
+    grad_w_b_[j] = vol_b_.derivative(w_b_, dJb_.middleCols(j * n_, n_).topRows(k_).leftCols(b_));
+    auto dA = dA_.middleCols(j * b_, b_);
+    if (j < b_) {
+      // dA/dq_j = D d(blkdiag(Rc^T))/dq_j J_c + D blkdiag(Rc^T) dJ_c/dq_j, with dRc^T/dq_j = -Rc^T [z_j]x.
+      dA.noalias() = W_ * dJc_.middleCols(j * n_, b_);
+      if (robot.joint(j).type == model::JointType::Revolute) {
+        const Eigen::Matrix3d zx = kinematics::skew(kin.base_axis.col(j));
+        Wz_.leftCols<3>().noalias() = W_.leftCols<3>() * zx;
+        Wz_.rightCols<3>().noalias() = W_.rightCols<3>() * zx;
+        dA.noalias() -= Wz_ * Jc_.leftCols(b_);
+      }
+    } else {
+      dA.setZero();
+    }
+    // A smooth basis moves as dZ = dP Z = -A^+ dA Z (the part along null(A) drops out of w_r).
+    tmp_mb_.noalias() = dA * Z_;
+    for (int c = 0; c < b_ - m_; ++c) apply_pseudoinverse(tmp_mb_.col(c), dZ_.col(c));
+    dZ_ = -dZ_;
+    const auto dJe_sel = dJe_.middleCols(j * n_, n_).topRows(k_);
+    dJr_.leftCols(b_ - m_).noalias() = dJe_sel.leftCols(b_) * Z_;
+    dJr_.leftCols(b_ - m_).noalias() += Je_sel.leftCols(b_) * dZ_;
+    dJr_.rightCols(n_ - b_) = dJe_sel.rightCols(n_ - b_);
+    grad_w_r_[j] = vol_r_.derivative(w_r_, dJr_);
+  }
+}
+
+void ConstrainedJacobian::apply_pseudoinverse(const Eigen::Ref<const Eigen::VectorXd>& y,
+                                              Eigen::Ref<Eigen::VectorXd> x) const {
+  // A = [R^T 0] Q^T, so the minimum-norm solution is x = Q [R^-T y; 0]; a vanishing pivot drops its row.
+  const auto& R = qr_.matrixQR();
+  const double tol = 1e-12 * std::max(1.0, R.diagonal().cwiseAbs().maxCoeff());
+  y_work_.setZero();
+  for (int i = 0; i < m_; ++i) {
+    double s = y[i];
+    for (int l = 0; l < i; ++l) s -= R(l, i) * y_work_[l];
+    y_work_[i] = std::abs(R(i, i)) > tol ? s / R(i, i) : 0.0;
+  }
+  auto q_work = qr_work_.head(1);
+  qr_.householderQ().applyThisOnTheLeft(y_work_, q_work);
+  x = y_work_;
+}
+
+}  // namespace holotrack::manipulability

@@ -1,0 +1,43 @@
+#include "holotrack/manipulability/gram_volume.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace holotrack::manipulability {
+
+GramVolume::GramVolume(int rows, int cols)
+    : wide_(rows <= cols),
+      small_(std::min(rows, cols)),
+      big_(std::max(rows, cols)),
+      qr_(big_, small_),
+      q1_t_(Eigen::MatrixXd::Zero(small_, big_)),
+      q1_(Eigen::MatrixXd::Zero(big_, small_)),
+      work_(Eigen::VectorXd::Zero(small_)),
+      dual_(Eigen::MatrixXd::Zero(rows, cols)) {}
+
+double GramVolume::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, bool with_dual) {
+  if (wide_) qr_.compute(J.transpose());
+  else qr_.compute(J);
+  const auto& R = qr_.matrixQR();
+  double w = 1.0;
+  for (int i = 0; i < small_; ++i) w *= std::abs(R(i, i));  // sqrt(det(R^T R))
+  if (!with_dual) return w;
+  if (w == 0.0 || !std::isfinite(w)) {
+    dual_.setZero();
+    return std::isfinite(w) ? w : 0.0;
+  }
+  q1_.setZero();
+  q1_.topRows(small_).setIdentity();
+  qr_.householderQ().applyThisOnTheLeft(q1_, work_);
+  q1_t_ = q1_.transpose();
+  // R Y = Q1^T by back substitution (small_ <= 6 rows in practice).
+  for (int i = small_ - 1; i >= 0; --i) {
+    for (int l = i + 1; l < small_; ++l) q1_t_.row(i) -= R(i, l) * q1_t_.row(l);
+    q1_t_.row(i) /= R(i, i);
+  }
+  if (wide_) dual_ = q1_t_;              // X = (J J^T)^-1 J = R^-1 Q1^T
+  else dual_ = q1_t_.transpose();        // X = J (J^T J)^-1 = Q1 R^-T
+  return w;
+}
+
+}  // namespace holotrack::manipulability
