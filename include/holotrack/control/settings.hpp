@@ -1,0 +1,51 @@
+#pragma once
+// Settings of the three methods: plain structs, one-to-one with the scenario's method keys
+// (docs/scenario.md), with documented defaults and validate() (throws holotrack::Error).
+#include <Eigen/Core>
+#include <string>
+
+namespace holotrack::control {
+
+enum class VelocityLimitMode { Clamp, Scale };       // KC: clip each joint (thesis), or scale u uniformly
+enum class WbPushMode { JointSpace, TaskNullSpace };  // KC: eq 3.13 as printed, or through the task null space
+enum class QpDerivatives { FiniteDifference, Exact }; // QP: eqs 3.25-3.26 with delta, or analytic
+enum class SqpBackend { Own, NloptSlsqp };
+enum class SqpHessian { Bfgs, ExactObjective };     // own SQP: damped BFGS of the Lagrangian, or exact
+
+// Kinematic control (thesis 3.1, Algorithm 2).
+struct KcSettings {
+  Eigen::VectorXd kp_per_s = Eigen::Vector3d(2.5, 3.0, 3.75);  // diag K_p (eq 2.33), 3 or 6 entries
+  double k_b = 0.0;                  // eq 3.15 gain on grad w_b
+  double k_r = 0.0;                  // eq 3.16 gain on grad w_r
+  WbPushMode wb_push = WbPushMode::JointSpace;
+  double k_joint_limits = 0.0;       // K_0 on grad beta(theta), Table 3.4
+  VelocityLimitMode velocity_limits = VelocityLimitMode::Clamp;
+  double pinv_tolerance = 1e-9;      // singular values below tol * sigma_max are dropped
+  void validate(int task_rows, const std::string& source, const std::string& key) const;
+};
+
+// Quadratic programming (thesis 3.2, eqs 3.27-3.28, Algorithm 3).
+struct QpSettings {
+  double k1_per_s = 6.0;             // eq 3.28a
+  double alpha_b = 0.0;              // eq 3.27 weights
+  double alpha_r = 0.0;
+  QpDerivatives derivatives = QpDerivatives::FiniteDifference;
+  double fd_delta_rad = 0.01;        // delta of eqs 3.25-3.26
+  double regularization = 1e-6;      // minimum eigenvalue of the convexified QP Hessian
+  void validate(const std::string& source, const std::string& key) const;
+};
+
+// Sequential quadratic programming (thesis 3.3.5, eqs 3.79-3.85, Algorithm 13).
+struct SqpSettings {
+  double alpha = 0.5;                // eq 3.83: (1 - alpha)(-w_b) + alpha (-w_r)
+  double epsilon_radps = 0.5;        // trust box |u - u_prev| <= epsilon (the thesis gives no value)
+  double tolerance = 1e-10;          // KKT / equality tolerance
+  int max_iterations = 100;
+  double time_budget_us = 0.0;       // 0: none
+  double smoothing_weight = 0.0;     // optional w_s |u - u_prev|^2 (0 = faithful to eq 3.83)
+  SqpBackend backend = SqpBackend::Own;
+  SqpHessian hessian = SqpHessian::Bfgs;
+  void validate(const std::string& source, const std::string& key) const;
+};
+
+}  // namespace holotrack::control
