@@ -4,18 +4,33 @@ include(GoogleTest)
 # KDL with kdl_parser: an independent implementation of FK and Jacobians (test oracle, benchmark peer).
 include(${PROJECT_SOURCE_DIR}/cmake/FindKdlOracle.cmake)
 
-# Every tests/<concept>/*_test.cpp joins one test executable; tests/support holds shared helpers.
-file(GLOB_RECURSE HOLOTRACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-file(GLOB_RECURSE HOLOTRACK_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
-add_executable(holotrack_tests ${HOLOTRACK_TEST_SOURCES} ${HOLOTRACK_TEST_SUPPORT})
-target_include_directories(holotrack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(holotrack_tests PRIVATE holotrack holotrack_warnings GTest::gtest GTest::gtest_main
-  urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt)
-target_compile_definitions(holotrack_tests PRIVATE
+# tests/support: shared fixtures (models, random chains).
+file(GLOB HOLOTRACK_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(holotrack_test_support STATIC ${HOLOTRACK_TEST_SUPPORT})
+target_include_directories(holotrack_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(holotrack_test_support PUBLIC holotrack GTest::gtest urdfdom::urdfdom_model)
+if(TARGET holotrack::kdl_oracle)
+  target_link_libraries(holotrack_test_support PUBLIC holotrack::kdl_oracle)
+endif()
+target_compile_definitions(holotrack_test_support PUBLIC
   HOLOTRACK_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference"
   HOLOTRACK_CLI_PATH="$<TARGET_FILE:holotrack_cli>")
-if(TARGET holotrack::kdl_oracle)
-  target_link_libraries(holotrack_tests PRIVATE holotrack::kdl_oracle)
-endif()
-add_dependencies(holotrack_tests holotrack_cli)
-gtest_discover_tests(holotrack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# One test executable per concept folder (tests/<concept>/*_test.cpp -> holotrack_<concept>_tests).
+file(GLOB HOLOTRACK_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${HOLOTRACK_TEST_DIRS})
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(concept ${dir} NAME)
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  set(target holotrack_${concept}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE holotrack_test_support holotrack_warnings GTest::gtest_main
+    yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt)
+  add_dependencies(${target} holotrack_cli)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()

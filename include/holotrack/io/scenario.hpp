@@ -6,21 +6,10 @@
 #include <utility>
 #include <vector>
 
-#include "holotrack/control/settings.hpp"
+#include "holotrack/control/method.hpp"
 #include "holotrack/task/problem.hpp"
 
 namespace holotrack::io {
-
-enum class MethodKind { Kc, Qp, Sqp };
-const char* to_string(MethodKind kind);
-
-struct MethodSpec {
-  std::string label;  // unique within the scenario, used in logs and reports
-  MethodKind kind = MethodKind::Sqp;
-  control::KcSettings kc;
-  control::QpSettings qp;
-  control::SqpSettings sqp;
-};
 
 enum class PlantKind { Ideal, Kinematic };
 const char* to_string(PlantKind kind);
@@ -45,7 +34,7 @@ struct Scenario {
   Eigen::VectorXd start_q;  // theta(0)
   double duration_s = 10.0;
   PlantSpec plant;
-  std::vector<MethodSpec> methods;
+  std::vector<control::MethodSpec> methods;
 };
 
 // Throws holotrack::Error naming the file, line and key. overrides are (dotted.key, value) pairs applied
