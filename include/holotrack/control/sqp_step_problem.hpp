@@ -1,0 +1,53 @@
+#pragma once
+// The nonlinear program of one SQP control step (thesis eqs 3.79-3.85), in the command u:
+//   min  (1 - alpha)(-w_b(theta + uT)) + alpha(-w_r(theta + uT)) [+ w_s |u - u_prev|^2]      (3.83)
+//   s.t. p_d(t + T) - FK(theta + uT) = 0                                                        (3.84a)
+//        D Phi_cb J_b(theta + uT) u_1..b = v_d(t + T)   for every constraint                    (3.84b)
+//        lower <= u <= upper  (velocity limits, one-period joint-limit box, trust box, 3.84c-d)
+// Both indexes are evaluated at the whole theta + uT (w_r depends on theta_2..b through the
+// constraint too). Without constraints the objective is -w of the tip (Table 3.4).
+#include <Eigen/Core>
+#include <vector>
+
+#include "holotrack/control/settings.hpp"
+#include "holotrack/kinematics/workspace.hpp"
+#include "holotrack/manipulability/constrained.hpp"
+#include "holotrack/manipulability/gram_volume.hpp"
+#include "holotrack/solvers/smooth_problem.hpp"
+#include "holotrack/task/problem.hpp"
+
+namespace holotrack::control {
+
+class SqpStepProblem final : public solvers::SmoothProblem {
+ public:
+  SqpStepProblem(const task::TrackingProblem& problem, const SqpSettings& settings);
+
+  // Fixes theta, t and u_prev for the next evaluations, and writes the bounds on u (eq 3.84c-d and the
+  // trust box |u - u_prev| <= epsilon; where they do not meet, the physical box wins and u is held at
+  // its point nearest the trust box).
+  void set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
+                Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper);
+
+  int variables() const override { return n_; }
+  int equalities() const override { return rows_track_ + rows_constraints_; }
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad,
+                  Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
+
+  // Residuals at u without derivatives: |tracking|_inf (m) and |constraint|_inf at the end of the period.
+  void residuals(const Eigen::Ref<const Eigen::VectorXd>& u, double& tracking_m, double& constraint);
+  int tracking_rows() const { return rows_track_; }
+
+ private:
+  const task::TrackingProblem& problem_;
+  SqpSettings settings_;
+  int n_, rows_track_, rows_constraints_;
+  kinematics::Workspace ws_;
+  std::vector<manipulability::ConstrainedJacobian> constrained_;
+  manipulability::GramVolume tip_volume_;
+  kinematics::Matrix6X tip_J_, tip_dJ_;
+  Eigen::VectorXd theta_, u_prev_, theta_next_, vd_, residual_;
+  Eigen::Vector3d pd_next_m_;
+  double period_s_;
+};
+
+}  // namespace holotrack::control

@@ -1,0 +1,41 @@
+#pragma once
+// NLopt's SLSQP (Kraft's algorithm, the one the thesis ran through pyOpt) behind the SmoothProblem
+// interface, fed with exact gradients. NLopt 2.7 can report success (e.g. FTOL_REACHED) at a point
+// that violates the equalities, so the returned point's feasibility is always re-checked.
+// NLopt allocates inside nlopt_optimize: this backend is a reference, not for a hard real-time loop.
+#include <Eigen/Core>
+
+#include "holotrack/solvers/smooth_problem.hpp"
+#include "holotrack/solvers/sqp.hpp"
+
+struct nlopt_opt_s;
+
+namespace holotrack::solvers {
+
+class NloptSlsqp {
+ public:
+  NloptSlsqp(int variables, int equalities, double tolerance, int max_evaluations);
+  ~NloptSlsqp();
+  NloptSlsqp(const NloptSlsqp&) = delete;
+  NloptSlsqp& operator=(const NloptSlsqp&) = delete;
+
+  // Converged when NLopt reports success and |c|_inf <= tolerance at the returned x; Infeasible when
+  // it reports success but the equalities are violated; MaxIterations / Failed otherwise.
+  SqpResult solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                  const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept;
+  int last_nlopt_code() const { return last_code_; }
+  int last_evaluations() const { return evaluations_; }
+
+  struct Cache;  // the last evaluation, shared by NLopt's objective and constraint callbacks
+
+ private:
+  int n_, m_;
+  double tolerance_;
+  nlopt_opt_s* opt_;
+  Cache* cache_;
+  Eigen::VectorXd c_tolerances_;
+  int last_code_ = 0;
+  int evaluations_ = 0;
+};
+
+}  // namespace holotrack::solvers

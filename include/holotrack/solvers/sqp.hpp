@@ -1,0 +1,73 @@
+#pragma once
+// holotrack's own SQP for small dense problems (thesis 3.3.1 d and 3.3.3): QP subproblems on DenseQp,
+// a damped-BFGS Hessian of the Lagrangian (kept between calls: the control loop's problems change
+// little from one period to the next), the l1 merit function with the multiplier-driven penalty
+// update of eqs 3.68-3.69 and a backtracking line search, an elastic (least-squares) mode when the
+// linearised equalities cannot be met inside the bounds, bounded iterations and a wall-clock budget.
+#include <Eigen/Core>
+
+#include "holotrack/solvers/dense_qp.hpp"
+#include "holotrack/solvers/smooth_problem.hpp"
+
+namespace holotrack::solvers {
+
+enum class SqpStatus {
+  Converged,      // |c| <= tolerance and the step (KKT) below tolerance
+  Infeasible,     // the equalities could not be met: x minimises their violation (elastic mode)
+  MaxIterations,  // x is the best iterate found (lowest merit)
+  TimeLimit,      // likewise, budget exhausted
+  Failed,         // a QP subproblem failed (non-convex or invalid data): x is the start point
+};
+const char* to_string(SqpStatus status) noexcept;
+
+struct SqpSolverSettings {
+  double tolerance = 1e-10;       // on |c|_inf and on the step |dx|_inf
+  int max_iterations = 100;
+  double time_budget_us = 0.0;    // 0: none
+  double elastic_weight = 1e6;    // rho of the elastic QP, 0.5 rho |J d + c|^2
+  double initial_hessian = 1.0;   // B_0 = initial_hessian * I on the first call (and after reset)
+};
+
+struct SqpResult {
+  SqpStatus status = SqpStatus::Failed;
+  int iterations = 0;
+  int qp_iterations = 0;
+  double objective = 0.0;
+  double constraint_violation = 0.0;  // |c(x)|_inf
+  double stationarity = 0.0;          // |grad f - J' lambda - lambda_bounds|_inf at the last QP
+  bool elastic = false;
+};
+
+class SqpSolver {
+ public:
+  SqpSolver(int variables, int equalities, SqpSolverSettings settings = {});
+
+  // x holds the start on entry (clipped into the bounds) and the result on exit. No allocation.
+  SqpResult solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                  const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept;
+
+  void reset_hessian() noexcept;
+  SqpSolverSettings& settings() noexcept { return settings_; }
+  // Multipliers of the last QP subproblem (DenseQp's sign convention): grad f = J' lambda + lambda_b.
+  const Eigen::VectorXd& multipliers() const { return lambda_; }
+  const Eigen::VectorXd& bound_multipliers() const { return lambda_bounds_; }
+  const Eigen::MatrixXd& hessian() const { return B_; }
+
+ private:
+  bool second_order_correction(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                               const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& x);
+  void bfgs_update(const Eigen::VectorXd& step, const Eigen::VectorXd& grad_lagrangian_change);
+
+  int n_, m_;
+  SqpSolverSettings settings_;
+  DenseQp qp_;
+  Eigen::MatrixXd B_, H_qp_, H_elastic_, jac_, jac_trial_, empty_rows_;
+  Eigen::VectorXd grad_, grad_trial_, c_, c_trial_, x_trial_, d_, d_lower_, d_upper_, g_elastic_, neg_c_;
+  Eigen::VectorXd lambda_, lambda_bounds_, best_x_, jd_, grad_lag_, grad_lag_trial_, y_, Bs_, empty_vec_;
+  Eigen::VectorXd penalties_;
+  bool hessian_fresh_ = true;
+  Eigen::MatrixXd identity_;
+  Eigen::VectorXd soc_zero_, soc_step_, soc_bounds_lower_, soc_bounds_upper_;  // B is still B_0: scale it on the first update  // nu_i of the l1 merit f + sum nu_i |c_i|
+};
+
+}  // namespace holotrack::solvers

@@ -1,0 +1,120 @@
+#include "holotrack/control/sqp_step_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "holotrack/control/command_guard.hpp"
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/kinematics/hessian.hpp"
+#include "holotrack/kinematics/jacobian.hpp"
+
+namespace holotrack::control {
+
+SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSettings& settings)
+    : problem_(problem),
+      settings_(settings),
+      n_(problem.dof()),
+      rows_track_(3),
+      rows_constraints_(problem.constraint_rows()),
+      ws_(*problem.robot),
+      tip_volume_(3, problem.dof()),
+      tip_J_(kinematics::Matrix6X::Zero(6, n_)),
+      tip_dJ_(kinematics::Matrix6X::Zero(6, n_ * n_)),
+      theta_(Eigen::VectorXd::Zero(n_)),
+      u_prev_(Eigen::VectorXd::Zero(n_)),
+      theta_next_(Eigen::VectorXd::Zero(n_)),
+      vd_(Eigen::VectorXd::Zero(rows_constraints_)),
+      residual_(Eigen::VectorXd::Zero(rows_constraints_)),
+      pd_next_m_(Eigen::Vector3d::Zero()),
+      period_s_(problem.period_s) {
+  constrained_.reserve(problem.constraints.size());
+  for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, true);
+}
+
+void SqpStepProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                              const Eigen::Ref<const Eigen::VectorXd>& u_prev, Eigen::Ref<Eigen::VectorXd> lower,
+                              Eigen::Ref<Eigen::VectorXd> upper) {
+  theta_ = theta;
+  u_prev_ = u_prev;
+  const double t_next = t_s + period_s_;
+  Eigen::Vector3d velocity;
+  problem_.trajectory->evaluate(t_next, pd_next_m_, velocity);
+  int row = 0;
+  for (const auto& c : problem_.constraints) {
+    c.vd.evaluate(t_next, vd_.segment(row, c.rows()));
+    row += c.rows();
+  }
+  command_box(problem_.robot->limits(), theta, period_s_, lower, upper);
+  const double eps = settings_.epsilon_radps;
+  for (int i = 0; i < n_; ++i) {
+    const double lo = std::max(lower[i], u_prev[i] - eps), hi = std::min(upper[i], u_prev[i] + eps);
+    if (lo <= hi) {
+      lower[i] = lo, upper[i] = hi;
+    } else {  // the physical box wins: hold u at its point nearest the trust box
+      lower[i] = upper[i] = std::clamp(u_prev[i], lower[i], upper[i]);
+    }
+  }
+}
+
+double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad,
+                                Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  const double T = period_s_;
+  theta_next_ = theta_ + u * T;  // the joint angles at the end of the period
+  kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
+  const double alpha = settings_.alpha;
+  double f = 0.0;
+  const kinematics::Matrix6X* Je = nullptr;
+  if (constrained_.empty()) {
+    kinematics::point_jacobian(*problem_.robot, ws_, problem_.tip, tip_J_);
+    kinematics::point_jacobian_derivatives(*problem_.robot, ws_, problem_.tip, tip_dJ_);
+    const double w = tip_volume_.compute(tip_J_.topRows<3>(), true);
+    f = -w;
+    for (int j = 0; j < n_; ++j) grad[j] = -T * tip_volume_.derivative(w, tip_dJ_.middleCols(j * n_, n_).topRows<3>());
+    Je = &tip_J_;
+  } else {
+    for (auto& cj : constrained_) cj.compute(ws_, true);
+    const auto& first = constrained_.front();
+    f = -(1.0 - alpha) * first.w_b() - alpha * first.w_r();                     // eq 3.83 with 3.81-3.82
+    grad = -T * ((1.0 - alpha) * first.grad_w_b() + alpha * first.grad_w_r());  // chain rule through theta + uT
+    Je = &first.tip_jacobian();
+  }
+  if (settings_.smoothing_weight > 0.0) {
+    f += settings_.smoothing_weight * (u - u_prev_).squaredNorm();
+    grad += 2.0 * settings_.smoothing_weight * (u - u_prev_);
+  }
+  // eq 3.85: p_d(t+T) - FK(theta + uT) = 0, d/du = -T J_v(theta + uT).
+  c.head<3>() = pd_next_m_ - kinematics::point_position_m(ws_, problem_.tip);
+  jacobian.topRows<3>() = -T * Je->topRows<3>();
+  // eq 3.84b: A(theta + uT) u_1..b - v_d(t+T) = 0, d/du_j = A e_j [j < b] + T (dA/dq_j) u_1..b.
+  int row = rows_track_;
+  for (const auto& cj : constrained_) {
+    const int m = cj.m(), b = cj.b();
+    const auto ub = u.head(b);
+    c.segment(row, m).noalias() = cj.constraint_rows() * ub;
+    c.segment(row, m) -= vd_.segment(row - rows_track_, m);
+    auto block = jacobian.middleRows(row, m);
+    block.setZero();
+    block.leftCols(b) = cj.constraint_rows();
+    for (int j = 0; j < b; ++j) block.col(j).noalias() += T * cj.constraint_rows_derivative(j) * ub;
+    row += m;
+  }
+  return f;
+}
+
+void SqpStepProblem::residuals(const Eigen::Ref<const Eigen::VectorXd>& u, double& tracking_m, double& constraint) {
+  theta_next_ = theta_ + u * period_s_;
+  kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
+  tracking_m = (pd_next_m_ - kinematics::point_position_m(ws_, problem_.tip)).lpNorm<Eigen::Infinity>();
+  constraint = 0.0;
+  int row = 0;
+  for (auto& cj : constrained_) {
+    cj.compute(ws_, false);
+    auto r = residual_.head(cj.m());
+    r.noalias() = cj.constraint_rows() * u.head(cj.b());
+    r -= vd_.segment(row, cj.m());
+    constraint = std::max(constraint, r.lpNorm<Eigen::Infinity>());
+    row += cj.m();
+  }
+}
+
+}  // namespace holotrack::control

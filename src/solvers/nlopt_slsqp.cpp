@@ -1,0 +1,95 @@
+#include "holotrack/solvers/nlopt_slsqp.hpp"
+
+#include <nlopt.h>
+
+#include <cmath>
+
+namespace holotrack::solvers {
+
+struct NloptSlsqp::Cache {
+  Cache(int n, int m) : x(n), grad(n), c(m), jac(m, n) {}
+  SmoothProblem* problem = nullptr;
+  bool valid = false;
+  int evaluations = 0;
+  Eigen::VectorXd x, grad, c;
+  Eigen::MatrixXd jac;
+  double f = 0.0;
+
+  void at(const double* point) {
+    const Eigen::Map<const Eigen::VectorXd> p(point, x.size());
+    if (valid && p == x) return;
+    x = p;
+    f = problem->evaluate(x, grad, c, jac);
+    valid = true;
+    ++evaluations;
+  }
+};
+
+namespace {
+
+double objective(unsigned n, const double* x, double* grad, void* data) {
+  auto* cache = static_cast<NloptSlsqp::Cache*>(data);
+  cache->at(x);
+  if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = cache->grad;
+  return cache->f;
+}
+
+void equalities(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  auto* cache = static_cast<NloptSlsqp::Cache*>(data);
+  cache->at(x);
+  Eigen::Map<Eigen::VectorXd>(result, m) = cache->c;
+  if (grad) Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, m, n) = cache->jac;
+}
+
+}  // namespace
+
+NloptSlsqp::NloptSlsqp(int variables, int equalities_count, double tolerance, int max_evaluations)
+    : n_(variables),
+      m_(equalities_count),
+      tolerance_(tolerance),
+      opt_(nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(variables))),
+      cache_(new Cache(variables, equalities_count)),
+      c_tolerances_(Eigen::VectorXd::Constant(equalities_count, tolerance)) {
+  nlopt_set_min_objective(opt_, objective, cache_);
+  if (m_ > 0) nlopt_add_equality_mconstraint(opt_, static_cast<unsigned>(m_), equalities, cache_, c_tolerances_.data());
+  nlopt_set_xtol_rel(opt_, tolerance);
+  // The objective is flat near the optimum (|f| ~ 0.1, changes ~1e-12): a relative f tolerance would
+  // stop SLSQP early (KKT residual ~1e-7 measured), so only the x tolerance stops it.
+  nlopt_set_ftol_rel(opt_, 0.0);
+  nlopt_set_maxeval(opt_, max_evaluations);
+}
+
+NloptSlsqp::~NloptSlsqp() {
+  nlopt_destroy(opt_);
+  delete cache_;
+}
+
+SqpResult NloptSlsqp::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                            const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept {
+  SqpResult result;
+  cache_->problem = &problem;
+  cache_->valid = false;
+  cache_->evaluations = 0;
+  nlopt_set_lower_bounds(opt_, lower.data());
+  nlopt_set_upper_bounds(opt_, upper.data());
+  x = x.cwiseMax(lower).cwiseMin(upper);
+  double f = 0.0;
+  last_code_ = nlopt_optimize(opt_, x.data(), &f);
+  evaluations_ = cache_->evaluations;
+  result.iterations = evaluations_;
+  cache_->at(x.data());  // re-check the returned point itself
+  result.objective = cache_->f;
+  result.constraint_violation = m_ > 0 ? cache_->c.lpNorm<Eigen::Infinity>() : 0.0;
+  // ROUNDOFF_LIMITED at a feasible point is as good an answer as the tolerance allows.
+  const bool success = (last_code_ > 0 && last_code_ != NLOPT_MAXEVAL_REACHED && last_code_ != NLOPT_MAXTIME_REACHED) ||
+                       last_code_ == NLOPT_ROUNDOFF_LIMITED;
+  if (!std::isfinite(result.objective)) result.status = SqpStatus::Failed;
+  else if (last_code_ == NLOPT_MAXEVAL_REACHED) result.status = SqpStatus::MaxIterations;
+  else if (last_code_ == NLOPT_MAXTIME_REACHED) result.status = SqpStatus::TimeLimit;
+  else if (success && result.constraint_violation <= tolerance_) result.status = SqpStatus::Converged;
+  else if (success) result.status = SqpStatus::Infeasible;
+  else result.status = SqpStatus::Failed;
+  return result;
+}
+
+}  // namespace holotrack::solvers

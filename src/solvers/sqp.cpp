@@ -1,0 +1,215 @@
+#include "holotrack/solvers/sqp.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace holotrack::solvers {
+
+const char* to_string(SqpStatus status) noexcept {
+  switch (status) {
+    case SqpStatus::Converged: return "converged";
+    case SqpStatus::Infeasible: return "infeasible";
+    case SqpStatus::MaxIterations: return "max_iterations";
+    case SqpStatus::TimeLimit: return "time_limit";
+    case SqpStatus::Failed: return "failed";
+  }
+  return "unknown";
+}
+
+SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings)
+    : n_(variables),
+      m_(equalities),
+      settings_(settings),
+      qp_(variables, equalities, 0),
+      B_(Eigen::MatrixXd::Identity(n_, n_) * settings.initial_hessian),
+      H_qp_(n_, n_),
+      H_elastic_(n_, n_),
+      jac_(m_, n_),
+      jac_trial_(m_, n_),
+      empty_rows_(0, n_),
+      grad_(n_), grad_trial_(n_), c_(m_), c_trial_(m_), x_trial_(n_), d_(n_), d_lower_(n_), d_upper_(n_),
+      g_elastic_(n_), neg_c_(m_), lambda_(Eigen::VectorXd::Zero(m_)), lambda_bounds_(Eigen::VectorXd::Zero(n_)),
+      best_x_(n_), jd_(m_), grad_lag_(n_), grad_lag_trial_(n_), y_(n_), Bs_(n_), empty_vec_(0),
+      penalties_(Eigen::VectorXd::Zero(m_)),
+      identity_(Eigen::MatrixXd::Identity(n_, n_)),
+      soc_zero_(Eigen::VectorXd::Zero(n_)), soc_step_(n_), soc_bounds_lower_(n_), soc_bounds_upper_(n_) {}
+
+void SqpSolver::reset_hessian() noexcept {
+  B_ = Eigen::MatrixXd::Identity(n_, n_) * settings_.initial_hessian;
+  hessian_fresh_ = true;
+}
+
+void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_raw) {
+  // Powell's damped BFGS keeps B positive definite (Nocedal & Wright, Procedure 18.2).
+  if (hessian_fresh_) {  // scale B_0 = (y'y / s'y) I before the first update (Nocedal & Wright eq 6.20)
+    const double sy0 = s.dot(y_raw), yy = y_raw.squaredNorm();
+    if (sy0 > 1e-300 && yy > 1e-300) B_ = Eigen::MatrixXd::Identity(n_, n_) * (yy / sy0);
+    hessian_fresh_ = false;
+  }
+  Bs_.noalias() = B_ * s;
+  const double sBs = s.dot(Bs_);
+  // A step too short to carry curvature information (line-search failure) would only add roundoff.
+  if (!(sBs > 1e-14 * B_.diagonal().maxCoeff() * s.squaredNorm()) || s.lpNorm<Eigen::Infinity>() < 1e-13) return;
+  double sy = s.dot(y_raw);
+  y_ = y_raw;
+  if (sy < 0.2 * sBs) {
+    const double theta = 0.8 * sBs / (sBs - sy);
+    y_ = theta * y_raw + (1.0 - theta) * Bs_;
+    sy = s.dot(y_);
+  }
+  if (!(sy > 1e-300) || !y_.allFinite()) return;
+  for (int j = 0; j < n_; ++j)  // rank-two update, written out so that no temporary is formed
+    for (int i = 0; i < n_; ++i) B_(i, j) += y_[i] * y_[j] / sy - Bs_[i] * Bs_[j] / sBs;
+  // Cancellation can still cost definiteness after many updates: a non-positive diagonal restarts.
+  if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) reset_hessian();
+}
+
+bool SqpSolver::second_order_correction(SmoothProblem&, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                                        const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                        const Eigen::Ref<const Eigen::VectorXd>& x) {
+  // min 0.5 |d_soc|^2  s.t.  J(x) d_soc = -c(x + d), x + d + d_soc within the bounds.
+  soc_bounds_lower_ = lower - x_trial_;
+  soc_bounds_upper_ = upper - x_trial_;
+  neg_c_ = -c_trial_;
+  soc_zero_.setZero();
+  const QpInfo qp = qp_.solve(identity_, soc_zero_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, soc_bounds_lower_,
+                              soc_bounds_upper_, soc_step_);
+  if (qp.status != QpStatus::Solved) return false;
+  (void)x;
+  x_trial_ += soc_step_;
+  return true;
+}
+
+SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                           const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const double tol = settings_.tolerance, rho = settings_.elastic_weight;
+  SqpResult result;
+  x = x.cwiseMax(lower).cwiseMin(upper);
+  double f = problem.evaluate(x, grad_, c_, jac_);
+  if (!std::isfinite(f) || !grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) return result;
+  penalties_.setZero();
+  best_x_ = x;
+  double best_violation = c_.lpNorm<Eigen::Infinity>(), best_f = f;
+  auto keep_best = [&](double violation, double value) {
+    // Feasible beats infeasible; among feasible the lower objective, else the lower violation.
+    const bool better = (std::max(violation, tol) < std::max(best_violation, tol)) ||
+                        (std::max(violation, tol) == std::max(best_violation, tol) && value < best_f);
+    if (better) best_x_ = x, best_violation = violation, best_f = value;
+  };
+  auto finish = [&](SqpStatus status) {
+    if (status != SqpStatus::Converged) x = best_x_;
+    result.status = status;
+    result.constraint_violation = status == SqpStatus::Converged ? c_.lpNorm<Eigen::Infinity>() : best_violation;
+    result.objective = status == SqpStatus::Converged ? f : best_f;
+    return result;
+  };
+
+  for (int it = 0; it < settings_.max_iterations; ++it) {
+    result.iterations = it + 1;
+    d_lower_ = lower - x;
+    d_upper_ = upper - x;
+    neg_c_ = -c_;
+    // Directions with no curvature (a joint that moves neither the objective nor the equalities) leave
+    // B nearly singular after many updates: the QP sees B + delta I with delta = 1e-9 max(B_ii).
+    H_qp_ = B_;
+    H_qp_.diagonal().array() += 1e-9 * std::max(B_.diagonal().maxCoeff(), 1e-12);
+    // QP subproblem (eq 3.37): min 0.5 d'Bd + grad'd  s.t.  J d = -c, bounds on x + d.
+    QpInfo qp = qp_.solve(H_qp_, grad_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, d_lower_, d_upper_, d_);
+    result.qp_iterations += qp.iterations;
+    bool elastic = false;
+    if (qp.status == QpStatus::Solved) {
+      lambda_ = qp_.equality_multipliers();
+    } else if (qp.status == QpStatus::Infeasible || qp.status == QpStatus::MaxIterations) {
+      // Elastic mode: the linearised equalities move into the objective as 0.5 rho |J d + c|^2.
+      H_elastic_ = H_qp_;
+      H_elastic_.noalias() += rho * jac_.transpose() * jac_;
+      g_elastic_ = grad_;
+      g_elastic_.noalias() += rho * jac_.transpose() * c_;
+      qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
+                     d_upper_, d_);
+      result.qp_iterations += qp.iterations;
+      if (qp.status != QpStatus::Solved) return finish(SqpStatus::Failed);
+      elastic = true;
+      jd_.noalias() = jac_ * d_;
+      lambda_ = -rho * (jd_ + c_);
+    } else if (qp.status == QpStatus::NonConvex && !hessian_fresh_) {
+      reset_hessian();  // B lost definiteness to roundoff: restart the quasi-Newton model
+      --it;
+      continue;
+    } else {
+      return finish(SqpStatus::Failed);
+    }
+    result.elastic = result.elastic || elastic;
+    lambda_bounds_ = qp_.bound_multipliers();
+    Bs_.noalias() = B_ * d_;  // = grad f - J' lambda - lambda_b at the QP solution
+    result.stationarity = Bs_.lpNorm<Eigen::Infinity>();
+    const double violation = c_.lpNorm<Eigen::Infinity>();
+    if (d_.lpNorm<Eigen::Infinity>() <= tol && violation <= tol) return finish(SqpStatus::Converged);
+
+    // Penalty update of eqs 3.68-3.69: nu_i = max(|lambda_i|, (nu_i + |lambda_i|) / 2).
+    for (int i = 0; i < m_; ++i)
+      penalties_[i] = std::max(std::abs(lambda_[i]), 0.5 * (penalties_[i] + std::abs(lambda_[i])));
+    const double merit0 = f + penalties_.dot(c_.cwiseAbs());
+    double slope = grad_.dot(d_);
+    if (elastic) slope += penalties_.dot((jd_ + c_).cwiseAbs() - c_.cwiseAbs());
+    else slope -= penalties_.dot(c_.cwiseAbs());
+
+    // Backtracking on the l1 merit, with a safeguarded quadratic interpolation. The test allows the
+    // merit's own rounding (a few eps |merit|), which near the solution is all that changes.
+    const double roundoff = 16.0 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit0));
+    auto acceptable = [&](double merit1, double step_length) {
+      return std::isfinite(merit1) && merit1 <= merit0 + 1e-4 * step_length * std::min(slope, 0.0) + roundoff;
+    };
+    double step = 1.0, f_trial = f;
+    for (int ls = 0; ls < 30; ++ls) {
+      x_trial_ = x + step * d_;
+      f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+      const double merit1 = f_trial + penalties_.dot(c_trial_.cwiseAbs());
+      if (acceptable(merit1, step)) break;
+      if (ls == 0 && !elastic && m_ > 0 && std::isfinite(merit1) && second_order_correction(problem, lower, upper, x)) {
+        // The full step cured the linearised violation but not the true one (Maratos effect): the
+        // corrected point x + d + d_soc, with J d_soc = -c(x + d), is tried before shortening.
+        f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+        if (acceptable(f_trial + penalties_.dot(c_trial_.cwiseAbs()), 1.0)) {
+          d_ = x_trial_ - x;
+          break;
+        }
+      }
+      const double denom = 2.0 * (merit1 - merit0 - slope * step);
+      double next = (std::isfinite(merit1) && denom > 0.0) ? -slope * step * step / denom : 0.5 * step;
+      step = std::clamp(next, 0.1 * step, 0.5 * step);
+    }
+    if (!std::isfinite(f_trial) || !c_trial_.allFinite() || !jac_trial_.allFinite()) return finish(SqpStatus::Failed);
+
+    // BFGS on the Lagrangian's gradient change (same multipliers on both sides).
+    grad_lag_ = grad_;
+    grad_lag_.noalias() -= jac_.transpose() * lambda_;
+    grad_lag_trial_ = grad_trial_;
+    grad_lag_trial_.noalias() -= jac_trial_.transpose() * lambda_;
+    d_ *= step;
+    grad_lag_trial_ -= grad_lag_;
+    bfgs_update(d_, grad_lag_trial_);
+
+    x = x_trial_;
+    f = f_trial;
+    grad_.swap(grad_trial_);
+    c_.swap(c_trial_);
+    jac_.swap(jac_trial_);
+    const double new_violation = c_.lpNorm<Eigen::Infinity>();
+    keep_best(new_violation, f);
+    if (d_.lpNorm<Eigen::Infinity>() <= tol) {
+      if (new_violation <= tol) return finish(SqpStatus::Converged);
+      if (elastic) return finish(SqpStatus::Infeasible);  // stationary for the violation: cannot do better
+    }
+    if (settings_.time_budget_us > 0.0) {
+      const double elapsed_us = std::chrono::duration<double, std::micro>(clock::now() - start).count();
+      if (elapsed_us >= settings_.time_budget_us) return finish(SqpStatus::TimeLimit);
+    }
+  }
+  return finish(result.elastic ? SqpStatus::Infeasible : SqpStatus::MaxIterations);
+}
+
+}  // namespace holotrack::solvers
