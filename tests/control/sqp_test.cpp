@@ -5,7 +5,7 @@
 #include <Eigen/QR>
 #include <random>
 
-#include "control/sqp_fixture.hpp"
+#include "support/thesis_problem.hpp"
 #include "holotrack/control/command_guard.hpp"
 #include "holotrack/control/sqp_control.hpp"
 

@@ -1,0 +1,50 @@
+#include "support/thesis_states.hpp"
+
+#include <numbers>
+
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/model/urdf.hpp"
+
+namespace holotrack::bench {
+
+task::TrackingProblem thesis_4_5_problem(double period_s) {
+  using std::numbers::pi;
+  task::TrackingProblem p;
+  p.robot = std::make_shared<const model::Robot>(model::load_urdf(
+      std::string(HOLOTRACK_SOURCE_DIR) + "/models/baxter/baxter_right_arm_thesis.urdf", {"base", "thesis_end_effector"}));
+  p.tip = p.robot->point_on_link("tip", "thesis_end_effector", Eigen::Vector3d::Zero());
+  p.period_s = period_s;
+  task::HolonomicConstraint c;
+  c.name = "plane";
+  c.point = p.robot->point_on_frame("c", 4, Eigen::Vector3d(0.05, 0.0, 0.0));
+  c.D = Eigen::MatrixXd::Zero(1, 6);
+  c.D(0, 0) = 1.0;
+  c.vd = task::ConstraintVelocity::zero(1);
+  p.constraints.push_back(c);
+  Eigen::VectorXd q(7);
+  q << pi / 6, -pi / 6, pi / 3, pi / 4, -pi / 3, pi / 4, 0.0;
+  kinematics::Workspace ws(*p.robot);
+  kinematics::compute_forward(*p.robot, q, ws);
+  p.trajectory = std::make_shared<task::SinusoidTrajectory>(
+      task::SinusoidTrajectory::thesis_4_9(kinematics::point_position_m(ws, p.tip)));
+  return p;
+}
+
+std::vector<LoopState> record_states(control::Controller& controller, const task::TrackingProblem& problem, int steps) {
+  using std::numbers::pi;
+  std::vector<LoopState> states;
+  Eigen::VectorXd theta(7);
+  theta << pi / 6, -pi / 6, pi / 3, pi / 4, -pi / 3, pi / 4, 0.0;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(problem.dof());
+  control::Command cmd(problem.dof());
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * problem.period_s;
+    states.push_back({theta, t, u});
+    controller.step(theta, t, u, cmd);
+    u = cmd.u;
+    theta += u * problem.period_s;
+  }
+  return states;
+}
+
+}  // namespace holotrack::bench

@@ -1,0 +1,23 @@
+#pragma once
+// States met by real closed loops of the thesis 4.5 problem, for benchmarks that must not time only
+// the start state: (theta, t, u_prev) triples recorded from an ideal-plant loop of a controller.
+#include <memory>
+#include <vector>
+
+#include "holotrack/control/controller.hpp"
+#include "holotrack/task/problem.hpp"
+
+namespace holotrack::bench {
+
+struct LoopState {
+  Eigen::VectorXd theta;
+  double t_s;
+  Eigen::VectorXd u_prev;
+};
+
+// The thesis 4.5 problem on the project's Baxter model: b = 4, 0.05 m from F_4, D = [1 0 0 0 0 0].
+task::TrackingProblem thesis_4_5_problem(double period_s = 0.05);
+// Runs `controller` for `steps` periods in the ideal plant from Table 4.2's start.
+std::vector<LoopState> record_states(control::Controller& controller, const task::TrackingProblem& problem, int steps);
+
+}  // namespace holotrack::bench
