@@ -31,9 +31,12 @@ ConstrainedJacobian::ConstrainedJacobian(const model::Robot& robot, const model:
       A_(Eigen::MatrixXd::Zero(m_, b_)),
       dA_(Eigen::MatrixXd::Zero(m_, n_ * b_)),
       Z_(Eigen::MatrixXd::Zero(b_, b_ - m_)),
-      dZ_(Eigen::MatrixXd::Zero(b_, b_ - m_)),
       Jr_(Eigen::MatrixXd::Zero(k_, n_ - m_)),
-      dJr_(Eigen::MatrixXd::Zero(k_, n_ - m_)),
+      Y_(Eigen::MatrixXd::Zero(k_, b_)),
+      K_(Eigen::MatrixXd::Zero(b_, b_ - m_)),
+      M_(Eigen::MatrixXd::Zero(m_, b_)),
+      pinv_(Eigen::MatrixXd::Zero(b_, m_)),
+      unit_m_(Eigen::VectorXd::Zero(m_)),
       tmp_mb_(Eigen::MatrixXd::Zero(m_, b_ - m_)),
       qr_(b_, m_),
       qr_work_(Eigen::VectorXd::Zero(std::max(b_, n_))),
@@ -77,6 +80,18 @@ void ConstrainedJacobian::compute(const kinematics::Workspace& kin, bool with_gr
   w_r_ = vol_r_.compute(Jr_, with_gradients);                     // eq 2.69
   if (!with_gradients) return;
 
+  // The products that do not depend on j (see the gradient loop below).
+  const auto X1 = vol_r_.dual().leftCols(b_ - m_);
+  Y_.noalias() = X1 * Z_.transpose();
+  K_.noalias() = Je_sel.leftCols(b_).transpose() * X1;
+  for (int r = 0; r < m_; ++r) {
+    unit_m_.setZero();
+    unit_m_[r] = 1.0;
+    apply_pseudoinverse(unit_m_, pinv_.col(r));
+  }
+  tmp_mb_.noalias() = pinv_.transpose() * K_;
+  M_.noalias() = tmp_mb_ * Z_.transpose();
+
   kinematics::point_jacobian_derivatives(robot, kin, tip_, dJe_);
   kinematics::point_jacobian_derivatives(robot, kin, constraint_point_, dJc_);
   kinematics::point_jacobian_derivatives(robot, kin, frame_b_origin_, dJb_);
@@ -95,15 +110,13 @@ void ConstrainedJacobian::compute(const kinematics::Workspace& kin, bool with_gr
     } else {
       dA.setZero();
     }
-    // A smooth basis moves as dZ = dP Z = -A^+ dA Z (the part along null(A) drops out of w_r).
-    tmp_mb_.noalias() = dA * Z_;
-    for (int c = 0; c < b_ - m_; ++c) apply_pseudoinverse(tmp_mb_.col(c), dZ_.col(c));
-    dZ_ = -dZ_;
+    // dw_r/dq_j = w_r <X, dJ_r>, dJ_r = [dJe1 Z + Je1 dZ, dJe2], with the smooth basis moving as
+    // dZ = dP Z = -A^+ dA Z (the part along null(A) drops out of w_r). Folded into inner products:
+    // <X1, dJe1 Z> = <Y, dJe1>, <X1, Je1 dZ> = -<M, dA> (Y = X1 Z^T, M = A^+T Je1^T X1 Z^T).
     const auto dJe_sel = dJe_.middleCols(j * n_, n_).topRows(k_);
-    dJr_.leftCols(b_ - m_).noalias() = dJe_sel.leftCols(b_) * Z_;
-    dJr_.leftCols(b_ - m_).noalias() += Je_sel.leftCols(b_) * dZ_;
-    dJr_.rightCols(n_ - b_) = dJe_sel.rightCols(n_ - b_);
-    grad_w_r_[j] = vol_r_.derivative(w_r_, dJr_);
+    const double inner = Y_.cwiseProduct(dJe_sel.leftCols(b_)).sum() - M_.cwiseProduct(dA).sum() +
+                         vol_r_.dual().rightCols(n_ - b_).cwiseProduct(dJe_sel.rightCols(n_ - b_)).sum();
+    grad_w_r_[j] = w_r_ * inner;
   }
 }
 

@@ -53,7 +53,8 @@ class ConstrainedJacobian {
   model::PointOnLink tip_, constraint_point_, frame_b_origin_;
   Eigen::MatrixXd D_;
   kinematics::Matrix6X Je_, dJe_, Jc_, dJc_, Jb_, dJb_;
-  Eigen::MatrixXd W_, Wz_, A_, dA_, Z_, dZ_, Jr_, dJr_, tmp_mb_;
+  Eigen::MatrixXd W_, Wz_, A_, dA_, Z_, Jr_, Y_, K_, M_, pinv_, tmp_mb_;
+  Eigen::VectorXd unit_m_;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
   mutable Eigen::VectorXd qr_work_, y_work_;
   GramVolume vol_b_, vol_r_;
