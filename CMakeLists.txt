@@ -20,6 +20,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(Qhull REQUIRED)
 
 add_library(holotrack_warnings INTERFACE)
 target_compile_options(holotrack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wswitch -Wshadow -Wnon-virtual-dtor)
@@ -40,7 +41,7 @@ target_include_directories(holotrack PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(holotrack
   PUBLIC Eigen3::Eigen
-  PRIVATE holotrack_warnings urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt)
+  PRIVATE holotrack_warnings urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt Qhull::qhull_r)
 target_compile_definitions(holotrack PUBLIC HOLOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB HOLOTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/holotrack/*.cpp)

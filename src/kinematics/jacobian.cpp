@@ -9,14 +9,26 @@ namespace holotrack::kinematics {
 void point_jacobian(const model::Robot& robot, const Workspace& ws, const model::PointOnLink& point,
                     Eigen::Ref<Matrix6X> base_J) {
   const Eigen::Vector3d p = point_position_m(ws, point);
-  base_J.setZero();
-  for (int i = 0; i < point.frame; ++i) {
-    const auto z = ws.base_axis.col(i);
-    if (robot.joint(i).type == model::JointType::Revolute) {
-      base_J.col(i).head<3>() = z.cross(p - ws.base_p_frame_m.col(i + 1));  // eq 2.24
-      base_J.col(i).tail<3>() = z;
+  const Eigen::Index n = base_J.cols(), stride = base_J.outerStride();
+  double* out = base_J.data();
+  const double* z_all = ws.base_axis.data();
+  const double* o_all = ws.base_p_frame_m.data();
+  for (Eigen::Index i = 0; i < n; ++i, out += stride) {
+    if (i >= point.frame) {  // joints after the point's frame do not move it
+      for (int r = 0; r < 6; ++r) out[r] = 0.0;
+      continue;
+    }
+    const double* z = z_all + 3 * i;
+    if (robot.joint(static_cast<int>(i)).type == model::JointType::Revolute) {
+      const double* o = o_all + 3 * (i + 1);  // a revolute axis passes through the origin of F_{i+1}
+      const double r0 = p.x() - o[0], r1 = p.y() - o[1], r2 = p.z() - o[2];
+      out[0] = z[1] * r2 - z[2] * r1;  // z_i x (p - o_i), eq 2.24
+      out[1] = z[2] * r0 - z[0] * r2;
+      out[2] = z[0] * r1 - z[1] * r0;
+      out[3] = z[0], out[4] = z[1], out[5] = z[2];
     } else {
-      base_J.col(i).head<3>() = z;
+      out[0] = z[0], out[1] = z[1], out[2] = z[2];
+      out[3] = out[4] = out[5] = 0.0;
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "holotrack/model/urdf.hpp"
 
+#include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -7,6 +9,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "holotrack/error.hpp"
@@ -14,11 +18,78 @@
 namespace holotrack::model {
 namespace {
 
-// 1-based line of the element that declares name="..." (0 when not found).
-int line_of_name(const std::string& xml, const std::string& name) {
-  const auto pos = xml.find("name=\"" + name + "\"");
-  if (pos == std::string::npos) return 0;
-  return 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+// Where each <link> and <joint> element starts (1-based lines, from TinyXML). Links and joints may share
+// names (Baxter's joint "right_hand" leads to the link "right_hand"), so they are kept apart.
+struct ElementLines {
+  std::map<std::string, int> links;
+  std::map<std::string, int> joints;
+};
+
+// Throws for malformed XML with TinyXML's line and description; urdfdom would only log and return null.
+ElementLines index_elements(const std::string& xml, const std::string& source) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) {
+    throw Error({source, doc.ErrorRow() > 0 ? doc.ErrorRow() : 0, "xml"},
+                std::string("malformed XML: ") + doc.ErrorDesc() + " (column " + std::to_string(doc.ErrorCol()) + ")");
+  }
+  ElementLines lines;
+  const TiXmlElement* robot = doc.RootElement();
+  if (!robot) return lines;
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    if (e->ValueStr() == "link") lines.links.emplace(name, e->Row());
+    if (e->ValueStr() == "joint") lines.joints.emplace(name, e->Row());
+  }
+  return lines;
+}
+
+// urdfdom reports why it rejects a document only through console_bridge; collect those messages for the
+// duration of one parse. console_bridge's handler is process-wide, hence the lock (loading is not real-time).
+class CapturedLog : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+  }
+  std::vector<std::string> messages;
+};
+
+urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, std::vector<std::string>& messages) {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  CapturedLog capture;
+  console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (...) {
+    console_bridge::useOutputHandler(previous);
+    throw;
+  }
+  console_bridge::useOutputHandler(previous);
+  messages = std::move(capture.messages);
+  return model;
+}
+
+const char* joint_type_name(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -31,11 +102,18 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
 bool is_finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
 
 struct ChainWalker {
-  const std::string& xml;
   const std::string& source;
+  const ElementLines& lines;
   const urdf::ModelInterface& model;
 
-  ErrorLocation at(const std::string& name) const { return {source, line_of_name(xml, name), name}; }
+  static int find(const std::map<std::string, int>& m, const std::string& name) {
+    const auto it = m.find(name);
+    return it == m.end() ? 0 : it->second;
+  }
+  ErrorLocation at_link(const std::string& name) const { return {source, find(lines.links, name), "link '" + name + "'"}; }
+  ErrorLocation at_joint(const std::string& name) const {
+    return {source, find(lines.joints, name), "joint '" + name + "'"};
+  }
 
   std::string find_tip(const std::string& base) const {
     auto link = model.getLink(base);
@@ -43,8 +121,8 @@ struct ChainWalker {
       if (link->child_links.size() > 1) {
         std::string names;
         for (const auto& c : link->child_links) names += (names.empty() ? "" : ", ") + c->name;
-        throw Error(at(link->name), "the tree branches here (children: " + names +
-                                        "); name the chain's tip link explicitly");
+        throw Error(at_link(link->name), "the tree branches here (children: " + names +
+                                             "); name the chain's tip link explicitly");
       }
       link = link->child_links.front();
     }
@@ -57,7 +135,7 @@ struct ChainWalker {
     auto link = model.getLink(tip);
     while (link && link->name != base) {
       if (!link->parent_joint)
-        throw Error(at(tip), "tip link '" + tip + "' is not below base link '" + base + "'");
+        throw Error(at_link(tip), "tip link '" + tip + "' is not below base link '" + base + "'");
       path.push_back(link->parent_joint);
       link = model.getLink(link->parent_joint->parent_link_name);
     }
@@ -66,12 +144,38 @@ struct ChainWalker {
   }
 };
 
+// The first "[name]" in urdfdom's messages that names a joint or link of the document.
+ErrorLocation locate_rejection(const std::vector<std::string>& messages, const ElementLines& lines,
+                               const std::string& source) {
+  for (const auto& m : messages) {
+    for (std::size_t open = m.find('['); open != std::string::npos; open = m.find('[', open + 1)) {
+      const std::size_t close = m.find(']', open + 1);
+      if (close == std::string::npos) break;
+      const std::string name = m.substr(open + 1, close - open - 1);
+      const bool joint_context = m.find("oint") != std::string::npos;
+      const auto j = lines.joints.find(name);
+      const auto l = lines.links.find(name);
+      if (j != lines.joints.end() && (joint_context || l == lines.links.end()))
+        return {source, j->second, "joint '" + name + "'"};
+      if (l != lines.links.end()) return {source, l->second, "link '" + name + "'"};
+    }
+  }
+  return {source, 0, ""};
+}
+
 }  // namespace
 
 Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std::string& source_name) {
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  if (!model) throw Error({source_name, 0, ""}, "not a valid URDF document (urdfdom could not parse it)");
-  ChainWalker walker{xml, source_name, *model};
+  const ElementLines lines = index_elements(xml, source_name);
+  std::vector<std::string> messages;
+  urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(xml, messages);
+  if (!model) {
+    std::string why;
+    for (const auto& m : messages) why += (why.empty() ? "" : "; ") + m;
+    if (why.empty()) why = "no reason given";
+    throw Error(locate_rejection(messages, lines, source_name), "not a valid URDF document (urdfdom: " + why + ")");
+  }
+  ChainWalker walker{source_name, lines, *model};
 
   const std::string base = chain.base_link.empty() ? model->getRoot()->name : chain.base_link;
   if (!model->getLink(base)) throw Error({source_name, 0, "base_link"}, "no link named '" + base + "' in the URDF");
@@ -85,7 +189,7 @@ Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std:
 
   for (const auto& uj : walker.joints_between(base, tip)) {
     const Eigen::Isometry3d origin = to_isometry(uj->parent_to_joint_origin_transform);
-    if (!is_finite(origin)) throw Error(walker.at(uj->name), "origin has a NaN or infinite value");
+    if (!is_finite(origin)) throw Error(walker.at_joint(uj->name), "origin has a NaN or infinite value");
     pending = pending * origin;
     if (uj->type == urdf::Joint::FIXED) {
       links.push_back({uj->child_link_name, static_cast<int>(joints.size()), pending});
@@ -98,25 +202,31 @@ Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std:
       case urdf::Joint::CONTINUOUS: j.type = JointType::Revolute; break;
       case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; break;
       default:
-        throw Error(walker.at(uj->name), "joint type not supported (expected revolute, continuous, prismatic or fixed)");
+        throw Error(walker.at_joint(uj->name), std::string("joint type '") + joint_type_name(uj->type) +
+                                                   "' not supported (expected revolute, continuous, prismatic or fixed)");
     }
     j.parent_T_joint = pending;
     j.axis_in_joint = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
     if (!j.axis_in_joint.allFinite() || j.axis_in_joint.norm() < 1e-12)
-      throw Error(walker.at(uj->name), "axis must be finite and non-zero");
+      throw Error(walker.at_joint(uj->name), "expected a finite non-zero axis, got (" + number(uj->axis.x) + " " +
+                                                 number(uj->axis.y) + " " + number(uj->axis.z) + ")");
     const double inf = std::numeric_limits<double>::infinity();
     const bool bounded = uj->type != urdf::Joint::CONTINUOUS && uj->limits;
+    if (bounded && !(uj->limits->lower <= uj->limits->upper))
+      throw Error(walker.at_joint(uj->name), "expected limit lower <= upper, got lower " + number(uj->limits->lower) +
+                                                 " > upper " + number(uj->limits->upper));
     lower.push_back(bounded ? uj->limits->lower : -inf);
     upper.push_back(bounded ? uj->limits->upper : inf);
     velocity.push_back(uj->limits && uj->limits->velocity > 0 ? uj->limits->velocity : inf);
-    if (bounded && !(uj->limits->lower <= uj->limits->upper))
-      throw Error(walker.at(uj->name), "limit lower > upper");
     joints.push_back(std::move(j));
     pending = Eigen::Isometry3d::Identity();
     links.push_back({uj->child_link_name, static_cast<int>(joints.size()), pending});
   }
-  if (joints.empty())
-    throw Error({source_name, 0, "chain"}, "no moving joint between '" + base + "' and '" + tip + "'");
+  if (joints.empty()) {
+    ErrorLocation where = walker.at_link(base);
+    where.key = "chain";
+    throw Error(where, "no moving joint between '" + base + "' and '" + tip + "' (only fixed joints)");
+  }
 
   JointLimits limits;
   limits.position_lower = Eigen::Map<Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size()));

@@ -1,6 +1,7 @@
 #pragma once
 // Which method a scenario's method block runs, with its settings.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "holotrack/control/controller.hpp"
@@ -17,6 +18,7 @@ struct MethodSpec {
   KcSettings kc;
   QpSettings qp;
   SqpSettings sqp;
+  std::optional<double> period_s;  // T for this method, overriding the scenario's task.period_s
 };
 
 // Builds the controller (allocates every buffer); throws holotrack::Error when the method cannot

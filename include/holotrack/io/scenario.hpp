@@ -8,6 +8,7 @@
 
 #include "holotrack/control/method.hpp"
 #include "holotrack/task/problem.hpp"
+#include "holotrack/task/waypoint_trajectory.hpp"
 
 namespace holotrack::io {
 
@@ -35,10 +36,24 @@ struct Scenario {
   double duration_s = 10.0;
   PlantSpec plant;
   std::vector<control::MethodSpec> methods;
+  std::string urdf_path;              // the model file, resolved against the scenario's folder
+  std::vector<std::string> warnings;  // soft issues, one line each ("key: message")
+
+  // The problem as `method` runs it: problem with period_s replaced by the method's own, when it has one.
+  task::TrackingProblem problem_for(const control::MethodSpec& method) const;
 };
 
 // Throws holotrack::Error naming the file, line and key. overrides are (dotted.key, value) pairs applied
 // to the document before it is read (holotrack run --set), e.g. {"methods.0.alpha", "0.3"}.
 Scenario load_scenario(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides = {});
+
+// "dotted.key=value" -> {"dotted.key", "value"} (the text of one `--set`); throws holotrack::Error without '='.
+std::pair<std::string, std::string> parse_override(const std::string& text);
+
+// Waypoints from CSV: a header line naming the columns t_s,x_m,y_m,z_m (or x_mm,y_mm,z_mm), then one point per
+// line; blank lines and lines starting with '#' are skipped. Converted to m. Throws holotrack::Error naming the
+// file, line and column for unreadable files, wrong headers, wrong column counts, non-numbers, and times that do
+// not increase strictly.
+std::vector<task::Waypoint> read_waypoints_csv(const std::string& path);
 
 }  // namespace holotrack::io
