@@ -208,5 +208,71 @@ TEST(SqpController, NanAnglesGiveAFallbackZeroCommand) {
   EXPECT_EQ(cmd.u[2], 0.0);
 }
 
+// Degenerate inputs: each returns a bounded, finite command with a status that says what happened.
+void expect_safe(const task::TrackingProblem& p, const control::Command& cmd, const Eigen::VectorXd& theta) {
+  ASSERT_TRUE(cmd.u.allFinite());
+  Eigen::VectorXd lo(p.dof()), hi(p.dof());
+  control::command_box(p.robot->limits(), theta, p.period_s, lo, hi);
+  EXPECT_TRUE(((cmd.u - lo).array() >= -1e-12).all() && ((hi - cmd.u).array() >= -1e-12).all());
+}
+
+TEST(SqpController, SingularArmStillGivesAFiniteCommand) {
+  const auto p = test::thesis_4_5_problem();
+  control::SqpController sqp(p, thesis_settings());
+  control::Command cmd(7);
+  Eigen::VectorXd theta = test::table_4_2_start();
+  theta[2] = 0.0;  // w_b = 0 exactly (docs/constrained.md)
+  sqp.step(theta, 0.0, Eigen::VectorXd::Zero(7), cmd);
+  expect_safe(p, cmd, theta);
+  EXPECT_NE(cmd.info.status, control::StepStatus::Fallback);
+}
+
+TEST(SqpController, JointAtItsLimitIsNotPushedFurther) {
+  const auto p = test::thesis_4_5_problem();
+  control::SqpController sqp(p, thesis_settings());
+  control::Command cmd(7);
+  Eigen::VectorXd theta = test::table_4_2_start();
+  theta[3] = p.robot->limits().position_upper[3];
+  sqp.step(theta, 0.0, Eigen::VectorXd::Zero(7), cmd);
+  expect_safe(p, cmd, theta);
+  EXPECT_LE(cmd.u[3], 0.0);
+}
+
+TEST(SqpController, VanishingPeriodIsHandled) {
+  auto p = test::thesis_4_5_problem(1e-9);
+  control::SqpController sqp(p, thesis_settings());
+  control::Command cmd(7);
+  const Eigen::VectorXd theta = test::table_4_2_start();
+  sqp.step(theta, 0.0, Eigen::VectorXd::Zero(7), cmd);
+  expect_safe(p, cmd, theta);
+  EXPECT_NE(cmd.info.status, control::StepStatus::Fallback);
+}
+
+TEST(SqpController, BothBackendsReportTheSameActiveBounds) {
+  const auto p = test::thesis_4_5_problem();
+  control::SqpController own(p, thesis_settings(0.9, control::SqpBackend::Own));
+  control::SqpController nlopt(p, thesis_settings(0.9, control::SqpBackend::NloptSlsqp));
+  const auto states = closed_loop_states(own, p, 60);
+  control::Command a(7), b(7);
+  int with_active = 0;
+  for (std::size_t k = 1; k < states.size(); k += 3) {
+    const Eigen::VectorXd u_prev = (states[k] - states[k - 1]) / p.period_s;
+    own.step(states[k], k * p.period_s, u_prev, a);
+    nlopt.step(states[k], k * p.period_s, u_prev, b);
+    if (a.info.status != control::StepStatus::Solved || b.info.status != control::StepStatus::Solved) continue;
+    if (kkt_at(nlopt, b.u).stationarity > 1e-9) continue;
+    bool any = false;
+    for (int i = 0; i < 6; ++i) {  // joint 7 is free (see OwnAndNloptBackendsAgree)
+      const bool lo_a = a.u[i] <= own.last_lower()[i] + 1e-7, lo_b = b.u[i] <= nlopt.last_lower()[i] + 1e-7;
+      const bool hi_a = a.u[i] >= own.last_upper()[i] - 1e-7, hi_b = b.u[i] >= nlopt.last_upper()[i] - 1e-7;
+      EXPECT_EQ(lo_a, lo_b) << "step " << k << " joint " << i + 1;
+      EXPECT_EQ(hi_a, hi_b) << "step " << k << " joint " << i + 1;
+      any = any || lo_a || hi_a;
+    }
+    with_active += any;
+  }
+  EXPECT_GE(with_active, 3);  // the early steps are bang-bang: the trust box is active
+}
+
 }  // namespace
 }  // namespace holotrack
