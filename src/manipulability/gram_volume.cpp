@@ -1,5 +1,7 @@
 #include "holotrack/manipulability/gram_volume.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 
@@ -16,6 +18,16 @@ GramVolume::GramVolume(int rows, int cols)
       dual_(Eigen::MatrixXd::Zero(rows, cols)) {}
 
 double GramVolume::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, bool with_dual) {
+  if (wide_ && small_ == 3) {
+    // Position-only tasks: a closed-form 3 x 3 Gram matrix, when it is well away from singular.
+    const Eigen::Matrix3d G = J * J.transpose();
+    const double det = G.determinant();
+    const double scale = G.trace() / 3.0;
+    if (det > 1e-3 * scale * scale * scale) {  // cond(G) <~ 1e3: w exact to ~1e-13 relative
+      if (with_dual) dual_.noalias() = G.inverse() * J;  // X = (J J^T)^-1 J
+      return std::sqrt(det);
+    }
+  }
   if (wide_) qr_.compute(J.transpose());
   else qr_.compute(J);
   const auto& R = qr_.matrixQR();

@@ -5,7 +5,8 @@
 // and the volume of the columns, sqrt(det(J^T J)), is the meaningful index.
 // Computed from a Householder QR of the tall side, M = Q1 R: w = |prod R_ii| and X = (R^-1 Q1^T)^(T),
 // so w X stays bounded near singularities (w / R_kk = the product of the other pivots) instead of
-// squaring the conditioning as a factorisation of G would.
+// squaring the conditioning as a factorisation of G would. Three-row Gram matrices with
+// det(G) > 1e-3 (tr G / 3)^3 (well conditioned, where squaring costs little) take a closed-form path.
 #include <Eigen/Core>
 #include <Eigen/QR>
 
