@@ -42,7 +42,7 @@ target_include_directories(holotrack PUBLIC
 target_link_libraries(holotrack
   PUBLIC Eigen3::Eigen
   PRIVATE holotrack_warnings urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt Qhull::qhull_r)
-target_compile_definitions(holotrack PUBLIC HOLOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(holotrack PUBLIC HOLOTRACK_VERSION="${PROJECT_VERSION}")
 
 file(GLOB HOLOTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/holotrack/*.cpp)
 add_executable(holotrack_cli ${HOLOTRACK_APP_SOURCES})

@@ -13,6 +13,7 @@ if(TARGET holotrack::kdl_oracle)
   target_link_libraries(holotrack_test_support PUBLIC holotrack::kdl_oracle)
 endif()
 target_compile_definitions(holotrack_test_support PUBLIC
+  HOLOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HOLOTRACK_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference"
   HOLOTRACK_CLI_PATH="$<TARGET_FILE:holotrack_cli>")
 

@@ -1,0 +1,187 @@
+// The scenario's methods and plant sections: one settings struct per method block (control/settings.hpp).
+#include <climits>
+#include <map>
+#include <numbers>
+
+#include "scenario_sections.hpp"
+
+namespace holotrack::io::detail {
+namespace {
+
+using control::MethodKind;
+
+const std::vector<std::string> kCommonKeys{"name", "type", "period_s"};
+const std::vector<std::string> kKcKeys{"kp_per_s", "k_b", "k_r", "wb_push", "k_joint_limits", "velocity_limits", "pinv_tolerance"};
+const std::vector<std::string> kQpKeys{"k1_per_s", "alpha_b", "alpha_r", "derivatives", "fd_delta_rad", "regularization"};
+const std::vector<std::string> kSqpKeys{"alpha",          "epsilon_radps",    "tolerance", "max_iterations",
+                                        "time_budget_us", "smoothing_weight", "backend",   "hessian"};
+
+const char* type_word(MethodKind kind) {
+  switch (kind) {
+    case MethodKind::Kc: return "kc";
+    case MethodKind::Qp: return "qp";
+    case MethodKind::Sqp: return "sqp";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& keys_of(MethodKind kind) {
+  switch (kind) {
+    case MethodKind::Kc: return kKcKeys;
+    case MethodKind::Qp: return kQpKeys;
+    case MethodKind::Sqp: return kSqpKeys;
+  }
+  return kSqpKeys;
+}
+
+bool contains(const std::vector<std::string>& words, const std::string& w) {
+  return std::find(words.begin(), words.end(), w) != words.end();
+}
+
+// A key of another method's settings, in this block: say so rather than only "unknown".
+void refuse_foreign_keys(const YamlNode& block, MethodKind kind) {
+  for (auto it = block.yaml().begin(); it != block.yaml().end(); ++it) {
+    const YAML::Node key = it->first;
+    if (!key.IsScalar()) continue;
+    const std::string name = key.Scalar();
+    if (contains(kCommonKeys, name) || contains(keys_of(kind), name)) continue;
+    for (MethodKind other : {MethodKind::Kc, MethodKind::Qp, MethodKind::Sqp})
+      if (other != kind && contains(keys_of(other), name))
+        block.child(name).fail("'" + name + "' is a setting of " + type_word(other) + " methods, not of " + type_word(kind) +
+                               " ones");
+  }
+}
+
+void number(const YamlNode& block, const char* key, double& field) {
+  if (const auto n = block.find(key)) field = n->as_number();
+}
+
+void read_kc(const YamlNode& b, int task_rows, control::KcSettings& s) {
+  if (const auto kp = b.find("kp_per_s"))  // diag K_p, eq 2.33: one gain per task row, or one for all
+    s.kp_per_s = kp->is_scalar() ? Eigen::VectorXd::Constant(task_rows, kp->as_number()) : kp->as_vector(-1);
+  number(b, "k_b", s.k_b);  // eq 3.15
+  number(b, "k_r", s.k_r);  // eq 3.16
+  if (const auto w = b.find("wb_push"))
+    s.wb_push = w->as_enum<control::WbPushMode>(
+        {{"joint_space", control::WbPushMode::JointSpace}, {"task_null_space", control::WbPushMode::TaskNullSpace}});
+  number(b, "k_joint_limits", s.k_joint_limits);
+  if (const auto v = b.find("velocity_limits"))
+    s.velocity_limits = v->as_enum<control::VelocityLimitMode>(
+        {{"clamp", control::VelocityLimitMode::Clamp}, {"scale", control::VelocityLimitMode::Scale}});
+  number(b, "pinv_tolerance", s.pinv_tolerance);
+}
+
+void read_qp(const YamlNode& b, control::QpSettings& s) {
+  number(b, "k1_per_s", s.k1_per_s);  // eq 3.28a
+  number(b, "alpha_b", s.alpha_b);    // eq 3.27
+  number(b, "alpha_r", s.alpha_r);
+  if (const auto d = b.find("derivatives"))
+    s.derivatives = d->as_enum<control::QpDerivatives>(
+        {{"finite_difference", control::QpDerivatives::FiniteDifference}, {"exact", control::QpDerivatives::Exact}});
+  number(b, "fd_delta_rad", s.fd_delta_rad);  // delta of eqs 3.25-3.26
+  number(b, "regularization", s.regularization);
+}
+
+void read_sqp(const YamlNode& b, control::SqpSettings& s) {
+  number(b, "alpha", s.alpha);  // eq 3.83
+  number(b, "epsilon_radps", s.epsilon_radps);
+  number(b, "tolerance", s.tolerance);
+  if (const auto n = b.find("max_iterations")) s.max_iterations = static_cast<int>(n->as_integer(1, 1000000));
+  number(b, "time_budget_us", s.time_budget_us);
+  number(b, "smoothing_weight", s.smoothing_weight);
+  if (const auto v = b.find("backend"))
+    s.backend = v->as_enum<control::SqpBackend>({{"own", control::SqpBackend::Own}, {"nlopt_slsqp", control::SqpBackend::NloptSlsqp}});
+  if (const auto v = b.find("hessian"))
+    s.hessian = v->as_enum<control::SqpHessian>(
+        {{"bfgs", control::SqpHessian::Bfgs}, {"exact_objective", control::SqpHessian::ExactObjective}});
+}
+
+// The settings' own validate() names "methods.<label>.<field>" without a line: find the field in the block, or
+// say that the default is what fails.
+void validate_settings(const YamlNode& block, const control::MethodSpec& spec, int task_rows) {
+  try {
+    switch (spec.kind) {
+      case MethodKind::Kc: spec.kc.validate(task_rows, block.source(), block.key()); break;
+      case MethodKind::Qp: spec.qp.validate(block.source(), block.key()); break;
+      case MethodKind::Sqp: spec.sqp.validate(block.source(), block.key()); break;
+    }
+  } catch (const Error& e) {
+    const std::string& key = e.where().key;
+    const std::string prefix = block.key() + ".";
+    if (key.rfind(prefix, 0) == 0) {
+      const std::string field = key.substr(prefix.size());
+      if (const auto node = block.find(field)) node->fail(e.message());
+      block.renamed(key).fail(e.message() + " (the default value)");
+    }
+    block.fail(e.message());
+  }
+}
+
+}  // namespace
+
+std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows) {
+  std::vector<control::MethodSpec> out;
+  if (methods.is_null()) return out;
+  std::map<std::string, int> lines;
+  for (const auto& item : methods.named_items()) {
+    item.expect_map();
+    control::MethodSpec spec;
+    spec.kind = item.child("type").as_enum<MethodKind>({{"kc", MethodKind::Kc}, {"qp", MethodKind::Qp}, {"sqp", MethodKind::Sqp}});
+    refuse_foreign_keys(item, spec.kind);
+    std::vector<std::string> known = kCommonKeys;
+    known.insert(known.end(), keys_of(spec.kind).begin(), keys_of(spec.kind).end());
+    item.check_keys(known);
+
+    const auto name = item.find("name");
+    spec.label = name ? name->as_string() : type_word(spec.kind);
+    if (spec.label.empty()) name->fail("expected a non-empty method name");
+    const auto [first, inserted] = lines.emplace(spec.label, item.line());
+    if (!inserted)
+      (name ? *name : item)
+          .fail("expected unique method names, got '" + spec.label + "' again (first at line " + std::to_string(first->second) +
+                ")" + (name ? "" : "; give each block a name"));
+    const YamlNode block = item.renamed("methods." + spec.label);
+
+    if (const auto period = block.find("period_s")) {
+      spec.period_s = period->as_number();
+      if (!(*spec.period_s > 0.0)) period->fail("expected a sampling period T > 0 s, got " + format_number(*spec.period_s));
+    }
+    switch (spec.kind) {
+      case MethodKind::Kc: read_kc(block, task_rows, spec.kc); break;
+      case MethodKind::Qp: read_qp(block, spec.qp); break;
+      case MethodKind::Sqp: read_sqp(block, spec.sqp); break;
+    }
+    validate_settings(block, spec, task_rows);
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+
+PlantSpec read_plant(const YamlNode& plant) {
+  PlantSpec out;
+  if (plant.is_null()) return out;
+  plant.check_keys({"type", "bandwidth_hz", "substeps", "latency_s", "encoder_resolution_rad", "encoder_resolution_deg",
+                    "angle_noise_rad", "angle_noise_deg", "position_disturbance_m", "position_disturbance_mm", "seed"});
+  if (const auto t = plant.find("type"))
+    out.kind = t->as_enum<PlantKind>({{"ideal", PlantKind::Ideal}, {"kinematic", PlantKind::Kinematic}});
+  auto non_negative = [](const YamlNode& node, double to_si, const char* what) {
+    const double v = node.as_number() * to_si;
+    if (!(v >= 0.0)) node.fail(std::string("expected ") + what + " >= 0, got " + format_number(v));
+    return v;
+  };
+  if (const auto b = plant.find("bandwidth_hz")) {
+    out.bandwidth_hz = b->as_number();
+    if (!(out.bandwidth_hz > 0.0)) b->fail("expected a bandwidth > 0 Hz, got " + format_number(out.bandwidth_hz));
+  }
+  if (const auto s = plant.find("substeps")) out.substeps = static_cast<int>(s->as_integer(1, 100000));
+  if (const auto l = plant.find("latency_s")) out.latency_s = non_negative(*l, 1.0, "a latency");
+  if (const auto e = plant.find_unit(angle_keys("encoder_resolution")))
+    out.encoder_resolution_rad = non_negative(e->node, e->to_si, "a resolution");
+  if (const auto n = plant.find_unit(angle_keys("angle_noise"))) out.angle_noise_rad = non_negative(n->node, n->to_si, "a noise level");
+  if (const auto d = plant.find_unit(length_keys("position_disturbance")))
+    out.position_disturbance_m = non_negative(d->node, d->to_si, "a disturbance amplitude");
+  if (const auto s = plant.find("seed")) out.seed = static_cast<unsigned>(s->as_integer(0, UINT_MAX));
+  return out;
+}
+
+}  // namespace holotrack::io::detail

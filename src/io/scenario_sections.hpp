@@ -1,0 +1,39 @@
+#pragma once
+// The scenario loader's sections, one file each (scenario_model.cpp, scenario_task.cpp, scenario_methods.cpp).
+// Private to src/io: docs/scenario.md is the schema they implement.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "holotrack/io/scenario.hpp"
+#include "holotrack/io/yaml_reader.hpp"
+
+namespace holotrack::io::detail {
+
+struct ModelSection {
+  std::shared_ptr<const model::Robot> robot;
+  model::PointOnLink tip;
+  std::string urdf_path;
+};
+
+// model: urdf, base_link, tip_link, tool_offset_m|mm, limits. `folder` resolves a relative urdf path.
+ModelSection read_model(const YamlNode& model, const std::string& folder);
+// start: q_rad|q_deg, checked against the joint limits.
+Eigen::VectorXd read_start(const YamlNode& start, const model::Robot& robot);
+// task: period_s, duration_s, position_only, trajectory, constraints -> out.problem (robot and tip already set),
+// out.duration_s, out.warnings.
+void read_task(const YamlNode& task, const std::string& folder, Scenario& out);
+PlantSpec read_plant(const YamlNode& plant);
+std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows);
+
+// Runs `check`; a holotrack::Error it throws without a line is thrown again at `node` (its key kept when it is
+// `node`'s key or below, otherwise `node`'s), and a `located` one is passed through.
+void at_node(const YamlNode& node, const std::function<void()>& check);
+
+// Radians and degrees are refused for prismatic joints (their values are metres); key names the offender.
+void require_revolute(const YamlNode& node, const model::Robot& robot, const std::string& what);
+
+std::string joint_label(const model::Robot& robot, int i);  // "joint 3 'right_e0'"
+std::string format_number(double value, int precision = 6);
+
+}  // namespace holotrack::io::detail

@@ -1,0 +1,229 @@
+// The scenario's task section: sampling period, duration, the desired tip trajectory and the constraints.
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/manipulability/constrained.hpp"
+#include "holotrack/task/waypoint_trajectory.hpp"
+#include "scenario_sections.hpp"
+
+namespace holotrack::io::detail {
+namespace {
+
+// Warn when the desired start is this far from FK(theta(0)): below it the gap is rounding of the written points.
+constexpr double kStartGapWarning_m = 1e-4;
+// Warn when w_b or w_r at the start is below this: a singular start (the indexes are volumes of Jacobians whose
+// columns are ~0.1-1 m long on an arm, so 1e-10 is many orders below any regular configuration).
+constexpr double kSingularIndex = 1e-10;
+
+enum class TrajectoryType { Thesis49, Thesis415, Sinusoids, Waypoints };
+
+std::string millimetres(const Eigen::Vector3d& p_m) {
+  std::string out = "(";  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "(" + std::string
+  out += format_number(1e3 * p_m.x(), 5) + ", " + format_number(1e3 * p_m.y(), 5) + ", " + format_number(1e3 * p_m.z(), 5);
+  out += ") mm";
+  return out;
+}
+
+std::shared_ptr<const task::Trajectory> read_sinusoids(const YamlNode& node, const Eigen::Vector3d& start_m) {
+  node.check_keys({"type", "offset_m", "offset_mm", "x", "y", "z"});
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  if (const auto o = node.find_unit(length_keys("offset"))) offset = o->node.as_vector(3, o->to_si);
+  std::array<std::vector<task::SinusoidTerm>, 3> terms;
+  const char* axes[3] = {"x", "y", "z"};
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const auto list = node.find(axes[axis]);
+    if (!list) continue;
+    for (const auto& item : list->items()) {
+      item.check_keys({"amplitude_m", "amplitude_mm", "omega_radps", "phase_rad", "phase_deg"});
+      task::SinusoidTerm term;
+      const auto amplitude = item.child_unit(length_keys("amplitude"));
+      term.amplitude_m = amplitude.node.as_number() * amplitude.to_si;
+      term.omega_radps = item.child("omega_radps").as_number();
+      if (const auto phase = item.find_unit(angle_keys("phase"))) term.phase_rad = phase->node.as_number() * phase->to_si;
+      terms[axis].push_back(term);
+    }
+  }
+  return std::make_shared<task::SinusoidTrajectory>(start_m, offset, std::move(terms));
+}
+
+std::vector<task::Waypoint> read_points(const YamlNode& points, double to_si) {
+  std::vector<task::Waypoint> out;
+  for (const auto& item : points.items()) {
+    const Eigen::VectorXd row = item.as_vector(4);  // [t_s, x, y, z]
+    task::Waypoint w{row[0], to_si * row.tail<3>()};
+    if (!out.empty() && !(w.t_s > out.back().t_s))
+      item.fail("expected times that increase strictly, got t = " + format_number(w.t_s) + " s after " +
+                format_number(out.back().t_s) + " s");
+    out.push_back(w);
+  }
+  if (out.empty()) points.fail("expected at least one waypoint [t_s, x, y, z], got none");
+  return out;
+}
+
+std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, const std::string& folder,
+                                                       const Eigen::Vector3d& start_m, std::vector<std::string>& warnings) {
+  node.check_keys({"type", "points_m", "points_mm", "file", "relative"});
+  const auto points = node.find_unit(length_keys("points"));
+  const auto file = node.find("file");
+  if (points && file) file->fail("expected either " + points->node.key() + " or file, got both");
+  if (!points && !file) node.fail("missing key: expected points_m, points_mm or file");
+  const bool relative = node.find("relative") ? node.child("relative").as_bool() : true;
+
+  std::vector<task::Waypoint> waypoints;
+  if (points) {
+    waypoints = read_points(points->node, points->to_si);
+  } else {
+    std::filesystem::path path = file->as_string();
+    if (path.is_relative()) path = std::filesystem::path(folder) / path;
+    const std::string csv = path.lexically_normal().string();
+    if (!std::ifstream(csv)) file->fail("cannot read the waypoint file '" + csv + "'");
+    waypoints = read_waypoints_csv(csv);  // its errors name the CSV file and line
+  }
+  const Eigen::Vector3d origin = relative ? start_m : Eigen::Vector3d::Zero();
+  std::shared_ptr<const task::WaypointTrajectory> trajectory;
+  at_node(points ? points->node : *file, [&] { trajectory = std::make_shared<task::WaypointTrajectory>(waypoints, origin); });
+
+  const Eigen::Vector3d gap = trajectory->position_m(0.0) - start_m;
+  if (gap.norm() > kStartGapWarning_m)
+    warnings.push_back(node.key() + ": the desired position at t = 0, " + millimetres(trajectory->position_m(0.0)) +
+                       ", is " + format_number(1e3 * gap.norm(), 4) + " mm from the start tip position FK(theta(0)) = " +
+                       millimetres(start_m) + (relative ? " (relative waypoints: the first should be [t, 0, 0, 0])" : ""));
+  return trajectory;
+}
+
+std::shared_ptr<const task::Trajectory> read_trajectory(const YamlNode& node, const std::string& folder,
+                                                        const Eigen::Vector3d& start_m, std::vector<std::string>& warnings) {
+  node.expect_map();
+  const auto type = node.child("type").as_enum<TrajectoryType>({{"thesis_4_9", TrajectoryType::Thesis49},
+                                                                {"thesis_4_15", TrajectoryType::Thesis415},
+                                                                {"sinusoids", TrajectoryType::Sinusoids},
+                                                                {"waypoints", TrajectoryType::Waypoints}});
+  switch (type) {
+    case TrajectoryType::Thesis49:
+      node.check_keys({"type"});
+      return std::make_shared<task::SinusoidTrajectory>(task::SinusoidTrajectory::thesis_4_9(start_m));  // eq 4.9
+    case TrajectoryType::Thesis415:
+      node.check_keys({"type"});
+      return std::make_shared<task::SinusoidTrajectory>(task::SinusoidTrajectory::thesis_4_15(start_m));  // eq 4.15
+    case TrajectoryType::Sinusoids: return read_sinusoids(node, start_m);
+    case TrajectoryType::Waypoints: return read_waypoints(node, folder, start_m, warnings);
+  }
+  node.fail("unknown trajectory type");
+}
+
+// The node where an error of task::validate belongs: its key is "constraints.<name>[.D[r] | .D | .vd]".
+YamlNode constraint_error_node(const YamlNode& item, const std::string& validate_key, const std::string& name) {
+  const std::string suffix = validate_key.substr(std::min(validate_key.size(), ("constraints." + name).size()));
+  if (suffix.rfind(".D[", 0) == 0) {
+    const int row = std::stoi(suffix.substr(3));
+    const auto rows = item.child("rows").items();
+    if (row >= 1 && row <= static_cast<int>(rows.size())) return rows[static_cast<std::size_t>(row - 1)];
+  }
+  if (suffix == ".D") return item.child("rows");
+  if (suffix == ".vd" && item.find("vd")) return item.child("vd");
+  // m >= b: the placement of the point is what leaves no freedom.
+  if (const auto link = item.find("link")) return *link;
+  if (const auto frame = item.find("frame")) return *frame;
+  return item;
+}
+
+task::HolonomicConstraint read_constraint(const YamlNode& item, const model::Robot& robot, bool position_only) {
+  item.check_keys({"name", "link", "frame", "offset_m", "offset_mm", "rows", "vd"});
+  task::HolonomicConstraint c;
+  c.name = item.child("name").as_string();
+  if (c.name.empty()) item.child("name").fail("expected a non-empty name");
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  if (const auto o = item.find_unit(length_keys("offset"))) offset = o->node.as_vector(3, o->to_si);
+  const auto link = item.find("link"), frame = item.find("frame");
+  if (link && frame) frame->fail("expected either link or frame, got both");
+  if (link) {
+    const std::string link_name = link->as_string();
+    at_node(*link, [&] { c.point = robot.point_on_link(c.name, link_name, offset); });
+  } else if (frame) {
+    const int f = static_cast<int>(frame->as_integer(0, robot.dof()));
+    c.point = robot.point_on_frame(c.name, f, offset);
+  } else {
+    item.fail("missing key: expected link (a link name) or frame (a joint frame index)");
+  }
+
+  const YamlNode rows = item.child("rows");
+  const auto row_items = rows.items();
+  if (row_items.empty()) rows.fail("expected at least one row of D, got none");
+  c.D.resize(static_cast<Eigen::Index>(row_items.size()), 6);
+  for (std::size_t r = 0; r < row_items.size(); ++r) c.D.row(static_cast<Eigen::Index>(r)) = row_items[r].as_vector(6).transpose();
+
+  const int m = c.rows();
+  c.vd = task::ConstraintVelocity::zero(m);  // scleronomic unless vd says otherwise (eq 2.36)
+  if (const auto vd = item.find("vd")) {
+    vd->check_keys({"offset", "amplitude", "omega_radps", "phase_rad", "phase_deg"});
+    if (const auto v = vd->find("offset")) c.vd.offset = v->as_vector(m);
+    if (const auto v = vd->find("amplitude")) c.vd.amplitude = v->as_vector(m);
+    if (const auto v = vd->find("omega_radps")) c.vd.omega_radps = v->as_number();
+    if (const auto v = vd->find_unit(angle_keys("phase"))) c.vd.phase_rad = v->node.as_number() * v->to_si;
+  }
+  try {
+    task::validate(c, position_only, item.source());  // feasibility rules of thesis 2.5
+  } catch (const Error& e) {
+    const YamlNode at = constraint_error_node(item, e.where().key, c.name);
+    at.fail(e.message());
+  }
+  return c;
+}
+
+// w_b (eq 2.68) and w_r (eq 2.69) at theta(0): a start on a singularity is legal but worth knowing.
+void warn_singular_start(const YamlNode& item, const task::TrackingProblem& problem, const kinematics::Workspace& ws,
+                         std::vector<std::string>& warnings) {
+  const auto& c = problem.constraints.back();
+  if (c.rows() >= problem.dof()) return;  // refused by the problem's validation
+  manipulability::ConstrainedJacobian indexes(*problem.robot, problem.tip, c, problem.position_only);
+  indexes.compute(ws, false);
+  for (const auto& [name, value] : {std::pair<const char*, double>{"w_b", indexes.w_b()}, {"w_r", indexes.w_r()}})
+    if (value < kSingularIndex)
+      warnings.push_back(item.key() + ": " + name + " = " + format_number(value, 3) +
+                         " at the start configuration, which is singular for this constraint" +
+                         (std::string(name) == "w_b" ? " (the position Jacobian of F_b over joints 1..b loses rank)" : ""));
+}
+
+}  // namespace
+
+void read_task(const YamlNode& task_node, const std::string& folder, Scenario& out) {
+  task_node.check_keys({"period_s", "duration_s", "position_only", "trajectory", "constraints"});
+  task::TrackingProblem& problem = out.problem;
+
+  const YamlNode period = task_node.child("period_s");
+  problem.period_s = period.as_number();
+  if (!(problem.period_s > 0.0)) period.fail("expected a sampling period T > 0 s, got " + format_number(problem.period_s));
+  const YamlNode duration = task_node.child("duration_s");
+  out.duration_s = duration.as_number();
+  if (!(out.duration_s > 0.0)) duration.fail("expected a duration > 0 s, got " + format_number(out.duration_s));
+  if (problem.period_s > out.duration_s)
+    out.warnings.push_back(period.key() + ": the period " + format_number(problem.period_s) + " s is longer than the duration " +
+                           format_number(out.duration_s) + " s");
+  if (const auto p = task_node.find("position_only")) problem.position_only = p->as_bool();
+
+  // p(0) = FK(theta(0)) (eqs 4.9, 4.15): every trajectory is placed relative to the start tip position.
+  kinematics::Workspace ws(*problem.robot);
+  kinematics::compute_forward(*problem.robot, out.start_q, ws);
+  const Eigen::Vector3d start_m = kinematics::point_position_m(ws, problem.tip);
+  problem.trajectory = read_trajectory(task_node.child("trajectory"), folder, start_m, out.warnings);
+
+  problem.constraints.clear();
+  if (const auto constraints = task_node.find("constraints")) {
+    if (!constraints->is_null()) {
+      std::map<std::string, int> lines;
+      for (const auto& item : constraints->named_items()) {
+        item.expect_map();
+        problem.constraints.push_back(read_constraint(item, *problem.robot, problem.position_only));
+        const auto [first, inserted] = lines.emplace(problem.constraints.back().name, item.line());
+        if (!inserted)
+          item.child("name").fail("expected unique constraint names, got '" + first->first + "' again (first at line " +
+                                  std::to_string(first->second) + ")");
+        warn_singular_start(item, problem, ws, out.warnings);
+      }
+    }
+  }
+}
+
+}  // namespace holotrack::io::detail
