@@ -1,0 +1,65 @@
+#pragma once
+// Performance indexes of a closed-loop run (thesis 4.2-4.6): integrals by the trapezoidal rule over the
+// logged samples t_0 .. t_N, per axis of e = p_d - p_e (m, s).
+//   ISE  = int e^2 dt        (eq 4.2, m^2 s)      IAE  = int |e| dt      (eq 4.3, m s)
+//   ITAE = int t |e| dt      (eq 4.4, m s^2)      ITSE = int t e^2 dt    (eq 4.5 with the t its name and
+//                                                  Tables 4.4-4.11 imply; the printed 4.5 omits it, m^2 s^2)
+//   l2   = sqrt(sum_k e_k^2) (eq 4.6 over the samples of one axis, m: Table 4.4 gives l2^2 = ISE / T)
+//   W_b  = int w_b dt, W_r = int w_r dt (eqs 4.13-4.14)
+#include <Eigen/Core>
+#include <array>
+
+#include "holotrack/control/step_status.hpp"
+#include "holotrack/sim/run.hpp"
+
+namespace holotrack::analysis {
+
+// Order statistics of the per-step solve time (us): median (mean of the two middle samples for an even
+// count), p99 = the nearest-rank 99th percentile (the ceil(0.99 N)-th smallest), max.
+struct SolveTimeStats {
+  double median_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+};
+
+// Constraint velocity error v_c - v_d over every constraint row and log row (m/s or rad/s).
+struct ConstraintError {
+  double max_abs = 0.0;  // max |v_c - v_d|
+  double rms = 0.0;      // sqrt(mean (v_c - v_d)^2), mean over rows x constraint rows (0 without constraints)
+};
+
+struct Metrics {
+  int rows = 0;
+  double duration_s = 0.0;  // t_N - t_0
+  Eigen::Vector3d ise = Eigen::Vector3d::Zero();
+  Eigen::Vector3d iae = Eigen::Vector3d::Zero();
+  Eigen::Vector3d itae = Eigen::Vector3d::Zero();
+  Eigen::Vector3d itse = Eigen::Vector3d::Zero();
+  Eigen::Vector3d l2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max_abs_error_axis_m = Eigen::Vector3d::Zero();  // max_k |e_axis(t_k)|
+  double max_abs_error_m = 0.0;                                    // max over axes of the above (infinity norm)
+  double max_error_norm_m = 0.0;                                   // max_k |e(t_k)| (Euclidean)
+  // max_k max_axis |e + d| = |p_d - FK(true theta)|: the error without the arm's accuracy offset d, which no
+  // method can act on (the controller sees only theta) and which is the same in every run of a seed.
+  double max_abs_error_without_offset_m = 0.0;
+  double W_b = 0.0, W_r = 0.0;
+  ConstraintError vc;                 // algorithm level, A(theta) u (KC and QP meet eq 3.28b here)
+  ConstraintError vc_end;             // end of period, A(theta + u T) u (SQP meets eq 3.84b here)
+  ConstraintError vc_plant;           // the arm's mean constraint velocity over each period
+  double min_joint_margin_rad = 0.0;  // min over the run of the distance to the nearest position limit
+  double max_velocity_ratio = 0.0;    // max_k max_i |u_i| / v_max_i
+  SolveTimeStats solve_us;
+  std::array<int, control::step_status_count> status_counts{};  // indexed by StepStatus
+  int guard_clipped_steps = 0;
+  int iterations_max = 0;
+
+  int count(control::StepStatus status) const { return status_counts[static_cast<std::size_t>(status)]; }
+};
+
+Metrics compute_metrics(const sim::Log& log);
+
+// int f dt by the trapezoidal rule over samples (t_k, f_k); 0 for fewer than 2 samples.
+double trapezoid(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& f);
+SolveTimeStats solve_time_stats(const Eigen::Ref<const Eigen::VectorXd>& solve_us);
+
+}  // namespace holotrack::analysis

@@ -1,0 +1,69 @@
+#pragma once
+// Weight sweeps of the thesis (4.4-4.6): one closed-loop run per weight, in parallel, and the Pareto set of
+// the feasible runs in (W_b, W_r).
+//   SQP: alpha of eq 3.83 over a grid (the thesis: 0, 0.01, ..., 1, 101 runs);
+//   KC:  k_b x k_r of eqs 3.15-3.16 (the thesis: 38 pairs, k_b 0..1000, k_r 0..20);
+//   QP:  alpha_b x alpha_r of eq 3.27.
+// Feasible (the thesis keeps only runs that "reach feasible values for trajectory error or velocity in the
+// constraint", 4.6): no step ended Infeasible or Fallback, max_k max_axis |e + d| <= max_abs_error_m (the tracking
+// error without the plant's accuracy offset d, common to every run of a seed; |e| itself with an ideal plant) and
+// max |v_c - v_d| <= max_abs_vc_error (at the level the method enforces: the algorithm level for KC and QP,
+// the end of the period for SQP).
+#include <functional>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "holotrack/analysis/metrics.hpp"
+#include "holotrack/analysis/pareto.hpp"
+#include "holotrack/control/method.hpp"
+#include "holotrack/io/scenario.hpp"
+#include "holotrack/sim/run.hpp"
+
+namespace holotrack::analysis {
+
+struct FeasibilityRule {
+  double max_abs_error_m = 0.005;                                     // on |e + d|: the Baxter's +-5 mm (thesis 4.2)
+  double max_abs_vc_error = std::numeric_limits<double>::infinity();  // m/s (rad/s rotation rows): none
+};
+
+// The constraint error a method is judged on: vc_end for SQP, vc for KC and QP.
+const ConstraintError& enforced_constraint_error(const Metrics& metrics, control::MethodKind kind);
+bool is_feasible(const Metrics& metrics, control::MethodKind kind, const FeasibilityRule& rule);
+
+// A grid of values: "a:step:b" (a, a + step, ..., b; step > 0, b reached when (b - a)/step is an integer to
+// 1e-9, values computed as a + (b - a) i / N, not accumulated) or a list "v1,v2,...", or one value.
+// Throws holotrack::Error({"", 0, option}, "expected ..., got ...").
+std::vector<double> parse_grid(const std::string& text, const std::string& option);
+
+// Copies of a method block, one per weight (label kept: it names the block).
+std::vector<control::MethodSpec> alpha_grid(const control::MethodSpec& sqp_block, std::span<const double> alpha);
+std::vector<control::MethodSpec> gain_grid(const control::MethodSpec& kc_block, std::span<const double> k_b,
+                                           std::span<const double> k_r);
+std::vector<control::MethodSpec> qp_weight_grid(const control::MethodSpec& qp_block, std::span<const double> alpha_b,
+                                                std::span<const double> alpha_r);
+
+struct SweepResult {
+  control::MethodSpec method;
+  Metrics metrics;
+  bool feasible = false;
+};
+
+// (jobs done, jobs total), called from the worker that finished a job; calls may be concurrent.
+using SweepProgress = std::function<void(int, int)>;
+
+// Runs every job (sim::run of the scenario with that method) on `threads` worker threads (std::thread, an
+// atomic job index); each job builds its own controller and plant. Results are in job order and do not depend
+// on `threads` (only solve times do). The first exception of a job (in job order) is rethrown after all workers
+// stop.
+std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const control::MethodSpec> jobs, int threads,
+                                   const FeasibilityRule& rule, const sim::ControllerFactory& factory,
+                                   const SweepProgress& progress = {});
+
+// For each block label, the indices (into results) of its feasible non-dominated runs in (W_b, W_r); and over
+// all labels together. Ascending.
+std::vector<std::size_t> pareto_by_label(std::span<const SweepResult> results);
+std::vector<std::size_t> pareto_overall(std::span<const SweepResult> results);
+
+}  // namespace holotrack::analysis

@@ -1,0 +1,127 @@
+#include "holotrack/analysis/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <map>
+#include <thread>
+
+namespace holotrack::analysis {
+
+const ConstraintError& enforced_constraint_error(const Metrics& metrics, control::MethodKind kind) {
+  return kind == control::MethodKind::Sqp ? metrics.vc_end : metrics.vc;
+}
+
+bool is_feasible(const Metrics& metrics, control::MethodKind kind, const FeasibilityRule& rule) {
+  if (metrics.count(control::StepStatus::Infeasible) > 0 || metrics.count(control::StepStatus::Fallback) > 0)
+    return false;
+  if (!(metrics.max_abs_error_without_offset_m <= rule.max_abs_error_m)) return false;  // NaN is infeasible
+  return enforced_constraint_error(metrics, kind).max_abs <= rule.max_abs_vc_error;
+}
+
+std::vector<control::MethodSpec> alpha_grid(const control::MethodSpec& sqp_block, std::span<const double> alpha) {
+  std::vector<control::MethodSpec> jobs;
+  for (const double a : alpha) {
+    jobs.push_back(sqp_block);
+    jobs.back().sqp.alpha = a;  // eq 3.83
+  }
+  return jobs;
+}
+
+std::vector<control::MethodSpec> gain_grid(const control::MethodSpec& kc_block, std::span<const double> k_b,
+                                           std::span<const double> k_r) {
+  std::vector<control::MethodSpec> jobs;
+  for (const double kb : k_b)
+    for (const double kr : k_r) {
+      jobs.push_back(kc_block);
+      jobs.back().kc.k_b = kb;  // eq 3.15
+      jobs.back().kc.k_r = kr;  // eq 3.16
+    }
+  return jobs;
+}
+
+std::vector<control::MethodSpec> qp_weight_grid(const control::MethodSpec& qp_block, std::span<const double> alpha_b,
+                                                std::span<const double> alpha_r) {
+  std::vector<control::MethodSpec> jobs;
+  for (const double ab : alpha_b)
+    for (const double ar : alpha_r) {
+      jobs.push_back(qp_block);
+      jobs.back().qp.alpha_b = ab;  // eq 3.27
+      jobs.back().qp.alpha_r = ar;
+    }
+  return jobs;
+}
+
+std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const control::MethodSpec> jobs, int threads,
+                                   const FeasibilityRule& rule, const sim::ControllerFactory& factory,
+                                   const SweepProgress& progress) {
+  const int total = static_cast<int>(jobs.size());
+  std::vector<SweepResult> results(jobs.size());
+  std::vector<std::exception_ptr> errors(jobs.size());
+  std::atomic<int> next{0}, done{0};
+  std::atomic<bool> failed{false};
+  auto worker = [&] {
+    while (!failed.load()) {
+      const int j = next.fetch_add(1);
+      if (j >= total) return;
+      const auto index = static_cast<std::size_t>(j);
+      try {
+        const sim::Log log = sim::run(scenario, jobs[index], factory);
+        SweepResult& result = results[index];
+        result.method = jobs[index];
+        result.metrics = compute_metrics(log);
+        result.feasible = is_feasible(result.metrics, jobs[index].kind, rule);
+      } catch (...) {
+        errors[index] = std::current_exception();
+        failed.store(true);
+      }
+      const int finished = done.fetch_add(1) + 1;
+      if (progress) progress(finished, total);
+    }
+  };
+  const int workers = std::clamp(threads, 1, std::max(1, total));
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
+  for (const auto& error : errors)
+    if (error) std::rethrow_exception(error);
+  return results;
+}
+
+namespace {
+
+std::vector<std::size_t> feasible_front(std::span<const SweepResult> results, const std::vector<std::size_t>& subset) {
+  std::vector<std::size_t> candidates;
+  std::vector<Objectives> points;
+  for (const std::size_t i : subset)
+    if (results[i].feasible) {
+      candidates.push_back(i);
+      points.push_back({results[i].metrics.W_b, results[i].metrics.W_r});
+    }
+  std::vector<std::size_t> front;
+  for (const std::size_t k : pareto_front(points)) front.push_back(candidates[k]);
+  return front;
+}
+
+}  // namespace
+
+std::vector<std::size_t> pareto_by_label(std::span<const SweepResult> results) {
+  std::map<std::string, std::vector<std::size_t>> by_label;
+  for (std::size_t i = 0; i < results.size(); ++i) by_label[results[i].method.label].push_back(i);
+  std::vector<std::size_t> front;
+  for (const auto& [label, subset] : by_label) {
+    const auto part = feasible_front(results, subset);
+    front.insert(front.end(), part.begin(), part.end());
+  }
+  std::sort(front.begin(), front.end());
+  return front;
+}
+
+std::vector<std::size_t> pareto_overall(std::span<const SweepResult> results) {
+  std::vector<std::size_t> all(results.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return feasible_front(results, all);
+}
+
+}  // namespace holotrack::analysis

@@ -1,0 +1,128 @@
+#include "holotrack/io/summary.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "holotrack/io/csv_log.hpp"
+
+namespace holotrack::io {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+json axes(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
+
+json settings_json(const control::MethodSpec& method) {
+  switch (method.kind) {
+    case control::MethodKind::Kc: {
+      const auto& s = method.kc;
+      return {{"kp_per_s", std::vector<double>(s.kp_per_s.data(), s.kp_per_s.data() + s.kp_per_s.size())},
+              {"k_b", s.k_b},
+              {"k_r", s.k_r},
+              {"k_joint_limits", s.k_joint_limits},
+              {"pinv_tolerance", s.pinv_tolerance}};
+    }
+    case control::MethodKind::Qp: {
+      const auto& s = method.qp;
+      return {{"k1_per_s", s.k1_per_s},
+              {"alpha_b", s.alpha_b},
+              {"alpha_r", s.alpha_r},
+              {"fd_delta_rad", s.fd_delta_rad},
+              {"regularization", s.regularization}};
+    }
+    case control::MethodKind::Sqp: {
+      const auto& s = method.sqp;
+      return {{"alpha", s.alpha},
+              {"epsilon_radps", s.epsilon_radps},
+              {"tolerance", s.tolerance},
+              {"max_iterations", s.max_iterations},
+              {"time_budget_us", s.time_budget_us},
+              {"smoothing_weight", s.smoothing_weight}};
+    }
+  }
+  return json::object();
+}
+
+json plant_json(const PlantSpec& plant) {
+  json out{{"kind", to_string(plant.kind)}};
+  if (plant.kind == PlantKind::Kinematic) {
+    out["bandwidth_hz"] = plant.bandwidth_hz;
+    out["substeps"] = plant.substeps;
+    out["latency_s"] = plant.latency_s;
+    out["encoder_resolution_rad"] = plant.encoder_resolution_rad;
+    out["angle_noise_rad"] = plant.angle_noise_rad;
+    out["position_disturbance_m"] = plant.position_disturbance_m;
+    out["seed"] = plant.seed;
+  }
+  return out;
+}
+
+json method_json(const SummaryEntry& entry) {
+  const analysis::Metrics& m = entry.metrics;
+  json status = json::object();
+  for (int s = 0; s < control::step_status_count; ++s)
+    status[control::to_string(static_cast<control::StepStatus>(s))] = m.status_counts[static_cast<std::size_t>(s)];
+  return {{"label", entry.method.label},
+          {"kind", control::to_string(entry.method.kind)},
+          {"controller", entry.controller},
+          {"period_s", entry.period_s},
+          {"log", entry.log_file},
+          {"rows", m.rows},
+          {"settings", settings_json(entry.method)},
+          {"ise", axes(m.ise)},
+          {"iae", axes(m.iae)},
+          {"itae", axes(m.itae)},
+          {"itse", axes(m.itse)},
+          {"l2", axes(m.l2)},
+          {"max_abs_error_axis_m", axes(m.max_abs_error_axis_m)},
+          {"max_abs_error_m", m.max_abs_error_m},
+          {"max_error_norm_m", m.max_error_norm_m},
+          {"max_abs_error_without_offset_m", m.max_abs_error_without_offset_m},
+          {"W_b", m.W_b},
+          {"W_r", m.W_r},
+          {"max_abs_vc_error", m.vc.max_abs},
+          {"rms_vc_error", m.vc.rms},
+          {"max_abs_vc_end_error", m.vc_end.max_abs},
+          {"rms_vc_end_error", m.vc_end.rms},
+          {"max_abs_vc_plant_error", m.vc_plant.max_abs},
+          {"rms_vc_plant_error", m.vc_plant.rms},
+          {"solve_us", {{"median", m.solve_us.median_us}, {"p99", m.solve_us.p99_us}, {"max", m.solve_us.max_us}}},
+          {"status_counts", status},
+          {"guard_clipped_steps", m.guard_clipped_steps},
+          {"iterations_max", m.iterations_max},
+          {"min_joint_margin_rad", m.min_joint_margin_rad},
+          {"max_velocity_ratio", m.max_velocity_ratio}};
+}
+
+}  // namespace
+
+const char* holotrack_version() {
+#ifdef HOLOTRACK_VERSION
+  return HOLOTRACK_VERSION;
+#else
+  return "0.1.0";
+#endif
+}
+
+std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry> entries) {
+  const model::Robot& robot = *scenario.problem.robot;
+  json joints = json::array();
+  for (const auto& joint : robot.joints()) joints.push_back(joint.name);
+  json methods = json::array();
+  for (const auto& entry : entries) methods.push_back(method_json(entry));
+  const json doc{
+      {"holotrack_version", holotrack_version()},
+      {"scenario", {{"name", scenario.name}, {"description", scenario.description}, {"source", scenario.source}}},
+      {"robot", {{"name", robot.name()}, {"dof", robot.dof()}, {"joints", joints}}},
+      {"period_s", scenario.problem.period_s},
+      {"duration_s", scenario.duration_s},
+      {"constraint_rows", scenario.problem.constraint_rows()},
+      {"plant", plant_json(scenario.plant)},
+      {"methods", methods}};
+  return doc.dump(2) + "\n";
+}
+
+void write_summary(const std::string& path, const Scenario& scenario, std::span<const SummaryEntry> entries) {
+  write_file_atomically(path, summary_json(scenario, entries));
+}
+
+}  // namespace holotrack::io

@@ -1,0 +1,35 @@
+#include "holotrack/sim/kinematic_plant.hpp"
+#include "holotrack/sim/run.hpp"
+
+namespace holotrack::sim {
+
+std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
+  switch (spec.kind) {
+    case io::PlantKind::Ideal:
+      return std::make_unique<IdealPlant>(robot.dof());
+    case io::PlantKind::Kinematic: {
+      KinematicPlantSettings settings;
+      settings.bandwidth_hz = spec.bandwidth_hz;
+      settings.substeps = spec.substeps;
+      settings.latency_s = spec.latency_s;
+      settings.encoder_resolution_rad = spec.encoder_resolution_rad;
+      settings.angle_noise_rad = spec.angle_noise_rad;
+      settings.position_disturbance_m = spec.position_disturbance_m;
+      settings.seed = spec.seed;
+      return std::make_unique<KinematicPlant>(robot.limits(), settings, period_s);
+    }
+  }
+  return std::make_unique<IdealPlant>(robot.dof());
+}
+
+Log run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,
+        const Progress& progress) {
+  const task::TrackingProblem problem = scenario.problem_for(method);
+  const auto controller = factory(problem, method);
+  const auto plant = make_plant(scenario.plant, *problem.robot, problem.period_s);
+  Log log = run(problem, *controller, *plant, scenario.start_q, scenario.duration_s, progress);
+  log.label = method.label;
+  return log;
+}
+
+}  // namespace holotrack::sim
