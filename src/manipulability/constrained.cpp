@@ -39,7 +39,6 @@ ConstrainedJacobian::ConstrainedJacobian(const model::Robot& robot, const model:
       unit_m_(Eigen::VectorXd::Zero(m_)),
       tmp_mb_(Eigen::MatrixXd::Zero(m_, b_ - m_)),
       qr_(b_, m_),
-      qr_work_(Eigen::VectorXd::Zero(std::max(b_, n_))),
       y_work_(Eigen::VectorXd::Zero(b_)),
       vol_b_(k_, b_),
       vol_r_(k_, n_ - m_),
@@ -69,8 +68,7 @@ void ConstrainedJacobian::compute(const kinematics::Workspace& kin, bool with_gr
   conditioning_ = r_max > 0.0 ? r_min / r_max : 0.0;
   Z_.setZero();
   Z_.bottomRows(b_ - m_).setIdentity();
-  auto q_work = qr_work_.head(Z_.cols());
-  qr_.householderQ().applyThisOnTheLeft(Z_, q_work);
+  apply_q(Z_);
 
   const auto Jb_sel = Jb_.topRows(k_).leftCols(b_);
   w_b_ = vol_b_.compute(Jb_sel, with_gradients);  // eq 2.68 with S of eq 4.1 when position-only
@@ -120,6 +118,23 @@ void ConstrainedJacobian::compute(const kinematics::Workspace& kin, bool with_gr
   }
 }
 
+template <typename Matrix>
+void ConstrainedJacobian::apply_q(Matrix& x) const {
+  // x <- Q x with Q = H_0 ... H_{m-1}, H_k = I - tau_k v_k v_k^T, v_k = [1; essential part below R_kk].
+  const auto& qr = qr_.matrixQR();
+  const auto& tau = qr_.hCoeffs();
+  for (int k = m_ - 1; k >= 0; --k) {
+    const int len = b_ - k;
+    for (Eigen::Index c = 0; c < x.cols(); ++c) {
+      double dot = x(k, c);
+      for (int i = 1; i < len; ++i) dot += qr(k + i, k) * x(k + i, c);
+      dot *= tau[k];
+      x(k, c) -= dot;
+      for (int i = 1; i < len; ++i) x(k + i, c) -= dot * qr(k + i, k);
+    }
+  }
+}
+
 void ConstrainedJacobian::apply_pseudoinverse(const Eigen::Ref<const Eigen::VectorXd>& y,
                                               Eigen::Ref<Eigen::VectorXd> x) const {
   // A = [R^T 0] Q^T, so the minimum-norm solution is x = Q [R^-T y; 0]; a vanishing pivot drops its row.
@@ -131,8 +146,7 @@ void ConstrainedJacobian::apply_pseudoinverse(const Eigen::Ref<const Eigen::Vect
     for (int l = 0; l < i; ++l) s -= R(l, i) * y_work_[l];
     y_work_[i] = std::abs(R(i, i)) > tol ? s / R(i, i) : 0.0;
   }
-  auto q_work = qr_work_.head(1);
-  qr_.householderQ().applyThisOnTheLeft(y_work_, q_work);
+  apply_q(y_work_);
   x = y_work_;
 }
 

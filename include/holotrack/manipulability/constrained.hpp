@@ -48,6 +48,9 @@ class ConstrainedJacobian {
   void apply_pseudoinverse(const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> x) const;
 
  private:
+  template <typename Matrix>
+  void apply_q(Matrix& x) const;  // x <- Q x, Q of the QR of A^T; written out, since Eigen's form allocates
+
   const model::Robot* robot_;
   int n_, b_, m_, k_;
   model::PointOnLink tip_, constraint_point_, frame_b_origin_;
@@ -56,7 +59,7 @@ class ConstrainedJacobian {
   Eigen::MatrixXd W_, Wz_, A_, dA_, Z_, Jr_, Y_, K_, M_, pinv_, tmp_mb_;
   Eigen::VectorXd unit_m_;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
-  mutable Eigen::VectorXd qr_work_, y_work_;
+  mutable Eigen::VectorXd y_work_;
   GramVolume vol_b_, vol_r_;
   double w_b_ = 0.0, w_r_ = 0.0, conditioning_ = 0.0;
   Eigen::VectorXd grad_w_b_, grad_w_r_;

@@ -1,0 +1,244 @@
+#include "holotrack/control/kinematic_control.hpp"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "holotrack/control/command_guard.hpp"
+#include "holotrack/control/joint_limit_potential.hpp"
+#include "holotrack/error.hpp"
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/kinematics/jacobian.hpp"
+
+namespace holotrack::control {
+namespace {
+
+const task::TrackingProblem& validated(const task::TrackingProblem& problem, const KcSettings& settings) {
+  problem.validate("");
+  settings.validate(problem.task_rows(), "", "kc");
+  return problem;
+}
+
+Eigen::Isometry3d frame_T_point(const model::PointOnLink& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = p.frame_R_point;
+  t.translation() = p.offset_in_frame_m;
+  return t;
+}
+
+// All constraints as one on their common link b, expressed at the first one's point F_c: a twist V_c at F_c
+// gives V_k = Phi_k V_c at F_k (eq 2.40, constant on the rigid link), so D_k V_k = (D_k Phi_k) V_c.
+task::HolonomicConstraint stack_constraints(const task::TrackingProblem& problem) {
+  task::HolonomicConstraint stacked;
+  stacked.name = "stacked";
+  if (problem.constraints.empty()) {
+    stacked.D = Eigen::MatrixXd::Zero(0, 6);
+    stacked.vd = task::ConstraintVelocity::zero(0);
+    return stacked;
+  }
+  const auto& first = problem.constraints.front();
+  for (const auto& c : problem.constraints)
+    if (c.frame() != first.frame())
+      throw Error({"", 0, "constraints." + c.name},
+                  "KC supports constraints on one link only; use qp or sqp (constraint '" + first.name + "' is on frame " +
+                      std::to_string(first.frame()) + ", '" + c.name + "' on frame " + std::to_string(c.frame()) + ")");
+  stacked.point = first.point;
+  stacked.D = Eigen::MatrixXd::Zero(problem.constraint_rows(), 6);
+  const Eigen::Isometry3d first_inv = frame_T_point(first.point).inverse();
+  int row = 0;
+  for (const auto& c : problem.constraints) {
+    const Eigen::Isometry3d c0_T_ck = first_inv * frame_T_point(c.point);
+    stacked.D.middleRows(row, c.rows()) = c.D * kinematics::adjoint_to_child(c0_T_ck);
+    row += c.rows();
+  }
+  stacked.vd = task::ConstraintVelocity::zero(row);
+  const int m = row, b = first.frame();
+  if (m >= b)
+    throw Error({"", 0, "constraints"}, "expected fewer stacked constraint rows than joints up to frame " + std::to_string(b) +
+                                            " (thesis 2.5), got " + std::to_string(m));
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(stacked.D.transpose());
+  qr.setThreshold(1e-9);
+  if (qr.rank() < m)
+    throw Error({"", 0, "constraints"}, "the constraints on frame " + std::to_string(b) + " are linearly dependent when stacked");
+  return stacked;
+}
+
+}  // namespace
+
+KinematicControl::KinematicControl(const task::TrackingProblem& problem, const KcSettings& settings)
+    : problem_(validated(problem, settings)),
+      settings_(settings),
+      stacked_(stack_constraints(problem_)),
+      n_(problem_.dof()),
+      k_(problem_.task_rows()),
+      b_(stacked_.rows() > 0 ? stacked_.frame() : 0),
+      m_(stacked_.rows()),
+      constrained_(m_ > 0),
+      kin_(*problem_.robot),
+      Je_(kinematics::Matrix6X::Zero(6, n_)),
+      tip_task_(problem_),
+      tip_volume_(*problem_.robot, problem_.tip, k_),
+      pinv_e_(k_, n_, {settings.pinv_tolerance}),
+      pinv_r_(constrained_ ? k_ : 1, constrained_ ? n_ - m_ : 1, {settings.pinv_tolerance}),
+      pinv_b_(constrained_ ? k_ : 1, constrained_ ? b_ : 1, {settings.pinv_tolerance}),
+      pinv_a_(constrained_ ? m_ : 1, constrained_ ? b_ : 1, {settings.pinv_tolerance}),
+      frame_b_origin_(problem_.robot->point_on_frame("F_b", b_, Eigen::Vector3d::Zero())),
+      Jb_(kinematics::Matrix6X::Zero(6, n_)),
+      u_p_(Eigen::VectorXd::Zero(k_)),
+      v_p_(Eigen::VectorXd::Zero(k_)),
+      vd_(Eigen::VectorXd::Zero(m_)),
+      x0_(Eigen::VectorXd::Zero(b_)),
+      rhs_(Eigen::VectorXd::Zero(k_)),
+      uc_(Eigen::VectorXd::Zero(n_ - m_)),
+      mu_r_(Eigen::VectorXd::Zero(n_ - m_)),
+      mu_b_(Eigen::VectorXd::Zero(b_)),
+      grad_beta_(Eigen::VectorXd::Zero(n_)),
+      work_n_(Eigen::VectorXd::Zero(n_)),
+      work_b_(Eigen::VectorXd::Zero(b_)),
+      work_k_(Eigen::VectorXd::Zero(k_)),
+      work_m_(Eigen::VectorXd::Zero(m_)) {
+  if (constrained_) cj_.emplace(*problem_.robot, problem_.tip, stacked_, problem_.position_only);
+}
+
+void KinematicControl::reset() noexcept { tip_task_.reset(); }
+
+void KinematicControl::unconstrained_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                                             Eigen::Ref<Eigen::VectorXd> u) {
+  const bool push_w = settings_.k_r != 0.0;
+  if (push_w) tip_volume_.compute(kin_, true);
+  else kinematics::point_jacobian(*problem_.robot, kin_, problem_.tip, Je_);
+  const kinematics::Matrix6X& Je = push_w ? tip_volume_.tip_jacobian() : Je_;
+  tip_task_.evaluate(kin_, Je, t_s);
+  u_p_ = settings_.kp_per_s.cwiseProduct(tip_task_.error()) + tip_task_.feedforward();  // eq 2.33
+  pinv_e_.compute(tip_task_.jacobian());
+  pinv_e_.solve(u_p_, u);  // eq 2.34
+  if (!push_w && settings_.k_joint_limits == 0.0) return;
+  // Table 3.4: + (I - J^+ J) phi, phi = K_0 grad beta (+ k_r grad w).
+  work_n_.setZero();
+  if (settings_.k_joint_limits != 0.0) {
+    joint_limit_potential_gradient(problem_.robot->limits(), theta, grad_beta_);
+    work_n_ += settings_.k_joint_limits * grad_beta_;
+  }
+  if (push_w) work_n_ += settings_.k_r * tip_volume_.gradient();
+  pinv_e_.project_to_null_space(work_n_, work_n_);
+  u += work_n_;
+}
+
+void KinematicControl::constrained_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                                           Eigen::Ref<Eigen::VectorXd> u) {
+  auto& cj = *cj_;
+  const bool with_gradients = settings_.k_r != 0.0 || settings_.k_b != 0.0;
+  cj.compute(kin_, with_gradients);
+  tip_task_.evaluate(kin_, cj.tip_jacobian(), t_s);
+  u_p_ = settings_.kp_per_s.cwiseProduct(tip_task_.error()) + tip_task_.feedforward();  // eq 2.33
+  tip_task_.analytic_to_geometric(u_p_, v_p_);
+
+  int row = 0;
+  for (const auto& c : problem_.constraints) {
+    c.vd.evaluate(t_s, vd_.segment(row, c.rows()));
+    row += c.rows();
+  }
+  rhs_ = v_p_;
+  if (vd_.isZero(0.0)) {
+    x0_.setZero();  // scleronomic (eq 3.4)
+  } else {
+    pinv_a_.compute(cj.constraint_rows());
+    pinv_a_.solve(vd_, x0_);  // A^+ v_d (eq 3.6)
+    rhs_.noalias() -= cj.tip_jacobian().topRows(k_).leftCols(b_) * x0_;  // what A^+ v_d already does at the tip
+  }
+
+  const auto& Z = cj.null_basis();
+  pinv_r_.compute(cj.constrained_jacobian());
+  pinv_r_.solve(rhs_, uc_);  // eq 3.12, first term
+  work_n_.setZero();
+  bool push = false;
+  if (settings_.k_r != 0.0) {
+    work_n_ += settings_.k_r * cj.grad_w_r();  // eq 3.16
+    push = true;
+  }
+  if (settings_.k_b != 0.0 && settings_.wb_push == WbPushMode::TaskNullSpace) {
+    work_n_ += settings_.k_b * cj.grad_w_b();
+    push = true;
+  }
+  if (settings_.k_joint_limits != 0.0) {
+    joint_limit_potential_gradient(problem_.robot->limits(), theta, grad_beta_);
+    work_n_ += settings_.k_joint_limits * grad_beta_;  // Table 3.4
+    push = true;
+  }
+  if (push) {
+    // Chain rule into the reduced coordinates [u_f; u_b+1..n]: u = blkdiag(Z, I) [u_f; u_b+1..n] + const.
+    mu_r_.head(b_ - m_).noalias() = Z.transpose() * work_n_.head(b_);
+    mu_r_.tail(n_ - b_) = work_n_.tail(n_ - b_);
+    pinv_r_.project_to_null_space(mu_r_, mu_r_);
+    uc_ += mu_r_;  // eq 3.12, second term
+  }
+  u.head(b_).noalias() = Z * uc_.head(b_ - m_);  // eqs 3.4/3.6 in the consistent reading
+  u.head(b_) += x0_;
+  u.tail(n_ - b_) = uc_.tail(n_ - b_);
+  if (settings_.k_b != 0.0 && settings_.wb_push == WbPushMode::JointSpace) {
+    kinematics::point_jacobian(*problem_.robot, kin_, frame_b_origin_, Jb_);
+    pinv_b_.compute(Jb_.topRows(k_).leftCols(b_));
+    mu_b_ = settings_.k_b * cj.grad_w_b().head(b_);  // eq 3.15
+    pinv_b_.project_to_null_space(mu_b_, work_b_);
+    u.head(b_) += work_b_;  // eqs 3.13-3.14, second term
+  }
+}
+
+void KinematicControl::limit_velocity(const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> u) {
+  const auto& v = problem_.robot->limits().velocity_max;
+  if (settings_.velocity_limits == VelocityLimitMode::Clamp) {
+    for (int i = 0; i < n_; ++i) {  // Table 3.4
+      const double clipped = std::clamp(u[i], -v[i], v[i]);
+      if (clipped != u[i]) velocity_limited_ = true;
+      u[i] = clipped;
+    }
+    return;
+  }
+  double ratio = 1.0;
+  for (int i = 0; i < n_; ++i) ratio = std::max(ratio, std::abs(u[i]) / v[i]);
+  if (ratio > 1.0) {
+    u /= ratio;
+    velocity_limited_ = true;
+  }
+}
+
+void KinematicControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                            const Eigen::Ref<const Eigen::VectorXd>&, Command& command) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  StepInfo info;
+  velocity_limited_ = false;
+  if (command.u.size() != n_ || theta.size() != n_) {
+    info.status = StepStatus::Fallback;  // a caller error: nothing can be written safely
+    command.info = info;
+    return;
+  }
+  bool ok = theta.allFinite() && std::isfinite(t_s);
+  if (ok) {
+    kinematics::compute_forward(*problem_.robot, theta, kin_);
+    if (constrained_) constrained_command(theta, t_s, command.u);
+    else unconstrained_command(theta, t_s, command.u);
+    ok = command.u.allFinite();
+  }
+  if (ok) {
+    limit_velocity(theta, command.u);
+  } else {
+    command.u.setZero();
+    info.status = StepStatus::Fallback;
+  }
+  info.guard_clipped = guard_command(problem_.robot->limits(), theta, problem_.period_s, command.u);
+  if (ok) {
+    work_k_ = u_p_;
+    work_k_.noalias() -= tip_task_.jacobian() * command.u;
+    info.tracking_residual_m = work_k_.norm();
+    if (constrained_) {
+      work_m_ = vd_;
+      work_m_.noalias() -= cj_->constraint_rows() * command.u.head(b_);
+      info.constraint_residual = work_m_.norm();
+    }
+  }
+  info.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  command.info = info;
+}
+
+}  // namespace holotrack::control

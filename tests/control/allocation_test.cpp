@@ -1,0 +1,258 @@
+// A control step allocates nothing once the controller is built and has run one warm-up step.
+// Eigen allocates with malloc (not operator new) and the library is compiled without
+// EIGEN_RUNTIME_NO_MALLOC, so this file counts both: a replaced global operator new/delete, and
+// malloc/calloc/realloc/aligned_alloc/posix_memalign/memalign defined for the test executable and
+// forwarded to glibc. Counting is switched on only around the steps under test.
+// To cover another method, add its MethodSpec to method_cases() below.
+#include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "holotrack/control/method.hpp"
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/manipulability/constrained.hpp"
+#include "support/models.hpp"
+#include "sqp_fixture.hpp"
+
+namespace {
+bool g_counting = false;  // the tests are single-threaded
+long g_allocations = 0;
+inline void count_allocation() {
+  if (g_counting) ++g_allocations;
+}
+}  // namespace
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define HOLOTRACK_COUNT_MALLOC 1
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void* malloc(std::size_t size) noexcept {
+  count_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_realloc(pointer, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** pointer, std::size_t alignment, std::size_t size) noexcept {
+  count_allocation();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *pointer = p;
+  return 0;
+}
+}
+#endif
+
+// Replaced global operator new/delete (counted whether or not malloc is). GCC cannot tell that these are
+// the replacements and warns about free() on memory from new.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  count_allocation();
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  count_allocation();
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace holotrack {
+namespace {
+
+// Calls f and returns how many allocations it made.
+template <typename F>
+long allocations_during(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations;
+}
+
+TEST(AllocationCounter, SeesEigenAndNewAllocations) {
+  // The counter itself must work, or a zero below proves nothing.
+  EXPECT_GE(allocations_during([] {
+              auto* p = new double[8];
+              delete[] p;
+            }),
+            1);
+#ifdef HOLOTRACK_COUNT_MALLOC
+  Eigen::VectorXd v;
+  EXPECT_GE(allocations_during([&] { v.resize(1000); }), 1);
+#endif
+}
+
+// The building block of every constrained step with manipulability gradients, checked on its own so that a
+// failure below can be told apart from one in the controllers.
+TEST(Allocation, ConstrainedJacobianAllocatesNothing) {
+  const auto problem = test::thesis_4_5_problem(0.05, true);
+  manipulability::ConstrainedJacobian cj(*problem.robot, problem.tip, problem.constraints.front(), true);
+  kinematics::Workspace ws(*problem.robot);
+  kinematics::compute_forward(*problem.robot, test::table_4_2_start(), ws);
+  cj.compute(ws, true);
+  EXPECT_EQ(allocations_during([&] { cj.compute(ws, false); }), 0) << "without gradients";
+  EXPECT_EQ(allocations_during([&] { cj.compute(ws, true); }), 0) << "with gradients";
+  Eigen::VectorXd y = Eigen::VectorXd::Ones(1), x = Eigen::VectorXd::Zero(4);
+  EXPECT_EQ(allocations_during([&] { cj.apply_pseudoinverse(y, x); }), 0) << "apply_pseudoinverse";
+}
+
+struct Case {
+  std::string label;
+  task::TrackingProblem problem;
+  control::MethodSpec method;
+  Eigen::VectorXd start;
+};
+
+control::MethodSpec kc(const std::string& label, double k_b, double k_r, control::WbPushMode push,
+                       control::VelocityLimitMode limits, double k_joint_limits, int rows = 3) {
+  control::MethodSpec m;
+  m.label = label;
+  m.kind = control::MethodKind::Kc;
+  m.kc.kp_per_s = rows == 3 ? Eigen::VectorXd(Eigen::Vector3d(2.5, 3.0, 3.75)) : Eigen::VectorXd::Constant(6, 3.0);
+  m.kc.k_b = k_b;
+  m.kc.k_r = k_r;
+  m.kc.wb_push = push;
+  m.kc.velocity_limits = limits;
+  m.kc.k_joint_limits = k_joint_limits;
+  return m;
+}
+
+control::MethodSpec qp(const std::string& label, double alpha_b, double alpha_r, control::QpDerivatives derivatives) {
+  control::MethodSpec m;
+  m.label = label;
+  m.kind = control::MethodKind::Qp;
+  m.qp.alpha_b = alpha_b;
+  m.qp.alpha_r = alpha_r;
+  m.qp.derivatives = derivatives;
+  return m;
+}
+
+// Every method configuration that has its own code path in a step.
+std::vector<control::MethodSpec> method_cases(int rows) {
+  using control::VelocityLimitMode;
+  using control::WbPushMode;
+  return {
+      kc("kc plain", 0.0, 0.0, WbPushMode::JointSpace, VelocityLimitMode::Clamp, 0.0, rows),
+      kc("kc k_b joint space, k_r, K_0", 5.0, 10.0, WbPushMode::JointSpace, VelocityLimitMode::Clamp, 0.5, rows),
+      kc("kc k_b task null space, scale", 5.0, 10.0, WbPushMode::TaskNullSpace, VelocityLimitMode::Scale, 0.5, rows),
+      qp("qp minimum norm", 0.0, 0.0, control::QpDerivatives::FiniteDifference),
+      qp("qp finite differences", 1.0, 1.0, control::QpDerivatives::FiniteDifference),
+      qp("qp exact gradient", 1.0, 1.0, control::QpDerivatives::Exact),
+      [] { control::MethodSpec m; m.label = "sqp"; m.kind = control::MethodKind::Sqp; m.sqp.alpha = 0.9; return m; }(),
+  };
+}
+
+// A 6-row task on a random 8-joint chain with a rotation and a displacement row on frame 5.
+task::TrackingProblem random_pose_problem(std::mt19937& rng, Eigen::VectorXd& start) {
+  task::TrackingProblem p;
+  p.robot = std::make_shared<const model::Robot>(test::random_chain(rng, 8, 0.0));
+  p.tip = test::tip_point(*p.robot);
+  p.position_only = false;
+  p.period_s = 0.02;
+  task::HolonomicConstraint c;
+  c.name = "pose";
+  c.point = p.robot->point_on_frame("c", 5, Eigen::Vector3d(0.05, 0.02, 0.0));
+  c.D = Eigen::MatrixXd::Zero(2, 6);
+  c.D(0, 1) = 1.0;
+  c.D(1, 5) = 1.0;
+  c.vd = {Eigen::VectorXd::Zero(2), Eigen::VectorXd::Constant(2, 0.01), 1.0, 0.0};  // rheonomic
+  p.constraints.push_back(c);
+  start = 0.3 * test::random_configuration(rng, *p.robot);
+  kinematics::Workspace ws(*p.robot);
+  kinematics::compute_forward(*p.robot, start, ws);
+  p.trajectory = std::make_shared<task::SinusoidTrajectory>(
+      task::SinusoidTrajectory::thesis_4_9(kinematics::point_position_m(ws, p.tip)));
+  return p;
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> all;
+  const Eigen::VectorXd start = test::table_4_2_start();
+  for (const bool constrained : {false, true}) {
+    const auto problem = test::thesis_4_5_problem(0.05, constrained);
+    for (const auto& m : method_cases(3))
+      all.push_back({m.label + (constrained ? ", Baxter 4.5 constraint" : ", Baxter"), problem, m, start});
+  }
+  // Unreachable target under tight velocity limits: the QP's elastic path, KC's clipping.
+  {
+    auto problem = test::thesis_4_5_problem(0.05, true);
+    model::JointLimits tight = problem.robot->limits();
+    tight.velocity_max.setConstant(0.05);
+    problem.robot = std::make_shared<const model::Robot>(problem.robot->with_limits(tight));
+    kinematics::Workspace ws(*problem.robot);
+    kinematics::compute_forward(*problem.robot, start, ws);
+    problem.trajectory = std::make_shared<task::SinusoidTrajectory>(
+        kinematics::point_position_m(ws, problem.tip), Eigen::Vector3d(0.5, 0.0, 0.0),
+        std::array<std::vector<task::SinusoidTerm>, 3>{});
+    for (const auto& m : method_cases(3)) all.push_back({m.label + ", unreachable", problem, m, start});
+  }
+  std::mt19937 rng(5);
+  Eigen::VectorXd random_start;
+  const auto pose = random_pose_problem(rng, random_start);
+  for (const auto& m : method_cases(6))  // SQP tracks the position only (docs/methods.md)
+    if (m.kind != control::MethodKind::Sqp) all.push_back({m.label + ", random 6-row", pose, m, random_start});
+  return all;
+}
+
+TEST(Allocation, ControlStepsAllocateNothingAfterTheFirstStep) {
+  const int steps = test::scaled_count(20);
+  for (const auto& c : cases()) {
+    SCOPED_TRACE(c.label);
+    auto controller = control::make_controller(c.problem, c.method);
+    const int n = c.problem.dof();
+    control::Command command(n);
+    Eigen::VectorXd theta = c.start, u_prev = Eigen::VectorXd::Zero(n);
+    controller->step(theta, 0.0, u_prev, command);  // warm-up
+    long total = 0;
+    for (int k = 1; k <= steps; ++k) {
+      u_prev = command.u;
+      theta += c.problem.period_s * command.u;  // ideal plant
+      const double t = k * c.problem.period_s;
+      total += allocations_during([&] { controller->step(theta, t, u_prev, command); });
+    }
+    EXPECT_EQ(total, 0) << "over " << steps << " steps, last status " << control::to_string(command.info.status);
+    // The failure paths: NaN angles (Fallback) and a reset (cold start).
+    Eigen::VectorXd bad = theta;
+    bad[1] = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(allocations_during([&] { controller->step(bad, 1.0, u_prev, command); }), 0);
+    EXPECT_EQ(command.info.status, control::StepStatus::Fallback);
+    EXPECT_EQ(allocations_during([&] {
+                controller->reset();
+                controller->step(theta, 1.0, u_prev, command);
+              }),
+              0);
+  }
+}
+
+}  // namespace
+}  // namespace holotrack
