@@ -1,23 +1,45 @@
 // One SQP step (thesis 3.3.5) on the thesis 4.5 problem (alpha = 0.9, epsilon = 0.5 rad/s, T = 0.05 s)
-// at the 800 states of a real 40 s closed loop, own backend against NLopt's SLSQP, both with exact
-// gradients, at tolerances 1e-6 and 1e-10.
+// at the 800 states of a real 40 s closed loop, at tolerances 1e-6 and 1e-10:
+//   sqp_step   the whole controller step (SqpController: bounds, solve, guard, residuals), own backend
+//              against NLopt's SLSQP, both with exact gradients;
+//   sqp_solve  the solve alone on the same SqpStepProblem, for the peers: own SQP, NLopt SLSQP with exact
+//              gradients, and NLopt SLSQP (and own SQP) with central-difference gradients
+//              (solvers::FiniteDifferenceProblem), which is how the thesis ran pyOpt's SLSQP.
+// Each pass over the 800 states starts from a reset controller, so every pass replays the recorded loop
+// exactly (warm starts included); 10 passes give 8000 timed steps.
 #include <benchmark/benchmark.h>
 
 #include "holotrack/control/sqp_control.hpp"
+#include "holotrack/solvers/finite_difference_problem.hpp"
 #include "support/step_timing.hpp"
 #include "support/thesis_states.hpp"
 
 namespace holotrack::bench {
 namespace {
 
-void sqp_step(benchmark::State& state, control::SqpBackend backend, double tolerance) {
-  const auto problem = thesis_4_5_problem();
+control::SqpSettings thesis_settings(double tolerance) {
   control::SqpSettings settings;
   settings.alpha = 0.9;
   settings.epsilon_radps = 0.5;
   settings.tolerance = tolerance;
-  control::SqpController recorder(problem, settings);
-  const auto states = record_states(recorder, problem, 800);
+  return settings;
+}
+
+const std::vector<LoopState>& recorded_states(double tolerance) {
+  static std::vector<LoopState> states_6, states_10;
+  auto& states = tolerance < 1e-8 ? states_10 : states_6;
+  if (states.empty()) {
+    const auto problem = thesis_4_5_problem();
+    control::SqpController recorder(problem, thesis_settings(tolerance));
+    states = record_states(recorder, problem, 800);
+  }
+  return states;
+}
+
+void sqp_step(benchmark::State& state, control::SqpBackend backend, double tolerance) {
+  const auto problem = thesis_4_5_problem();
+  const auto& states = recorded_states(tolerance);
+  control::SqpSettings settings = thesis_settings(tolerance);
   settings.backend = backend;
   control::SqpController sqp(problem, settings);
   control::Command cmd(problem.dof());
@@ -26,6 +48,7 @@ void sqp_step(benchmark::State& state, control::SqpBackend backend, double toler
   long iterations = 0, solved = 0, steps = 0;
   for (auto _ : state) {
     const LoopState& s = states[k];
+    if (k == 0) sqp.reset();
     timer.time([&] { sqp.step(s.theta, s.t_s, s.u_prev, cmd); });
     benchmark::DoNotOptimize(cmd.u.data());
     iterations += cmd.info.iterations;
@@ -38,10 +61,61 @@ void sqp_step(benchmark::State& state, control::SqpBackend backend, double toler
   state.counters["solved_fraction"] = double(solved) / double(steps);
 }
 
+enum class Peer { Own, Nlopt, NloptFd, OwnFd };
+
+void sqp_solve(benchmark::State& state, Peer peer, double tolerance) {
+  const auto problem = thesis_4_5_problem();
+  const auto& states = recorded_states(tolerance);
+  const control::SqpSettings settings = thesis_settings(tolerance);
+  control::SqpStepProblem nlp(problem, settings);
+  solvers::FiniteDifferenceProblem fd(nlp);
+  const bool differenced = peer == Peer::NloptFd || peer == Peer::OwnFd;
+  solvers::SmoothProblem& target = differenced ? static_cast<solvers::SmoothProblem&>(fd) : nlp;
+  const int n = problem.dof();
+  solvers::SqpSolverSettings own_settings;
+  own_settings.tolerance = tolerance;
+  solvers::SqpSolver own(n, nlp.equalities(), own_settings);
+  solvers::NloptSlsqp slsqp(n, nlp.equalities(), tolerance, 2000);  // as SqpController: 20 x max_iterations
+  const bool use_own = peer == Peer::Own || peer == Peer::OwnFd;
+  Eigen::VectorXd lower(n), upper(n), u(n);
+  StepTimer timer;
+  std::size_t k = 0;
+  long evaluations = 0, converged = 0, steps = 0;
+  const long inner_before = fd.inner_evaluations();
+  for (auto _ : state) {
+    const LoopState& s = states[k];
+    if (k == 0) own.reset_hessian();
+    timer.time([&] {
+      u = s.u_prev;
+      nlp.set_step(s.theta, s.t_s, u, lower, upper);
+      const solvers::SqpResult r = use_own ? own.solve(target, lower, upper, u) : slsqp.solve(target, lower, upper, u);
+      converged += r.status == solvers::SqpStatus::Converged;
+      evaluations += use_own ? r.evaluations : r.iterations;  // NLopt reports its evaluations as iterations
+    });
+    benchmark::DoNotOptimize(u.data());
+    ++steps;
+    k = (k + 1) % states.size();
+  }
+  timer.report(state);
+  state.counters["evaluations"] = double(evaluations) / double(steps);
+  state.counters["problem_evaluations"] =
+      differenced ? double(fd.inner_evaluations() - inner_before) / double(steps) : double(evaluations) / double(steps);
+  state.counters["converged_fraction"] = double(converged) / double(steps);
+}
+
 BENCHMARK_CAPTURE(sqp_step, own_tol1e-10, control::SqpBackend::Own, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_step, nlopt_tol1e-10, control::SqpBackend::NloptSlsqp, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_step, own_tol1e-6, control::SqpBackend::Own, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_step, nlopt_tol1e-6, control::SqpBackend::NloptSlsqp, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_CAPTURE(sqp_solve, own_tol1e-10, Peer::Own, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e-10, Peer::Nlopt, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e-10, Peer::NloptFd, 1e-10)->Iterations(1600)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e-10, Peer::OwnFd, 1e-10)->Iterations(1600)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, own_tol1e-6, Peer::Own, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e-6, Peer::Nlopt, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e-6, Peer::NloptFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e-6, Peer::OwnFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace holotrack::bench

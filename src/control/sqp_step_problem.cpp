@@ -9,6 +9,15 @@
 #include "holotrack/kinematics/jacobian.hpp"
 
 namespace holotrack::control {
+namespace {
+
+int max_constraint_rows(const task::TrackingProblem& problem) {
+  int rows = 0;
+  for (const auto& c : problem.constraints) rows = std::max(rows, c.rows());
+  return rows;
+}
+
+}  // namespace
 
 SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSettings& settings)
     : problem_(problem),
@@ -19,12 +28,13 @@ SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSe
       ws_(*problem.robot),
       tip_volume_(3, problem.dof()),
       tip_J_(kinematics::Matrix6X::Zero(6, n_)),
-      tip_dJ_(kinematics::Matrix6X::Zero(6, n_ * n_)),
+
       theta_(Eigen::VectorXd::Zero(n_)),
       u_prev_(Eigen::VectorXd::Zero(n_)),
       theta_next_(Eigen::VectorXd::Zero(n_)),
       vd_(Eigen::VectorXd::Zero(rows_constraints_)),
       residual_(Eigen::VectorXd::Zero(rows_constraints_)),
+      rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)),
       pd_next_m_(Eigen::Vector3d::Zero()),
       period_s_(problem.period_s) {
   constrained_.reserve(problem.constraints.size());
@@ -66,13 +76,17 @@ double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eige
   const kinematics::Matrix6X* Je = nullptr;
   if (constrained_.empty()) {
     kinematics::point_jacobian(*problem_.robot, ws_, problem_.tip, tip_J_);
-    kinematics::point_jacobian_derivatives(*problem_.robot, ws_, problem_.tip, tip_dJ_);
     const double w = tip_volume_.compute(tip_J_.topRows<3>(), true);
     f = -w;
-    for (int j = 0; j < n_; ++j) grad[j] = -T * tip_volume_.derivative(w, tip_dJ_.middleCols(j * n_, n_).topRows<3>());
+    // dw/dtheta_j = w <X, dJ/dq_j>, one contraction of the tip's kinematic Hessian.
+    kinematics::contract_jacobian_derivatives(*problem_.robot, tip_J_, tip_volume_.dual(), grad);
+    grad *= -T * w;
     Je = &tip_J_;
   } else {
-    for (auto& cj : constrained_) cj.compute(ws_, true);
+    // The objective needs the first constraint's indexes and their gradients; the others only their rows.
+    constrained_.front().compute(ws_, manipulability::ConstrainedJacobian::Level::Gradients);
+    for (std::size_t i = 1; i < constrained_.size(); ++i)
+      constrained_[i].compute(ws_, manipulability::ConstrainedJacobian::Level::ConstraintRows);
     const auto& first = constrained_.front();
     f = -(1.0 - alpha) * first.w_b() - alpha * first.w_r();                     // eq 3.83 with 3.81-3.82
     grad = -T * ((1.0 - alpha) * first.grad_w_b() + alpha * first.grad_w_r());  // chain rule through theta + uT
@@ -93,9 +107,11 @@ double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eige
     c.segment(row, m).noalias() = cj.constraint_rows() * ub;
     c.segment(row, m) -= vd_.segment(row - rows_track_, m);
     auto block = jacobian.middleRows(row, m);
+    auto dAu = rows_derivative_.topRows(m);
+    cj.constraint_rows_derivative_times(ws_, ub, dAu);  // column j: (dA/dq_j) u_1..b, zero for j >= b
     block.setZero();
     block.leftCols(b) = cj.constraint_rows();
-    for (int j = 0; j < b; ++j) block.col(j).noalias() += T * cj.constraint_rows_derivative(j) * ub;
+    block.leftCols(b) += T * dAu.leftCols(b);
     row += m;
   }
   return f;
@@ -108,7 +124,7 @@ void SqpStepProblem::residuals(const Eigen::Ref<const Eigen::VectorXd>& u, doubl
   constraint = 0.0;
   int row = 0;
   for (auto& cj : constrained_) {
-    cj.compute(ws_, false);
+    cj.compute(ws_, manipulability::ConstrainedJacobian::Level::ConstraintRows);
     auto r = residual_.head(cj.m());
     r.noalias() = cj.constraint_rows() * u.head(cj.b());
     r -= vd_.segment(row, cj.m());

@@ -5,32 +5,47 @@
 #include <algorithm>
 #include <cmath>
 
+#include "small_householder.hpp"
+
 namespace holotrack::manipulability {
 
 GramVolume::GramVolume(int rows, int cols)
     : wide_(rows <= cols),
       small_(std::min(rows, cols)),
       big_(std::max(rows, cols)),
-      qr_(big_, small_),
+      qr_(Eigen::MatrixXd::Zero(big_, small_)),
+      tau_(Eigen::VectorXd::Zero(small_)),
       q1_t_(Eigen::MatrixXd::Zero(small_, big_)),
       q1_(Eigen::MatrixXd::Zero(big_, small_)),
-      work_(Eigen::VectorXd::Zero(small_)),
       dual_(Eigen::MatrixXd::Zero(rows, cols)) {}
 
 double GramVolume::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, bool with_dual) {
   if (wide_ && small_ == 3) {
     // Position-only tasks: a closed-form 3 x 3 Gram matrix, when it is well away from singular.
-    const Eigen::Matrix3d G = J * J.transpose();
+    // Written out with fixed-size 3-vectors: Eigen's dynamic-size product paths cost more than the arithmetic.
+    const Eigen::Index cols = J.cols();
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      const Eigen::Vector3d x = J.col(c);
+      G.noalias() += x * x.transpose();
+    }
     const double det = G.determinant();
     const double scale = G.trace() / 3.0;
     if (det > 1e-3 * scale * scale * scale) {  // cond(G) <~ 1e3: w exact to ~1e-13 relative
-      if (with_dual) dual_.noalias() = G.inverse() * J;  // X = (J J^T)^-1 J
+      if (with_dual) {  // X = (J J^T)^-1 J
+        const Eigen::Matrix3d G_inv = G.inverse();
+        for (Eigen::Index c = 0; c < cols; ++c) {
+          const Eigen::Vector3d x = J.col(c);
+          dual_.col(c) = G_inv * x;
+        }
+      }
       return std::sqrt(det);
     }
   }
-  if (wide_) qr_.compute(J.transpose());
-  else qr_.compute(J);
-  const auto& R = qr_.matrixQR();
+  if (wide_) qr_ = J.transpose();
+  else qr_ = J;
+  detail::householder_qr(qr_, tau_);
+  const auto& R = qr_;
   double w = 1.0;
   for (int i = 0; i < small_; ++i) w *= std::abs(R(i, i));  // sqrt(det(R^T R))
   if (!with_dual) return w;
@@ -40,7 +55,7 @@ double GramVolume::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, bool with
   }
   q1_.setZero();
   q1_.topRows(small_).setIdentity();
-  qr_.householderQ().applyThisOnTheLeft(q1_, work_);
+  for (int c = 0; c < small_; ++c) detail::apply_q(qr_, tau_, q1_.col(c).data());  // Q1 = Q [I; 0]
   q1_t_ = q1_.transpose();
   // R Y = Q1^T by back substitution (small_ <= 6 rows in practice).
   for (int i = small_ - 1; i >= 0; --i) {

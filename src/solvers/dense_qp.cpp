@@ -405,6 +405,32 @@ QpInfo DenseQp::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::R
     info.status = QpStatus::NonConvex;
     return info;
   }
+  return solve_factored(p, x);
+}
+
+QpInfo DenseQp::solve_with_inverse_factor(const Eigen::Ref<const Eigen::MatrixXd>& inverse_factor,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& Ae, const Eigen::Ref<const Eigen::VectorXd>& be,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& Ai, const Eigen::Ref<const Eigen::VectorXd>& cl,
+                                          const Eigen::Ref<const Eigen::VectorXd>& cu, const Eigen::Ref<const Eigen::VectorXd>& xl,
+                                          const Eigen::Ref<const Eigen::VectorXd>& xu, Eigen::Ref<Eigen::VectorXd> x) noexcept {
+  const Problem p{H, g, Ae, be, Ai, cl, cu, xl, xu};
+  QpInfo info;
+  if (settings_.validate() != nullptr || !input_is_valid(p, x.size()) || inverse_factor.rows() != H.rows() ||
+      inverse_factor.cols() != H.rows() || !inverse_factor.allFinite()) {
+    info.status = QpStatus::InvalidInput;
+    return info;
+  }
+  const int n = int(H.rows());
+  J_.topLeftCorner(n, n) = inverse_factor;
+  return solve_factored(p, x);
+}
+
+QpInfo DenseQp::solve_factored(const Problem& p, Eigen::Ref<Eigen::VectorXd> x) {
+  const auto& H = p.H;
+  const auto& Ae = p.Ae;
+  const auto& Ai = p.Ai;
+  const auto& xl = p.xl;
 
   // Warm start: the previous active set (its inequality sides) when the sizes are unchanged.
   const int n = int(H.rows()), m_eq = int(Ae.rows()), m_in = int(Ai.rows());

@@ -1,6 +1,9 @@
 #include "holotrack/solvers/sqp.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,6 +25,7 @@ SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings)
       m_(equalities),
       settings_(settings),
       qp_(variables, equalities, 0),
+      soc_qp_(variables, equalities, 0),
       B_(Eigen::MatrixXd::Identity(n_, n_) * settings.initial_hessian),
       H_qp_(n_, n_),
       H_elastic_(n_, n_),
@@ -33,11 +37,55 @@ SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings)
       best_x_(n_), jd_(m_), grad_lag_(n_), grad_lag_trial_(n_), y_(n_), Bs_(n_), empty_vec_(0),
       penalties_(Eigen::VectorXd::Zero(m_)),
       identity_(Eigen::MatrixXd::Identity(n_, n_)),
-      soc_zero_(Eigen::VectorXd::Zero(n_)), soc_step_(n_), soc_bounds_lower_(n_), soc_bounds_upper_(n_) {}
+      soc_zero_(Eigen::VectorXd::Zero(n_)), soc_step_(n_), soc_bounds_lower_(n_), soc_bounds_upper_(n_),
+      F_(Eigen::MatrixXd::Identity(n_, n_)), llt_work_(Eigen::MatrixXd::Zero(n_, n_)),
+      Fy_(Eigen::VectorXd::Zero(n_)), FBs_(Eigen::VectorXd::Zero(n_)), w_(Eigen::VectorXd::Zero(n_)),
+      history_{Eigen::VectorXd::Zero(n_), Eigen::VectorXd::Zero(n_), Eigen::VectorXd::Zero(n_)} {}
+
+bool SqpSolver::refactor() noexcept {
+  // Directions with no curvature (a joint that moves neither the objective nor the equalities) leave
+  // B nearly singular after many updates: the QP sees B + delta I with delta = 1e-9 max(B_ii).
+  delta_ = 1e-9 * std::max(B_.diagonal().maxCoeff(), 1e-12);
+  llt_work_.triangularView<Eigen::Lower>() = B_;
+  llt_work_.diagonal().array() += delta_;
+  const double max_diagonal = llt_work_.diagonal().maxCoeff();
+  Eigen::Ref<Eigen::MatrixXd> L(llt_work_);
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L);  // in place, reads the lower triangle
+  factor_valid_ = false;
+  if (llt.info() != Eigen::Success) return false;
+  // The same singularity test as DenseQp's own factorisation.
+  if (llt_work_.diagonal().array().square().minCoeff() <= 16.0 * n_ * std::numeric_limits<double>::epsilon() * max_diagonal)
+    return false;
+  F_.setIdentity();
+  llt_work_.triangularView<Eigen::Lower>().transpose().solveInPlace(F_);  // F = L^-T
+  factor_valid_ = F_.allFinite();
+  updates_since_factor_ = 0;
+  return factor_valid_;
+}
 
 void SqpSolver::reset_hessian() noexcept {
   B_ = Eigen::MatrixXd::Identity(n_, n_) * settings_.initial_hessian;
   hessian_fresh_ = true;
+  factor_valid_ = false;
+  contiguous_ = 0;
+}
+
+void SqpSolver::predict_start(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
+                              Eigen::Ref<Eigen::VectorXd> x) {
+  // A control loop's solutions are samples of a smooth curve: extrapolating the last ones lands nearer the new
+  // solution than the last one does (O(T^3) instead of O(T) away), which saves an SQP iteration or two.
+  // "Continues" allows a difference of 1e-8 relative: a caller replaying recorded loop states passes the
+  // recorded command, which matches this solver's own result to its tolerance, not bit for bit.
+  const bool continues =
+      contiguous_ > 0 && (x - history_[0]).lpNorm<Eigen::Infinity>() <= 1e-8 * (1.0 + history_[0].lpNorm<Eigen::Infinity>());
+  if (!continues) {
+    contiguous_ = 0;
+    return;
+  }
+  if (!settings_.extrapolate_start || contiguous_ < 2) return;
+  if (contiguous_ >= 3) x = 3.0 * history_[0] - 3.0 * history_[1] + history_[2];
+  else x = 2.0 * history_[0] - history_[1];
+  x = x.cwiseMax(lower).cwiseMin(upper);
 }
 
 void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_raw) {
@@ -46,6 +94,7 @@ void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_r
     const double sy0 = s.dot(y_raw), yy = y_raw.squaredNorm();
     if (sy0 > 1e-300 && yy > 1e-300) B_ = Eigen::MatrixXd::Identity(n_, n_) * (yy / sy0);
     hessian_fresh_ = false;
+    factor_valid_ = false;
   }
   Bs_.noalias() = B_ * s;
   const double sBs = s.dot(Bs_);
@@ -59,8 +108,23 @@ void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_r
     sy = s.dot(y_);
   }
   if (!(sy > 1e-300) || !y_.allFinite()) return;
-  for (int j = 0; j < n_; ++j)  // rank-two update, written out so that no temporary is formed
-    for (int i = 0; i < n_; ++i) B_(i, j) += y_[i] * y_[j] / sy - Bs_[i] * Bs_[j] / sBs;
+  const double inv_sy = 1.0 / sy, inv_sBs = 1.0 / sBs;
+  if (factor_valid_) {
+    // With F F' = H^-1 (H = B + delta I, L = F^-T), H+ = L+ L+' for L+ = L + (y / sqrt(s'y) - L v) v', v = L's / |L's|
+    // (v'v = 1, so L v v' L' = H s s' H / s'Hs). By Sherman-Morrison, with F L' = I and F'H = L':
+    //   F+ = L+^-T = F - s w',  w = (F'y / sqrt(s'y) - F'Hs / sqrt(s'Hs)) / sqrt(s'y).
+    // H is the shifted matrix the QP sees; the shift's own share of the update, O(delta), is dropped until the
+    // next refactorisation.
+    w_ = Bs_ + delta_ * s;  // H s
+    const double sHs = sBs + delta_ * s.squaredNorm(), root_sy = std::sqrt(sy);
+    Fy_.noalias() = F_.transpose() * y_;
+    FBs_.noalias() = F_.transpose() * w_;
+    w_ = (Fy_ / root_sy - FBs_ / std::sqrt(sHs)) / root_sy;
+    F_.noalias() -= s * w_.transpose();
+    ++updates_since_factor_;
+  }
+  for (int j = 0; j < n_; ++j)  // rank-two update, column by column so that no temporary is formed
+    B_.col(j) += (y_[j] * inv_sy) * y_ - (Bs_[j] * inv_sBs) * Bs_;
   // Cancellation can still cost definiteness after many updates: a non-positive diagonal restarts.
   if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) reset_hessian();
 }
@@ -73,8 +137,8 @@ bool SqpSolver::second_order_correction(SmoothProblem&, const Eigen::Ref<const E
   soc_bounds_upper_ = upper - x_trial_;
   neg_c_ = -c_trial_;
   soc_zero_.setZero();
-  const QpInfo qp = qp_.solve(identity_, soc_zero_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, soc_bounds_lower_,
-                              soc_bounds_upper_, soc_step_);
+  const QpInfo qp = soc_qp_.solve(identity_, soc_zero_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, soc_bounds_lower_,
+                                  soc_bounds_upper_, soc_step_);
   if (qp.status != QpStatus::Solved) return false;
   (void)x;
   x_trial_ += soc_step_;
@@ -87,21 +151,38 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
   const auto start = clock::now();
   const double tol = settings_.tolerance, rho = settings_.elastic_weight;
   SqpResult result;
+  qp_.settings().warm_start = settings_.qp_warm_start;
+  predict_start(lower, upper, x);
   x = x.cwiseMax(lower).cwiseMin(upper);
   double f = problem.evaluate(x, grad_, c_, jac_);
-  if (!std::isfinite(f) || !grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) return result;
+  result.evaluations = 1;
+  if (!std::isfinite(f) || !grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) {
+    contiguous_ = 0;
+    return result;
+  }
   penalties_.setZero();
   best_x_ = x;
   double best_violation = c_.lpNorm<Eigen::Infinity>(), best_f = f;
-  auto keep_best = [&](double violation, double value) {
-    // Feasible beats infeasible; among feasible the lower objective, else the lower violation.
+  auto keep_best = [&](const Eigen::Ref<const Eigen::VectorXd>& point, double violation, double value) {
+    // Feasible beats infeasible; among feasible the lower objective, else the lower violation. Every evaluated
+    // point competes, trial points the line search rejected included: when the iterations or the time run out,
+    // the command returned is the best point seen, not only the best accepted one.
+    if (!std::isfinite(value) || !std::isfinite(violation)) return;
     const bool better = (std::max(violation, tol) < std::max(best_violation, tol)) ||
                         (std::max(violation, tol) == std::max(best_violation, tol) && value < best_f);
-    if (better) best_x_ = x, best_violation = violation, best_f = value;
+    if (better) best_x_ = point, best_violation = violation, best_f = value;
   };
   auto finish = [&](SqpStatus status) {
     if (status != SqpStatus::Converged) x = best_x_;
     result.status = status;
+    if (status == SqpStatus::Failed) {
+      contiguous_ = 0;
+    } else {  // remember the result for the next call's extrapolated start
+      history_[2].swap(history_[1]);
+      history_[1].swap(history_[0]);
+      history_[0] = x;
+      contiguous_ = std::min(contiguous_ + 1, 3);
+    }
     result.constraint_violation = status == SqpStatus::Converged ? c_.lpNorm<Eigen::Infinity>() : best_violation;
     result.objective = status == SqpStatus::Converged ? f : best_f;
     return result;
@@ -112,12 +193,19 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     d_lower_ = lower - x;
     d_upper_ = upper - x;
     neg_c_ = -c_;
-    // Directions with no curvature (a joint that moves neither the objective nor the equalities) leave
-    // B nearly singular after many updates: the QP sees B + delta I with delta = 1e-9 max(B_ii).
+    if (!factor_valid_ || updates_since_factor_ >= std::max(8, n_)) {
+      if (!refactor()) {
+        if (hessian_fresh_) return finish(SqpStatus::Failed);
+        reset_hessian();  // B lost definiteness to roundoff: restart the quasi-Newton model
+        --it;
+        continue;
+      }
+    }
     H_qp_ = B_;
-    H_qp_.diagonal().array() += 1e-9 * std::max(B_.diagonal().maxCoeff(), 1e-12);
+    H_qp_.diagonal().array() += delta_;
     // QP subproblem (eq 3.37): min 0.5 d'Bd + grad'd  s.t.  J d = -c, bounds on x + d.
-    QpInfo qp = qp_.solve(H_qp_, grad_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, d_lower_, d_upper_, d_);
+    QpInfo qp = qp_.solve_with_inverse_factor(F_, H_qp_, grad_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
+                                              d_upper_, d_);
     result.qp_iterations += qp.iterations;
     bool elastic = false;
     if (qp.status == QpStatus::Solved) {
@@ -167,12 +255,17 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     for (int ls = 0; ls < 30; ++ls) {
       x_trial_ = x + step * d_;
       f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+      ++result.evaluations;
+      keep_best(x_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
       const double merit1 = f_trial + penalties_.dot(c_trial_.cwiseAbs());
       if (acceptable(merit1, step)) break;
       if (ls == 0 && !elastic && m_ > 0 && std::isfinite(merit1) && second_order_correction(problem, lower, upper, x)) {
         // The full step cured the linearised violation but not the true one (Maratos effect): the
         // corrected point x + d + d_soc, with J d_soc = -c(x + d), is tried before shortening.
         f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+        ++result.evaluations;
+        ++result.corrections;
+        keep_best(x_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
         if (acceptable(f_trial + penalties_.dot(c_trial_.cwiseAbs()), 1.0)) {
           d_ = x_trial_ - x;
           break;
@@ -199,7 +292,6 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     c_.swap(c_trial_);
     jac_.swap(jac_trial_);
     const double new_violation = c_.lpNorm<Eigen::Infinity>();
-    keep_best(new_violation, f);
     if (d_.lpNorm<Eigen::Infinity>() <= tol) {
       if (new_violation <= tol) return finish(SqpStatus::Converged);
       if (elastic) return finish(SqpStatus::Infeasible);  // stationary for the violation: cannot do better

@@ -44,8 +44,9 @@ class SqpStepProblem final : public solvers::SmoothProblem {
   kinematics::Workspace ws_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;
   manipulability::GramVolume tip_volume_;
-  kinematics::Matrix6X tip_J_, tip_dJ_;
+  kinematics::Matrix6X tip_J_;
   Eigen::VectorXd theta_, u_prev_, theta_next_, vd_, residual_;
+  Eigen::MatrixXd rows_derivative_;  // (dA/dq_j) u_1..b of one constraint, m x n
   Eigen::Vector3d pd_next_m_;
   double period_s_;
 };

@@ -17,13 +17,24 @@ namespace holotrack::manipulability {
 
 class ConstrainedJacobian {
  public:
+  // How much compute() produces; each level includes the ones above it.
+  enum class Level {
+    ConstraintRows,  // J_c and A only (for equality residuals and constraint_rows_derivative_times)
+    Indexes,         // + J_e, Z, J_r, w_b, w_r (and the QR behind apply_pseudoinverse)
+    Gradients,       // + dw_b/dq, dw_r/dq: contractions of the kinematic Hessians, which are never formed
+    Everything,      // + dA/dq_j for every j (constraint_rows_derivative)
+  };
+
   // Allocates every buffer; the constraint must be valid (task::validate).
   ConstrainedJacobian(const model::Robot& robot, const model::PointOnLink& tip,
                       const task::HolonomicConstraint& constraint, bool position_only);
 
   // Everything at the configuration of `kin` (compute_forward must have run). With gradients,
-  // also dw_b/dq and dw_r/dq over all n joints. No allocation, no throw.
-  void compute(const kinematics::Workspace& kin, bool with_gradients);
+  // also dw_b/dq and dw_r/dq over all n joints (Level::Gradients). No allocation, no throw.
+  void compute(const kinematics::Workspace& kin, bool with_gradients) {
+    compute(kin, with_gradients ? Level::Gradients : Level::Indexes);
+  }
+  void compute(const kinematics::Workspace& kin, Level level);
 
   int dof() const { return n_; }
   int b() const { return b_; }
@@ -31,7 +42,6 @@ class ConstrainedJacobian {
   int task_rows() const { return k_; }
 
   const kinematics::Matrix6X& tip_jacobian() const { return Je_; }        // 6 x n, base frame
-  const kinematics::Matrix6X& tip_jacobian_derivatives() const { return dJe_; }  // valid with gradients
   const Eigen::MatrixXd& constraint_rows() const { return A_; }           // A, m x b
   const Eigen::MatrixXd& null_basis() const { return Z_; }                // Z, b x (b-m)
   const Eigen::MatrixXd& constrained_jacobian() const { return Jr_; }     // J_r, k x (n-m)
@@ -39,8 +49,12 @@ class ConstrainedJacobian {
   double w_r() const { return w_r_; }
   const Eigen::VectorXd& grad_w_b() const { return grad_w_b_; }
   const Eigen::VectorXd& grad_w_r() const { return grad_w_r_; }
-  // dA/dq_j (m x b), for j = 0..n-1; valid with gradients.
+  // dA/dq_j (m x b), for j = 0..n-1; valid after Level::Everything (zero for j >= b).
   Eigen::Ref<const Eigen::MatrixXd> constraint_rows_derivative(int j) const { return dA_.middleCols(j * b_, b_); }
+  // Column j of out (m x n) is (dA/dq_j) v for the joint velocities v (size b) of joints 1..b: what the
+  // Jacobian of A(q) v needs, in O(n m) instead of O(n b m). Valid after any level, with kin unchanged.
+  void constraint_rows_derivative_times(const kinematics::Workspace& kin, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                        Eigen::Ref<Eigen::MatrixXd> out) const;
   // Smallest over largest |R_ii| of the QR of A^T: near 0 when the constraint rows are degenerate.
   double constraint_conditioning() const { return conditioning_; }
 
@@ -48,17 +62,18 @@ class ConstrainedJacobian {
   void apply_pseudoinverse(const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> x) const;
 
  private:
-  template <typename Matrix>
-  void apply_q(Matrix& x) const;  // x <- Q x, Q of the QR of A^T; written out, since Eigen's form allocates
+  void compute_gradients(const kinematics::Workspace& kin);
 
   const model::Robot* robot_;
   int n_, b_, m_, k_;
   model::PointOnLink tip_, constraint_point_, frame_b_origin_;
   Eigen::MatrixXd D_;
-  kinematics::Matrix6X Je_, dJe_, Jc_, dJc_, Jb_, dJb_;
-  Eigen::MatrixXd W_, Wz_, A_, dA_, Z_, Jr_, Y_, K_, M_, pinv_, tmp_mb_;
-  Eigen::VectorXd unit_m_;
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
+  kinematics::Matrix6X Je_, Jc_, Jb_;
+  mutable kinematics::Matrix6X twist_derivatives_;  // (dJ_c/dq_j) v, 6 x n
+  Eigen::MatrixXd W_, A_, dA_, Z_, Jr_, M_, pinv_, JeP_, Xe_, Xc_, dAv_;
+  Eigen::VectorXd unit_m_, unit_b_, contraction_;
+  Eigen::MatrixXd qr_;  // Householder QR of A^T (b x m): R above the diagonal, the reflectors below
+  Eigen::VectorXd tau_;
   mutable Eigen::VectorXd y_work_;
   GramVolume vol_b_, vol_r_;
   double w_b_ = 0.0, w_r_ = 0.0, conditioning_ = 0.0;

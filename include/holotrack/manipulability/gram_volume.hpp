@@ -25,10 +25,10 @@ class GramVolume {
  private:
   bool wide_;
   int small_, big_;
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
+  Eigen::MatrixXd qr_;     // Householder QR of the tall side (big x small), reflectors below the diagonal
+  Eigen::VectorXd tau_;
   Eigen::MatrixXd q1_t_;  // Q1^T, then R^-1 Q1^T (small x big)
   Eigen::MatrixXd q1_;    // Q1 (big x small)
-  Eigen::VectorXd work_;
   Eigen::MatrixXd dual_;
 };
 

@@ -80,6 +80,17 @@ class DenseQp {
                const Eigen::Ref<const Eigen::VectorXd>& cu, const Eigen::Ref<const Eigen::VectorXd>& xl,
                const Eigen::Ref<const Eigen::VectorXd>& xu, Eigen::Ref<Eigen::VectorXd> x) noexcept;
 
+  // As solve(), with the caller's factor instead of a Cholesky factorisation of H: inverse_factor (n x n) is
+  // any F with F' H F = I (e.g. L^-T for H = L L'; G-I starts from J = F). For callers that keep such a factor
+  // up to date more cheaply than O(n^3), e.g. under quasi-Newton updates of H. H is read for the residuals only.
+  // InvalidInput also when F is not n x n or not finite; NonConvex is never reported.
+  QpInfo solve_with_inverse_factor(const Eigen::Ref<const Eigen::MatrixXd>& inverse_factor,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& Ae, const Eigen::Ref<const Eigen::VectorXd>& be,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& Ai, const Eigen::Ref<const Eigen::VectorXd>& cl,
+                                   const Eigen::Ref<const Eigen::VectorXd>& cu, const Eigen::Ref<const Eigen::VectorXd>& xl,
+                                   const Eigen::Ref<const Eigen::VectorXd>& xu, Eigen::Ref<Eigen::VectorXd> x) noexcept;
+
   DenseQpSettings& settings() noexcept { return settings_; }
   const DenseQpSettings& settings() const noexcept { return settings_; }
 
@@ -113,6 +124,7 @@ class DenseQp {
   QpStatus initialise(const Problem& p, int& iterations);
   QpStatus dual_iterations(const Problem& p, int& iterations);
   QpInfo finish(const Problem& p, QpStatus status, int iterations, Eigen::Ref<Eigen::VectorXd> x);
+  QpInfo solve_factored(const Problem& p, Eigen::Ref<Eigen::VectorXd> x);  // J_ holds the start factor
 
   DenseQpSettings settings_;
   int n_max_, m_eq_max_, m_in_max_;

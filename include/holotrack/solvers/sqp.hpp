@@ -14,7 +14,7 @@ namespace holotrack::solvers {
 enum class SqpStatus {
   Converged,      // |c| <= tolerance and the step (KKT) below tolerance
   Infeasible,     // the equalities could not be met: x minimises their violation (elastic mode)
-  MaxIterations,  // x is the best iterate found (lowest merit)
+  MaxIterations,  // x is the best point evaluated: feasible (|c| <= tolerance) first, then the lower objective, else the lower |c|
   TimeLimit,      // likewise, budget exhausted
   Failed,         // a QP subproblem failed (non-convex or invalid data): x is the start point
 };
@@ -26,12 +26,19 @@ struct SqpSolverSettings {
   double time_budget_us = 0.0;    // 0: none
   double elastic_weight = 1e6;    // rho of the elastic QP, 0.5 rho |J d + c|^2
   double initial_hessian = 1.0;   // B_0 = initial_hessian * I on the first call (and after reset)
+  // When a call starts where the previous one ended (x on entry equals its result to 1e-8 relative, as in a
+  // control loop warm-started from the last command), start instead from the quadratic extrapolation
+  // 3 x_1 - 3 x_2 + x_3 of the last results (linear after two contiguous calls), clipped into the bounds.
+  bool extrapolate_start = true;
+  bool qp_warm_start = true;      // DenseQpSettings::warm_start of the QP subproblems (previous active set)
 };
 
 struct SqpResult {
   SqpStatus status = SqpStatus::Failed;
   int iterations = 0;
   int qp_iterations = 0;
+  int evaluations = 0;                // of the problem (each with derivatives)
+  int corrections = 0;                // second-order corrections tried
   double objective = 0.0;
   double constraint_violation = 0.0;  // |c(x)|_inf
   double stationarity = 0.0;          // |grad f - J' lambda - lambda_bounds|_inf at the last QP
@@ -46,6 +53,7 @@ class SqpSolver {
   SqpResult solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
                   const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept;
 
+  // Forgets the quasi-Newton model and the start history (a new run).
   void reset_hessian() noexcept;
   SqpSolverSettings& settings() noexcept { return settings_; }
   // Multipliers of the last QP subproblem (DenseQp's sign convention): grad f = J' lambda + lambda_b.
@@ -58,16 +66,29 @@ class SqpSolver {
                                const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& x);
   void bfgs_update(const Eigen::VectorXd& step, const Eigen::VectorXd& grad_lagrangian_change);
 
+  bool refactor() noexcept;  // F_ from a Cholesky factorisation of B + delta I; false when not positive definite
+  void predict_start(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
+                     Eigen::Ref<Eigen::VectorXd> x);
+
   int n_, m_;
   SqpSolverSettings settings_;
-  DenseQp qp_;
+  DenseQp qp_, soc_qp_;  // the correction has its own QP, so neither disturbs the other's active-set warm start
   Eigen::MatrixXd B_, H_qp_, H_elastic_, jac_, jac_trial_, empty_rows_;
   Eigen::VectorXd grad_, grad_trial_, c_, c_trial_, x_trial_, d_, d_lower_, d_upper_, g_elastic_, neg_c_;
   Eigen::VectorXd lambda_, lambda_bounds_, best_x_, jd_, grad_lag_, grad_lag_trial_, y_, Bs_, empty_vec_;
-  Eigen::VectorXd penalties_;
-  bool hessian_fresh_ = true;
+  Eigen::VectorXd penalties_;   // nu_i of the l1 merit f + sum nu_i |c_i|
+  bool hessian_fresh_ = true;   // B is still B_0: scale it on the first update
   Eigen::MatrixXd identity_;
-  Eigen::VectorXd soc_zero_, soc_step_, soc_bounds_lower_, soc_bounds_upper_;  // B is still B_0: scale it on the first update  // nu_i of the l1 merit f + sum nu_i |c_i|
+  Eigen::VectorXd soc_zero_, soc_step_, soc_bounds_lower_, soc_bounds_upper_;
+  // F with F' (B + delta I) F = I, the QP's inverse factor: refactorised every max(8, n) BFGS updates and kept
+  // in between by the product-form update of the BFGS formula (O(n^2) instead of the QP's O(n^3) factorisation).
+  Eigen::MatrixXd F_, llt_work_;
+  Eigen::VectorXd Fy_, FBs_, w_;
+  double delta_ = 0.0;
+  bool factor_valid_ = false;
+  int updates_since_factor_ = 0;
+  Eigen::VectorXd history_[3];  // results of the last calls, newest first
+  int contiguous_ = 0;          // how many of them form an unbroken chain of calls (0..3)
 };
 
 }  // namespace holotrack::solvers
