@@ -157,6 +157,14 @@ control::MethodSpec qp(const std::string& label, double alpha_b, double alpha_r,
   return m;
 }
 
+control::MethodSpec sqp(const std::string& label, double alpha) {
+  control::MethodSpec m;
+  m.label = label;
+  m.kind = control::MethodKind::Sqp;
+  m.sqp.alpha = alpha;
+  return m;
+}
+
 // Every method configuration that has its own code path in a step.
 std::vector<control::MethodSpec> method_cases(int rows) {
   using control::VelocityLimitMode;
@@ -168,7 +176,7 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       qp("qp minimum norm", 0.0, 0.0, control::QpDerivatives::FiniteDifference),
       qp("qp finite differences", 1.0, 1.0, control::QpDerivatives::FiniteDifference),
       qp("qp exact gradient", 1.0, 1.0, control::QpDerivatives::Exact),
-      [] { control::MethodSpec m; m.label = "sqp"; m.kind = control::MethodKind::Sqp; m.sqp.alpha = 0.9; return m; }(),
+      sqp("sqp", 0.9),
   };
 }
 
