@@ -18,7 +18,8 @@ TEST(BaxterThesis, Table43StartPositionWithin5mm) {
   q << pi / 6, -pi / 6, pi / 3, pi / 4, -pi / 3, pi / 4, 0.0;  // Table 4.2
   kinematics::compute_forward(robot, q, ws);
   const Eigen::Vector3d p_mm = 1000.0 * kinematics::point_position_m(ws, test::tip_point(robot));
-  // Table 4.3 prints whole millimetres; the issue allows 5 mm for the fitted tool length.
+  // Table 4.3 prints whole millimetres, and the tool length is fitted (the thesis gives no figure of it):
+  // 5 mm covers both.
   EXPECT_NEAR(p_mm.x(), 1071.0, 5.0);
   EXPECT_NEAR(p_mm.y(), -109.0, 5.0);
   EXPECT_NEAR(p_mm.z(), 326.0, 5.0);
