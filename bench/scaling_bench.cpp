@@ -1,6 +1,8 @@
 // Scaling study: one control step of each method on synthetic redundant chains (bench/support/synthetic_chain.hpp)
 // of n = 7, 14, 28, 56 joints with m = 1, 2, 3 constraint rows, at the states of a 5 s closed loop (100 periods of
-// 0.05 s) of the eq 4.9 sinusoid. Per-step median and p99 (bench/support/step_timing.hpp).
+// 0.05 s) of the eq 4.9 sinusoid. Per-step median and p99 (bench/support/step_timing.hpp), and the same over the
+// steps 10.. of each pass (steady_median_us, steady_p99_us; the controller's own solve_us): each pass starts
+// from a reset controller, whose cold quasi-Newton model costs the SQP up to max_iterations at n = 56.
 //   kc         KC (Table 3.4) with the w_r gradient push k_r = 1; KC takes constraints on one link only, so its m
 //              rows sit on one link (n/2): its states come from its own loop.
 //   qp         QP (eqs 3.27-3.28) with alpha_b = 0.1, alpha_r = 0.9 and exact derivatives (the finite-difference
@@ -10,7 +12,9 @@
 // 2n/3. scripts/plot_scaling.py reads --benchmark_format=json output and fits time ~ n^p per method and m.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
+#include <vector>
 #include <string>
 #include <tuple>
 
@@ -74,6 +78,8 @@ void scaling_step(benchmark::State& state, const std::string& method, int n, int
   const auto& states = states_for(n, m, layout);
   control::Command cmd(n);
   StepTimer timer;
+  std::vector<double> steady_us;  // steps 10.. of each pass: past the cold start of the quasi-Newton model
+  steady_us.reserve(static_cast<std::size_t>(state.max_iterations));
   std::size_t k = 0;
   long iterations = 0, solved = 0, steps = 0;
   for (auto _ : state) {
@@ -81,12 +87,19 @@ void scaling_step(benchmark::State& state, const std::string& method, int n, int
     if (k == 0) controller->reset();  // each pass over the loop starts cold, as the loop itself did
     timer.time([&] { controller->step(s.theta, s.t_s, s.u_prev, cmd); });
     benchmark::DoNotOptimize(cmd.u.data());
+    if (k >= 10) steady_us.push_back(cmd.info.solve_us);
     iterations += cmd.info.iterations;
     solved += cmd.info.status == control::StepStatus::Solved;
     ++steps;
     k = (k + 1) % states.size();
   }
   timer.report(state);
+  if (!steady_us.empty()) {
+    std::sort(steady_us.begin(), steady_us.end());
+    auto at = [&](double q) { return steady_us[static_cast<std::size_t>(q * double(steady_us.size() - 1))]; };
+    state.counters["steady_median_us"] = at(0.5);
+    state.counters["steady_p99_us"] = at(0.99);
+  }
   state.counters["n"] = n;
   state.counters["m"] = m;
   state.counters["iterations"] = double(iterations) / double(steps);

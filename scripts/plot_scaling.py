@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402,F401
 
 NAME = re.compile(r"^scaling/(?P<method>[a-z_]+)/n:(?P<n>\d+)/m:(?P<m>\d+)")
 LABELS = {"kc": "KC", "qp": "QP (exact derivatives)", "sqp": "SQP (own)", "sqp_nlopt": "SQP (NLopt SLSQP)"}
@@ -35,7 +36,9 @@ def load(path):
             continue
         key = (match["method"], int(match["n"]), int(match["m"]))
         rows[key] = {"median": b["median_us"], "p99": b["p99_us"], "iterations": b.get("iterations", 0.0),
-                     "solved": b.get("solved_fraction", 1.0)}
+                     "solved": b.get("solved_fraction", 1.0),
+                     "steady_median": b.get("steady_median_us", b["median_us"]),
+                     "steady_p99": b.get("steady_p99_us", b["p99_us"])}
     return data.get("context", {}), rows
 
 
@@ -78,6 +81,7 @@ def main():
         ax.set_xlabel("joints n")
         ax.set_xticks([7, 14, 28, 56])
         ax.get_xaxis().set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.get_xaxis().set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     axes[0].set_ylabel("median step time (us)")
@@ -99,6 +103,17 @@ def main():
             p = exponents.get((method, m))
             print(f"| {LABELS.get(method, method)} | {m} | " + " | ".join(cells) + f" | {p:.2f} |" if p is not None
                   else f"| {LABELS.get(method, method)} | {m} | " + " | ".join(cells) + " | - |")
+    print("\nsteps 10.. of each pass (past the cold start): median / p99 (us), iterations per step over all steps")
+    print("\n| method | m | " + " | ".join(f"n = {n}" for n in (7, 14, 28, 56)) + " |")
+    print("|---|---|" + "---|" * 4)
+    for method in methods:
+        for m in ms:
+            cells = []
+            for n in (7, 14, 28, 56):
+                r = rows.get((method, n, m))
+                cells.append(f"{r['steady_median']:.1f} / {r['steady_p99']:.1f} ({r['iterations']:.1f} it, "
+                             f"{100 * r['solved']:.0f} % solved)" if r else "-")
+            print(f"| {LABELS.get(method, method)} | {m} | " + " | ".join(cells) + " |")
     print("\nratio NLopt / own SQP (medians):")
     for m in ms:
         ratios = []
