@@ -3,7 +3,6 @@
 // differences of the constraint point's motion, determinants of J J^T, and the plant's own integration rule.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -21,30 +20,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #endif
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-// Eigen allocates with malloc, so malloc, calloc and realloc are counted (operator new goes through malloc).
-#define HOLOTRACK_COUNT_MALLOC 1
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
+#include "support/allocation_counter.hpp"
 
 namespace holotrack {
 namespace {
@@ -408,9 +384,9 @@ TEST(ClosedLoop, SameSeedGivesIdenticalLogs) {
 
 long allocations_during_steps(sim::ClosedLoop& loop, sim::Log& log) {
 #ifdef HOLOTRACK_COUNT_MALLOC
-  const long before = g_allocations.load();
+  const long before = holotrack::test::allocation_count();
   for (int k = 0; k < log.rows(); ++k) loop.step(log, k);
-  return g_allocations.load() - before;
+  return holotrack::test::allocation_count() - before;
 #else
   for (int k = 0; k < log.rows(); ++k) loop.step(log, k);
   return -1;

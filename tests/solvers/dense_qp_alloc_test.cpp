@@ -6,34 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <limits>
 #include <random>
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define HOLOTRACK_COUNT_MALLOC 1
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
+#include "support/allocation_counter.hpp"
 
 namespace {
 
@@ -47,9 +24,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 template <typename F>
 long allocations_during(F&& f) {
 #ifdef HOLOTRACK_COUNT_MALLOC
-  const long before = g_allocations.load();
+  const long before = holotrack::test::allocation_count();
   f();
-  return g_allocations.load() - before;
+  return holotrack::test::allocation_count() - before;
 #else
   f();
   return -1;

@@ -3,35 +3,12 @@
 // defining them for the test executable and forwarding to glibc (operator new goes through malloc too).
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 
 #include "holotrack/task/trajectory.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define HOLOTRACK_COUNT_MALLOC 1
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
+#include "support/allocation_counter.hpp"
 
 namespace holotrack {
 namespace {
@@ -39,7 +16,7 @@ namespace {
 long allocations_while_evaluating(const task::Trajectory& w) {
   Eigen::Vector3d p, v, sum = Eigen::Vector3d::Zero();
 #ifdef HOLOTRACK_COUNT_MALLOC
-  const long before = g_allocations.load();
+  const long before = holotrack::test::allocation_count();
 #endif
   for (double t = -1.0; t < 50.0; t += 0.05) {
     w.evaluate(t, p, v);
@@ -47,7 +24,7 @@ long allocations_while_evaluating(const task::Trajectory& w) {
   }
   EXPECT_TRUE(sum.allFinite());
 #ifdef HOLOTRACK_COUNT_MALLOC
-  return g_allocations.load() - before;
+  return holotrack::test::allocation_count() - before;
 #else
   GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
   return 0;

@@ -1,0 +1,34 @@
+#include "support/allocation_counter.hpp"
+
+#include <atomic>
+#include <cstddef>
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#ifdef HOLOTRACK_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* malloc(std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) noexcept {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+}
+#endif
+
+namespace holotrack::test {
+
+long allocation_count() { return g_allocations.load(); }
+
+}  // namespace holotrack::test
