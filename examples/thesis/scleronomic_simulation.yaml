@@ -24,20 +24,34 @@ task:
 plant:
   type: ideal                    # a simulation: each command is applied exactly for one period
 methods:
-  # Table 4.7's settings are one --set away, e.g. --set methods.kc.k_b=1000 --set methods.kc.k_r=0,
-  # --set methods.qp.alpha_b=10 --set methods.qp.alpha_r=0, --set methods.sqp.alpha=0.77.
-  - name: kc
+  # The six columns of Table 4.7 (Figures 4.16-4.20).
+  - name: kc_kb1000_kr0
     type: kc
     kp_per_s: [2.5, 3.0, 3.75]   # K_p of thesis 4.2
-    k_b: 0                       # eq 3.15
-    k_r: 10                      # eq 3.16
-  - name: qp
+    k_b: 1000                    # eq 3.15
+    k_r: 0                       # eq 3.16
+  - name: kc_kb5_kr10
+    type: kc
+    kp_per_s: [2.5, 3.0, 3.75]
+    k_b: 5
+    k_r: 10
+  - name: qp_ab10_ar0
     type: qp
     period_s: 0.012              # the thesis ran its QP at T = 0.012 s
     k1_per_s: 6.0                # eq 3.28a
-    alpha_b: 1                   # eq 3.27
-    alpha_r: 1
-  - name: sqp
+    alpha_b: 10                  # eq 3.27
+    alpha_r: 0
+  - name: qp_ab2_ar02
+    type: qp
+    period_s: 0.012
+    k1_per_s: 6.0
+    alpha_b: 2
+    alpha_r: 0.2
+  - name: sqp_a000
     type: sqp
-    alpha: 0.9                   # eq 3.83
+    alpha: 0.0                   # eq 3.83
     epsilon_radps: 0.5           # trust box; the thesis gives no value
+  - name: sqp_a077
+    type: sqp
+    alpha: 0.77
+    epsilon_radps: 0.5

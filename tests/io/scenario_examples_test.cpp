@@ -79,9 +79,15 @@ TEST(ScenarioExamples, ScleronomicConstraintOfThesis43) {
   }
   const auto sim = io::load_scenario(example("scleronomic_simulation.yaml"));
   EXPECT_EQ(sim.plant.kind, io::PlantKind::Ideal);
-  EXPECT_EQ(method(sim, "kc").kc.k_r, 10.0);
-  EXPECT_EQ(method(sim, "qp").qp.alpha_b, 1.0);
-  EXPECT_EQ(method(sim, "sqp").sqp.alpha, 0.9);
+  EXPECT_EQ(sim.methods.size(), 6u);  // the six columns of Table 4.7
+  EXPECT_EQ(method(sim, "kc_kb1000_kr0").kc.k_b, 1000.0);
+  EXPECT_EQ(method(sim, "kc_kb1000_kr0").kc.k_r, 0.0);
+  EXPECT_EQ(method(sim, "kc_kb5_kr10").kc.k_r, 10.0);
+  EXPECT_EQ(method(sim, "qp_ab10_ar0").qp.alpha_b, 10.0);
+  EXPECT_EQ(method(sim, "qp_ab2_ar02").qp.alpha_r, 0.2);
+  EXPECT_EQ(method(sim, "qp_ab2_ar02").period_s.value_or(0.0), 0.012);
+  EXPECT_EQ(method(sim, "sqp_a000").sqp.alpha, 0.0);
+  EXPECT_EQ(method(sim, "sqp_a077").sqp.alpha, 0.77);
   const auto exp = io::load_scenario(example("scleronomic_experiment.yaml"));
   EXPECT_EQ(exp.plant.kind, io::PlantKind::Kinematic);
   EXPECT_EQ(method(exp, "kc_kb5_kr10").kc.k_b, 5.0);  // Table 4.8

@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""Markdown tables of the thesis studies, holotrack side by side with the thesis.
+
+Reads the summary.json that `holotrack run` writes for each scenario (RUNS/<scenario>/summary.json) and the
+sweep.csv/pareto.csv that `holotrack sweep` writes (SWEEPS/<name>/), and the transcribed thesis Tables 4.4,
+4.7, 4.8 and 4.11 (scripts/thesis_tables.json); prints the tables docs/results.md quotes.
+
+    python3 scripts/results_tables.py --runs out/results --sweeps out/results-sweeps > tables.md
+"""
+import argparse
+import csv
+import json
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+AXES = ("x", "y", "z")
+INDEXES = (("ise", "ISE"), ("iae", "IAE"), ("itae", "ITAE"), ("itse", "ITSE"), ("l2", "l2"))
+SCENARIOS = ("preliminary", "scleronomic_simulation", "scleronomic_experiment", "rheonomic")
+
+
+def sci(v):
+    return f"{v:.2e}"
+
+
+def summary_rows(method, constrained):
+    """The rows holotrack adds below the thesis' indexes (docs/outputs.md defines each)."""
+    statuses = method["status_counts"]
+    not_solved = sum(n for status, n in statuses.items() if status != "solved")
+    rows = [
+        ("max abs(e) (mm)", f"{1e3 * method['max_abs_error_m']:.2f}"),
+        ("max abs(e + d) (mm)", f"{1e3 * method['max_abs_error_without_offset_m']:.2f}"),
+        ("W_b (eq 4.13)", f"{method['W_b']:.3e}"),
+        ("W_r (eq 4.14)", f"{method['W_r']:.3f}"),
+    ]
+    if constrained:
+        rows += [
+            ("max abs(vc - vd) enforced level (m/s)", sci(method["max_abs_vc_error"] if method["kind"] != "sqp"
+                                                          else method["max_abs_vc_end_error"])),
+            ("max abs(vc - vd) on the plant (m/s)", sci(method["max_abs_vc_plant_error"])),
+        ]
+    rows += [
+        ("solve median / p99 (us)", f"{method['solve_us']['median']:.1f} / {method['solve_us']['p99']:.1f}"),
+        ("steps not solved / steps", f"{not_solved} / {method['rows']}"),
+    ]
+    return rows
+
+
+def scenario_table(summary, thesis):
+    methods = {m["label"]: m for m in summary["methods"]}
+    columns = [m for m in summary["methods"]]
+    thesis_by_method = {c["method"]: c for c in thesis["columns"]} if thesis else {}
+    head = "| index | " + " | ".join(m["label"] for m in columns) + " |"
+    lines = [head, "|---" * (len(columns) + 1) + "|"]
+    for key, name in INDEXES:
+        for a, axis in enumerate(AXES):
+            cells = []
+            for m in columns:
+                ours = sci(m[key][a])
+                t = thesis_by_method.get(m["label"])
+                cells.append(f"{ours} ({sci(t[key][a])})" if t else ours)
+            lines.append(f"| {name} e_{axis} | " + " | ".join(cells) + " |")
+    constrained = summary.get("constraint_rows", 0) > 0
+    row_names = [name for name, _ in summary_rows(columns[0], constrained)]
+    per_method = [dict(summary_rows(m, constrained)) for m in columns]
+    for name in row_names:
+        lines.append(f"| {name} | " + " | ".join(p.get(name, "") for p in per_method) + " |")
+    missing = [c["label"] for c in (thesis["columns"] if thesis else []) if c["method"] not in methods]
+    return "\n".join(lines), missing
+
+
+def sweep_line(directory):
+    sweep = list(csv.DictReader(open(directory / "sweep.csv")))
+    pareto = list(csv.DictReader(open(directory / "pareto.csv")))
+    out = []
+    for label in dict.fromkeys(r["label"] for r in sweep):
+        runs = [r for r in sweep if r["label"] == label]
+        feasible = [r for r in runs if r["feasible"] == "1"]
+        front = [r for r in pareto if r["label"] == label]
+        weight = next(k for k in ("alpha", "k_b", "alpha_b") if runs[0][k] != "")
+        shown = ", ".join(f"{weight}={float(r[weight]):g}" + (f"/k_r={float(r['k_r']):g}" if weight == "k_b" else "")
+                          for r in front[:8])
+        out.append(f"| {directory.name} | {label} | {len(runs)} | {len(feasible)} | {len(front)} | {shown}"
+                   f"{' ...' if len(front) > 8 else ''} |")
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--runs", type=pathlib.Path, required=True, help="folder holding <scenario>/summary.json")
+    parser.add_argument("--sweeps", type=pathlib.Path, help="folder holding <sweep>/sweep.csv and pareto.csv")
+    parser.add_argument("--thesis", type=pathlib.Path, default=HERE / "thesis_tables.json")
+    args = parser.parse_args()
+    thesis = json.load(open(args.thesis))["tables"]
+    for scenario in SCENARIOS:
+        path = args.runs / scenario / "summary.json"
+        if not path.exists():
+            print(f"{path}: missing (run `holotrack run examples/thesis/{scenario}.yaml --out {path.parent}`)",
+                  file=sys.stderr)
+            return 1
+        summary = json.load(open(path))
+        t = thesis.get(scenario)
+        title = f"#### {scenario}.yaml ({summary['plant']['kind']} plant, {summary['duration_s']:g} s)"
+        if t:
+            title += f" — in brackets: thesis Table {t['table']}"
+        table, missing = scenario_table(summary, t)
+        print(title + "\n\n" + table + "\n")
+        if missing:
+            print("Thesis columns without a holotrack block: " + ", ".join(missing) + "\n")
+    if args.sweeps:
+        print("| sweep | block | runs | feasible | Pareto set | Pareto points |\n|---|---|---|---|---|---|")
+        for directory in sorted(p for p in args.sweeps.iterdir() if (p / "sweep.csv").exists()):
+            print("\n".join(sweep_line(directory)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
