@@ -48,6 +48,10 @@ file(GLOB HOLOTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/hol
 add_executable(holotrack_cli ${HOLOTRACK_APP_SOURCES})
 set_target_properties(holotrack_cli PROPERTIES OUTPUT_NAME holotrack)
 target_link_libraries(holotrack_cli PRIVATE holotrack holotrack_warnings CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+# The report script (scripts/report, matplotlib): the build-tree CLI runs the source tree's copy; an installed CLI
+# finds its own under share/holotrack/report (apps/holotrack/report_command.hpp).
+target_compile_definitions(holotrack_cli PRIVATE
+  HOLOTRACK_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/report/holotrack_report.py")
 
 if(HOLOTRACK_BUILD_TESTS)
   enable_testing()
@@ -59,3 +63,4 @@ endif()
 
 install(TARGETS holotrack holotrack_cli)
 install(DIRECTORY include/ DESTINATION include)
+install(DIRECTORY scripts/report/ DESTINATION share/holotrack/report FILES_MATCHING PATTERN "*.py")

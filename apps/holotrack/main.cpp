@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   holotrack::cli::add_kin_command(app);
   holotrack::cli::add_run_command(app);
   holotrack::cli::add_sweep_command(app);
+  holotrack::cli::add_report_command(app);
 
   return holotrack::cli::run(app, argc, argv);
 }

@@ -1,6 +1,6 @@
 // `holotrack run SCENARIO.yaml [--method M]... [--plant ideal|kinematic] [--alpha A] [--epsilon E] [--tolerance TOL]
 //  [--set key=value]... [--out DIR]`: closed-loop runs of a scenario's methods; writes DIR/<label>/log.csv and
-// DIR/summary.json (docs/outputs.md) and prints one line per method.
+// DIR/summary.json (docs/outputs.md), prints one line per method, then draws DIR/report.html (report_command.hpp).
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +12,7 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "report_command.hpp"
 #include "holotrack/analysis/metrics.hpp"
 #include "holotrack/analysis/sweep.hpp"
 #include "holotrack/error.hpp"
@@ -29,6 +30,7 @@ struct RunOptions {
   std::optional<double> alpha, epsilon, tolerance;
   std::vector<std::string> sets;
   std::string out;
+  bool no_report = false;
 };
 
 std::string number_text(double v) {
@@ -145,6 +147,7 @@ void run_command(const RunOptions& o) {
   }
   io::write_summary((std::filesystem::path(dir) / "summary.json").string(), s, entries);
   print_table(s, entries, dir);
+  if (!o.no_report) report_after_command(dir);
 }
 
 }  // namespace
@@ -165,6 +168,7 @@ void add_run_command(CLI::App& app) {
   run->add_option("--set", o->sets, "override a scenario key before loading, e.g. --set task.duration_s=10")
       ->type_name("KEY=VALUE");
   run->add_option("--out", o->out, "output directory (default out/<scenario name>)")->type_name("DIR");
+  run->add_flag("--no-report", o->no_report, "do not draw DIR/figures/ and DIR/report.html (holotrack report DIR)");
   run->callback([o] { run_command(*o); });
 }
 

@@ -1,7 +1,7 @@
 // `holotrack sweep SCENARIO.yaml [--alpha GRID] [--kb GRID] [--kr GRID] [--alpha-b GRID] [--alpha-r GRID]
 //  [--method M]... [--jobs N] [--plant ideal|kinematic] [--set key=value]... [--feasible-error-mm E]
 //  [--feasible-vc V] [--out DIR]`: one closed-loop run per weight (thesis 4.4-4.6), in parallel; writes
-// DIR/sweep.csv and DIR/pareto.csv (docs/outputs.md) and prints the Pareto sets.
+// DIR/sweep.csv and DIR/pareto.csv (docs/outputs.md), prints the Pareto sets, then draws DIR/report.html.
 #include <unistd.h>
 
 #include <chrono>
@@ -15,6 +15,7 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "report_command.hpp"
 #include "holotrack/analysis/sweep.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/io/csv_log.hpp"
@@ -33,6 +34,7 @@ struct SweepOptions {
   double feasible_error_mm = 5.0;
   double feasible_vc = -1.0;  // < 0: no bound
   std::string out;
+  bool no_report = false;
 };
 
 std::vector<double> grid_or(const std::string& text, const char* option, double own) {
@@ -166,6 +168,7 @@ void sweep_command(const SweepOptions& o) {
     }
   }
   std::printf("wrote %s and %s\n", (dir / "sweep.csv").string().c_str(), (dir / "pareto.csv").string().c_str());
+  if (!o.no_report) report_after_command(dir.string());
 }
 
 }  // namespace
@@ -204,6 +207,7 @@ void add_sweep_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->type_name("V");
   sweep->add_option("--out", o->out, "output directory (default out/<scenario name>)")->type_name("DIR");
+  sweep->add_flag("--no-report", o->no_report, "do not draw DIR/figures/ and DIR/report.html (holotrack report DIR)");
   sweep->callback([o] { sweep_command(*o); });
 }
 

@@ -11,6 +11,8 @@ using json = nlohmann::ordered_json;
 
 json axes(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
+json values(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
 json settings_json(const control::MethodSpec& method) {
   switch (method.kind) {
     case control::MethodKind::Kc: {
@@ -112,7 +114,13 @@ std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry>
   const json doc{
       {"holotrack_version", holotrack_version()},
       {"scenario", {{"name", scenario.name}, {"description", scenario.description}, {"source", scenario.source}}},
-      {"robot", {{"name", robot.name()}, {"dof", robot.dof()}, {"joints", joints}}},
+      {"robot",
+       {{"name", robot.name()},
+        {"dof", robot.dof()},
+        {"joints", joints},
+        {"position_lower", values(robot.limits().position_lower)},
+        {"position_upper", values(robot.limits().position_upper)},
+        {"velocity_max", values(robot.limits().velocity_max)}}},
       {"period_s", scenario.problem.period_s},
       {"duration_s", scenario.duration_s},
       {"constraint_rows", scenario.problem.constraint_rows()},

@@ -1,0 +1,26 @@
+#pragma once
+// The report of an output directory (docs/outputs.md, "report.html"): figures in DIR/figures/ and DIR/report.html,
+// drawn by scripts/report/holotrack_report.py (matplotlib) run as a child process.
+#include <string>
+
+namespace holotrack::cli {
+
+struct ReportResult {
+  bool written = false;
+  std::string problem;  // why not, as one line, when !written
+};
+
+// Where the report script is: $HOLOTRACK_REPORT_SCRIPT when set, else the installed copy next to the executable
+// (<prefix>/share/holotrack/report/), else the source tree's (a path fixed at build time).
+std::string report_script_path();
+
+// Runs the script on dir with the interpreter $HOLOTRACK_PYTHON (default /usr/bin/python3 when it exists, which
+// is where Debian's python3-matplotlib is importable, else python3 from PATH). The script's "wrote ..." line
+// goes to stdout; its error line becomes ReportResult::problem.
+ReportResult write_report(const std::string& dir, double band_mm = 5.0);
+
+// For the end of `run` and `sweep`: writes the report, and when it cannot, warns on stderr and carries on (the
+// run's own files are written already; `holotrack report DIR` can draw it later).
+void report_after_command(const std::string& dir);
+
+}  // namespace holotrack::cli
