@@ -32,7 +32,7 @@ SCRIPT = """
   if (!data.sweep) return;
   var tip = document.getElementById('sweep-tooltip');
   var panel = document.getElementById('sweep-selection');
-  function fmt(v) { return typeof v === 'number' ? (Math.abs(v) >= 1e-3 && Math.abs(v) < 1e4 ? v.toPrecision(5) : v.toExponential(3)) : String(v); }
+  function fmt(v) { return typeof v === 'number' ? String(Number(v.toPrecision(5))) : String(v); }
   function describe(r) {
     var lines = [r.label + ' (' + r.kind + ') ' + r.weights, 'W_b ' + fmt(r.W_b) + '   W_r ' + fmt(r.W_r)];
     var keys = ['max_abs_error_m', 'max_abs_error_without_offset_m', 'max_abs_vc_error', 'max_abs_vc_end_error',
