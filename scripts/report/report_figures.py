@@ -74,6 +74,7 @@ def path_3d(methods, colors):
     ax.set_ylabel("y (mm)")
     ax.set_zlabel("z (mm)")
     ax.set_title("Desired and actual tip path (base frame)")
+    ax.set_box_aspect(None, zoom=0.88)  # room for the z label inside the figure
     ax.legend(loc="upper left", fontsize="small")
     return fig
 
