@@ -98,6 +98,13 @@ def main(argv):
             sweep_figure = ("pareto_scatter", "W_b against W_r of every run of sweep.csv; ringed: pareto.csv, labelled "
                                               "by weight. Hover or click a point for its metrics.",
                             render(fig, "pareto_scatter", figures_dir))
+    # A figure this directory no longer supports (a column or file gone) must not outlive it in figures/.
+    drawn = {f[0] for f in figures} | ({sweep_figure[0]} if sweep_figure else set())
+    for name in report_figures.FIGURE_NAMES:
+        for ext in (".png", ".svg"):
+            stale = os.path.join(figures_dir, name + ext)
+            if name not in drawn and os.path.exists(stale):
+                os.remove(stale)
     title = ((data.summary or {}).get("scenario", {}).get("name")
              or os.path.basename(os.path.abspath(directory)))
     text = report_html.page(title, data.summary, data.methods, figures, data.sweep, sweep_figure)

@@ -327,6 +327,11 @@ def pareto_scatter(sweep):
     return fig
 
 
+# Every figure name the report can draw (run figures in report order, then the sweep's).
+FIGURE_NAMES = ("path_3d", "tracking_error", "constraint_velocity", "manipulability", "joint_angles",
+                "joint_commands", "solve_time", "extra_columns", "pareto_scatter")
+
+
 def run_figures(directory, band_m=DEFAULT_BAND_M):
     """(name, caption, figure) of every figure a run directory supports, in report order."""
     methods = directory.logged_methods()

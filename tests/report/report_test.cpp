@@ -398,6 +398,9 @@ TEST_F(Report, PlotsWhatTheLogsHold) {
     fs::create_directories((dir / m["log"].get<std::string>()).parent_path());
     write_csv(dir / m["log"].get<std::string>(), out);
   }
+  // A figure of an earlier report that this directory no longer supports is removed with its page entry.
+  fs::create_directories(dir / "figures");
+  fs::copy_file(root_ / "both" / "figures" / "manipulability.png", dir / "figures" / "manipulability.png");
   const Result r = cli(root_, "report columns");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir / "figures" / "manipulability.png"));
