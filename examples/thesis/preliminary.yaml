@@ -12,6 +12,9 @@ task:
   period_s: 0.05                 # T of KC and SQP (thesis 4.2); the QP block sets its own
   duration_s: 40
   position_only: true            # S of eq 4.1
+  # The thesis imposes D V_c = v_d with no drift feedback (eqs 3.8, 3.28b, 3.84b; the feedback is its future
+  # work), so k_c = 0 here. --set task.constraint_feedback_per_s=4 (0.2 / T) switches it on (docs/methods.md).
+  constraint_feedback_per_s: 0
   trajectory:
     type: thesis_4_9             # about p(0) = FK(theta(0))
 plant:

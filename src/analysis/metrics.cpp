@@ -63,6 +63,15 @@ Metrics compute_metrics(const sim::Log& log) {
   m.vc = constraint_error(log.vc, log.vd);
   m.vc_end = constraint_error(log.vc_end, log.vd);
   m.vc_plant = constraint_error(log.vc_plant, log.vd);
+  if (log.drift.size() > 0) {
+    m.max_abs_drift = log.drift.cwiseAbs().maxCoeff();
+    m.final_abs_drift = log.drift.col(rows - 1).cwiseAbs().maxCoeff();
+    m.rms_drift = std::sqrt(log.drift.squaredNorm() / static_cast<double>(log.drift.size()));
+  }
+  if (log.rcm_error_m.size() > 0) {
+    m.max_rcm_error_m = log.rcm_error_m.maxCoeff();
+    m.rms_rcm_error_m = std::sqrt(log.rcm_error_m.squaredNorm() / static_cast<double>(log.rcm_error_m.size()));
+  }
   m.min_joint_margin_rad = log.min_joint_margin_rad.minCoeff();
   for (int k = 0; k < rows; ++k)
     for (int i = 0; i < log.dof(); ++i)

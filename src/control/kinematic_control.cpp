@@ -17,6 +17,7 @@ namespace {
 const task::TrackingProblem& validated(const task::TrackingProblem& problem, const KcSettings& settings) {
   problem.validate("");
   settings.validate(problem.task_rows(), "", "kc");
+  KinematicControl::check_supported(problem, settings);
   return problem;
 }
 
@@ -66,6 +67,27 @@ task::HolonomicConstraint stack_constraints(const task::TrackingProblem& problem
 
 }  // namespace
 
+void KinematicControl::check_supported(const task::TrackingProblem& problem, const KcSettings& settings) {
+  if (problem.remote_centre) {
+    if (!problem.constraints.empty())
+      throw Error({"", 0, "constraints." + problem.constraints.front().name},
+                  "KC takes one constrained link: a remote centre (frame " + std::to_string(problem.remote_centre->frame()) +
+                      ") together with holonomic constraints needs qp or sqp");
+    if (settings.k_b != 0.0 || settings.k_r != 0.0)
+      throw Error({"", 0, "remote_centre"},
+                  "KC with a remote centre does not climb w_b or w_r (their gradients for that constraint are not derived): "
+                  "set k_b and k_r to 0, or use qp or sqp");
+    return;
+  }
+  for (const auto& c : problem.constraints)
+    if (c.frame() != problem.constraints.front().frame())
+      throw Error({"", 0, "constraints." + c.name},
+                  "KC supports constraints on one link only; use qp or sqp (the constrained Jacobian of thesis 2.5 has one "
+                  "link b; constraint '" + problem.constraints.front().name + "' is on frame " +
+                      std::to_string(problem.constraints.front().frame()) + ", '" + c.name + "' on frame " +
+                      std::to_string(c.frame()) + ")");
+}
+
 KinematicControl::KinematicControl(const task::TrackingProblem& problem, const KcSettings& settings)
     : problem_(validated(problem, settings)),
       settings_(settings),
@@ -75,6 +97,9 @@ KinematicControl::KinematicControl(const task::TrackingProblem& problem, const K
       b_(stacked_.rows() > 0 ? stacked_.frame() : 0),
       m_(stacked_.rows()),
       constrained_(m_ > 0),
+      rcm_(problem_.remote_centre.has_value()),
+      k_c_(problem_.constraint_gain_per_s()),
+      drift_(problem_),
       kin_(*problem_.robot),
       Je_(kinematics::Matrix6X::Zero(6, n_)),
       tip_task_(problem_),
@@ -99,9 +124,33 @@ KinematicControl::KinematicControl(const task::TrackingProblem& problem, const K
       work_k_(Eigen::VectorXd::Zero(k_)),
       work_m_(Eigen::VectorXd::Zero(m_)) {
   if (constrained_) cj_.emplace(*problem_.robot, problem_.tip, stacked_, problem_.position_only);
+  if (rcm_) {
+    rcm_rows_.emplace(*problem_.robot, *problem_.remote_centre);
+    rcm_task_.emplace(k_, task::RemoteCentre::rows, n_, PseudoinverseSettings{settings.pinv_tolerance});
+    rcm_target_ = Eigen::VectorXd::Zero(task::RemoteCentre::rows);
+  }
 }
 
-void KinematicControl::reset() noexcept { tip_task_.reset(); }
+void KinematicControl::reset() noexcept {
+  tip_task_.reset();
+  drift_.reset();
+}
+
+void KinematicControl::remote_centre_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                                             Eigen::Ref<Eigen::VectorXd> u) {
+  kinematics::point_jacobian(*problem_.robot, kin_, problem_.tip, Je_);
+  tip_task_.evaluate(kin_, Je_, t_s);
+  u_p_ = settings_.kp_per_s.cwiseProduct(tip_task_.error()) + tip_task_.feedforward();  // eq 2.33
+  rcm_rows_->compute(kin_, true);
+  rcm_target_ = -k_c_ * rcm_rows_->error();  // J_rcm u = -k_c e
+  const Eigen::VectorXd* phi = nullptr;
+  if (settings_.k_joint_limits != 0.0) {
+    joint_limit_potential_gradient(problem_.robot->limits(), theta, grad_beta_);
+    grad_beta_ *= settings_.k_joint_limits;  // Table 3.4
+    phi = &grad_beta_;
+  }
+  rcm_task_->solve(tip_task_.jacobian(), u_p_, rcm_rows_->jacobian(), rcm_target_, phi, u);
+}
 
 void KinematicControl::unconstrained_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                                              Eigen::Ref<Eigen::VectorXd> u) {
@@ -139,6 +188,7 @@ void KinematicControl::constrained_command(const Eigen::Ref<const Eigen::VectorX
     c.vd.evaluate(t_s, vd_.segment(row, c.rows()));
     row += c.rows();
   }
+  drift_.add_correction(k_c_, vd_);  // constraint feedback at the start of the period
   rhs_ = v_p_;
   if (vd_.isZero(0.0)) {
     x0_.setZero();  // scleronomic (eq 3.4)
@@ -216,7 +266,9 @@ void KinematicControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, doub
   bool ok = theta.allFinite() && std::isfinite(t_s);
   if (ok) {
     kinematics::compute_forward(*problem_.robot, theta, kin_);
-    if (constrained_) constrained_command(theta, t_s, command.u);
+    if (constrained_) drift_.update(kin_, t_s);
+    if (rcm_) remote_centre_command(theta, t_s, command.u);
+    else if (constrained_) constrained_command(theta, t_s, command.u);
     else unconstrained_command(theta, t_s, command.u);
     ok = command.u.allFinite();
   }
@@ -235,6 +287,11 @@ void KinematicControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, doub
       work_m_ = vd_;
       work_m_.noalias() -= cj_->constraint_rows() * command.u.head(b_);
       info.constraint_residual = work_m_.norm();
+    }
+    if (rcm_) {
+      Eigen::Vector2d r = rcm_target_;
+      r.noalias() -= rcm_rows_->jacobian() * command.u;
+      info.constraint_residual = r.norm();
     }
   }
   info.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

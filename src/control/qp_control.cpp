@@ -32,7 +32,9 @@ QpControl::QpControl(const task::TrackingProblem& problem, const QpSettings& set
       settings_(settings),
       n_(problem_.dof()),
       k_(problem_.task_rows()),
-      m_(problem_.constraint_rows()),
+      m_(problem_.constraint_rows() + problem_.remote_centre_rows()),
+      k_c_(problem_.constraint_gain_per_s()),
+      drift_(problem_),
       kin_(*problem_.robot),
       tip_task_(problem_),
       model_(problem_, settings.alpha_b, settings.alpha_r, settings.derivatives, settings.fd_delta_rad),
@@ -53,10 +55,13 @@ QpControl::QpControl(const task::TrackingProblem& problem, const QpSettings& set
       upper_(Eigen::VectorXd::Zero(n_)),
       g_elastic_(Eigen::VectorXd::Zero(n_)),
       work_eq_(Eigen::VectorXd::Zero(k_ + m_)),
-      no_rhs_(Eigen::VectorXd::Zero(0)) {}
+      no_rhs_(Eigen::VectorXd::Zero(0)) {
+  if (problem_.remote_centre) rcm_rows_.emplace(*problem_.robot, *problem_.remote_centre);
+}
 
 void QpControl::reset() noexcept {
   cold_start_ = true;
+  drift_.reset();
   tip_task_.reset();
 }
 
@@ -86,6 +91,15 @@ void QpControl::build(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s
     E_.block(row, 0, A.rows(), A.cols()) = A;  // eq 3.28b; the columns after b stay 0
     constraint.vd.evaluate(t_s, e_.segment(row, A.rows()));
     row += static_cast<int>(A.rows());
+  }
+  if (model_.constraint_count() > 0) {
+    drift_.update(kin_, t_s);
+    drift_.add_correction(k_c_, e_.segment(k_, drift_.rows()));  // constraint feedback
+  }
+  if (rcm_rows_) {
+    rcm_rows_->compute(kin_, true);
+    E_.middleRows(row, task::RemoteCentre::rows) = rcm_rows_->jacobian();  // J_rcm u = -k_c e
+    e_.segment(row, task::RemoteCentre::rows) = -k_c_ * rcm_rows_->error();
   }
   command_box(problem_.robot->limits(), theta, problem_.period_s, lower_, upper_);  // eqs 3.28c-d
   if (!model_.weighted()) {

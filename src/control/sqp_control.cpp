@@ -50,7 +50,10 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
 
 std::string SqpController::name() const { return settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt"; }
 
-void SqpController::reset() noexcept { own_.reset_hessian(); }
+void SqpController::reset() noexcept {
+  own_.reset_hessian();
+  nlp_.reset();
+}
 
 void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                          const Eigen::Ref<const Eigen::VectorXd>& u_prev, Command& command) noexcept {

@@ -25,7 +25,10 @@ SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSe
       n_(problem.dof()),
       rows_track_(3),
       rows_constraints_(problem.constraint_rows()),
+      rows_rcm_(problem.remote_centre_rows()),
+      k_c_(problem.constraint_gain_per_s()),
       ws_(*problem.robot),
+      drift_(problem),
       tip_volume_(3, problem.dof()),
       tip_J_(kinematics::Matrix6X::Zero(6, n_)),
 
@@ -33,12 +36,14 @@ SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSe
       u_prev_(Eigen::VectorXd::Zero(n_)),
       theta_next_(Eigen::VectorXd::Zero(n_)),
       vd_(Eigen::VectorXd::Zero(rows_constraints_)),
+      vd_integral_(Eigen::VectorXd::Zero(rows_constraints_)),
       residual_(Eigen::VectorXd::Zero(rows_constraints_)),
       rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)),
       pd_next_m_(Eigen::Vector3d::Zero()),
       period_s_(problem.period_s) {
   constrained_.reserve(problem.constraints.size());
   for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, true);
+  if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);
 }
 
 void SqpStepProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
@@ -52,7 +57,17 @@ void SqpStepProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
   int row = 0;
   for (const auto& c : problem_.constraints) {
     c.vd.evaluate(t_next, vd_.segment(row, c.rows()));
+    c.vd.integrate(t_s, t_next, vd_integral_.segment(row, c.rows()));
     row += c.rows();
+  }
+  if (rows_constraints_ > 0) {
+    kinematics::compute_forward(*problem_.robot, theta, ws_);
+    drift_.update(ws_, t_s);
+    if (k_c_ != 0.0) {  // constraint feedback at the end of the period (header)
+      vd_ += k_c_ * vd_integral_;
+      drift_.add_correction(k_c_, vd_);
+      vd_ /= 1.0 + k_c_ * period_s_;
+    }
   }
   command_box(problem_.robot->limits(), theta, period_s_, lower, upper);
   const double eps = settings_.epsilon_radps;
@@ -114,6 +129,11 @@ double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eige
     block.leftCols(b) += T * dAu.leftCols(b);
     row += m;
   }
+  if (rcm_rows_) {  // e_rcm(theta + uT) = 0, d/du = T J_rcm(theta + uT)
+    rcm_rows_->compute(ws_, true);
+    c.segment(row, rows_rcm_) = rcm_rows_->error();
+    jacobian.middleRows(row, rows_rcm_) = T * rcm_rows_->jacobian();
+  }
   return f;
 }
 
@@ -130,6 +150,10 @@ void SqpStepProblem::residuals(const Eigen::Ref<const Eigen::VectorXd>& u, doubl
     r -= vd_.segment(row, cj.m());
     constraint = std::max(constraint, r.lpNorm<Eigen::Infinity>());
     row += cj.m();
+  }
+  if (rcm_rows_) {
+    rcm_rows_->compute(ws_, false);
+    constraint = std::max(constraint, rcm_rows_->error().lpNorm<Eigen::Infinity>());
   }
 }
 

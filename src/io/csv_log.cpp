@@ -87,6 +87,8 @@ std::string log_csv_text(const sim::Log& log) {
     col(log.vc_end, m);
     col(log.vc_plant, m);
     col(log.vd, m);
+    col(log.drift, m);
+    if (log.has_remote_centre()) scalar(log.rcm_error_m[k]);
     scalar(log.w_b[k]);
     scalar(log.w_r[k]);
     col(log.theta_rad, n);
@@ -165,6 +167,8 @@ std::vector<std::string> log_csv_header(const sim::Log& log) {
   add_indexed(h, "vc_end", m);
   add_indexed(h, "vc_plant", m);
   add_indexed(h, "vd", m);
+  add_indexed(h, "drift", m);
+  if (log.has_remote_centre()) h.push_back("rcm_error_m");
   h.insert(h.end(), {"w_b", "w_r"});
   add_indexed(h, "theta", n);
   add_indexed(h, "theta_meas", n);

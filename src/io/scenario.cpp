@@ -3,6 +3,8 @@
 
 #include <filesystem>
 
+#include "holotrack/control/kinematic_control.hpp"
+
 #include "scenario_sections.hpp"
 
 namespace holotrack::io {
@@ -40,6 +42,8 @@ void validate_problem(const Scenario& s, const YamlNode& root) {
     const YamlNode task = root.child("task");
     if (key == "period_s") task.child("period_s").fail(e.message());
     if (key.rfind("constraints", 0) == 0 && task.find("constraints")) task.child("constraints").fail(e.message());
+    if (key.rfind("remote_centre", 0) == 0 && task.find("remote_centre")) task.child("remote_centre").fail(e.message());
+    if (key == "constraint_feedback_per_s" && task.find(key)) task.child(key).fail(e.message());
     if (key.rfind("limits", 0) == 0) {
       const YamlNode model = root.child("model");
       const auto limits = model.find("limits");
@@ -48,6 +52,23 @@ void validate_problem(const Scenario& s, const YamlNode& root) {
       model.child("urdf").fail(e.message() + "; give model.limits.velocity_max_radps");
     }
     root.fail(e.message());
+  }
+}
+
+// What a method cannot take of the task (KC: constraints on one link only) is refused at the method's type, naming
+// the task key it conflicts with.
+void check_method_support(const Scenario& s, const YamlNode& root) {
+  const auto methods = root.find("methods");
+  if (!methods) return;
+  const auto items = methods->items();
+  for (std::size_t i = 0; i < s.methods.size() && i < items.size(); ++i) {
+    const auto& method = s.methods[i];
+    if (method.kind != control::MethodKind::Kc) continue;
+    try {
+      control::KinematicControl::check_supported(s.problem, method.kc);
+    } catch (const Error& e) {
+      items[i].renamed("methods." + method.label).child("type").fail(e.message() + " (task." + e.where().key + ")");
+    }
   }
 }
 
@@ -77,6 +98,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   if (const auto methods = root.find("methods")) s.methods = detail::read_methods(*methods, s.problem.task_rows());
 
   validate_problem(s, root);
+  check_method_support(s, root);
   return s;
 }
 

@@ -1,6 +1,7 @@
 // The scenario's task section: sampling period, duration, the desired tip trajectory and the constraints.
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <map>
 
 #include "holotrack/kinematics/forward.hpp"
@@ -186,10 +187,66 @@ void warn_singular_start(const YamlNode& item, const task::TrackingProblem& prob
                          (std::string(name) == "w_b" ? " (the position Jacobian of F_b over joints 1..b loses rank)" : ""));
 }
 
+// task.remote_centre: the tool shaft [shaft_start, shaft_end] on one link and the trocar it must pass through,
+// given in the base frame or as the distance along the shaft from shaft_start at the start configuration.
+task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& robot, const kinematics::Workspace& start,
+                                      std::vector<std::string>& warnings) {
+  node.expect_map();
+  node.check_keys({"name", "link", "frame", "shaft_start_m", "shaft_start_mm", "shaft_end_m", "shaft_end_mm", "trocar_m",
+                   "trocar_mm", "trocar_along_shaft_m", "trocar_along_shaft_mm"});
+  task::RemoteCentre rcm;
+  if (const auto name = node.find("name")) rcm.name = name->as_string();
+  const auto start_unit = node.child_unit(length_keys("shaft_start"));
+  const auto end_unit = node.child_unit(length_keys("shaft_end"));
+  const Eigen::Vector3d p1 = start_unit.node.as_vector(3, start_unit.to_si), p2 = end_unit.node.as_vector(3, end_unit.to_si);
+  const auto link = node.find("link"), frame = node.find("frame");
+  if (link && frame) frame->fail("expected either link or frame, got both");
+  if (link) {
+    at_node(*link, [&] {
+      rcm.shaft_start = robot.point_on_link(rcm.name + "_shaft_start", link->as_string(), p1);
+      rcm.shaft_end = robot.point_on_link(rcm.name + "_shaft_end", link->as_string(), p2);
+    });
+  } else if (frame) {
+    const int f = static_cast<int>(frame->as_integer(0, robot.dof()));
+    rcm.shaft_start = robot.point_on_frame(rcm.name + "_shaft_start", f, p1);
+    rcm.shaft_end = robot.point_on_frame(rcm.name + "_shaft_end", f, p2);
+  } else {
+    node.fail("missing key: expected link (the tool's link name) or frame (a joint frame index)");
+  }
+  const double length = (p2 - p1).norm();
+  if (!(length >= 1e-3)) end_unit.node.fail("expected a shaft at least 1 mm long, got " + format_number(1e3 * length) + " mm");
+  if (rcm.frame() < task::RemoteCentre::rows + 1)
+    node.fail("expected the shaft on frame 3 or later (its 2 rows need m < b, thesis 2.5), got frame " +
+              std::to_string(rcm.frame()));
+  const Eigen::Vector3d start_p1 = kinematics::point_position_m(start, rcm.shaft_start);
+  const Eigen::Vector3d start_p2 = kinematics::point_position_m(start, rcm.shaft_end);
+  const auto trocar = node.find_unit(length_keys("trocar"));
+  const auto along = node.find_unit(length_keys("trocar_along_shaft"));
+  if (trocar && along) along->node.fail("expected either " + trocar->node.key() + " or " + along->node.key() + ", got both");
+  if (trocar) {
+    rcm.trocar_m = trocar->node.as_vector(3, trocar->to_si);
+  } else if (along) {
+    const double d = along->node.as_number() * along->to_si;
+    if (!(d >= 0.0 && d <= length))
+      along->node.fail("expected a distance in [0, " + format_number(length) + "] m along the shaft, got " + format_number(d));
+    rcm.trocar_m = start_p1 + d * (start_p2 - start_p1).normalized();
+  } else {
+    node.fail("missing key: expected trocar_m|trocar_mm (base frame) or trocar_along_shaft_m|_mm");
+  }
+  // Off the shaft at the start: the first steps will pull the shaft onto the trocar.
+  const Eigen::Vector3d s = (start_p2 - start_p1).normalized(), r = rcm.trocar_m - start_p1;
+  const double gap = (r - std::clamp(s.dot(r), 0.0, length) * s).norm();
+  if (gap > kStartGapWarning_m)
+    warnings.push_back(node.key() + ": the trocar is " + format_number(1e3 * gap, 4) +
+                       " mm from the tool shaft at the start configuration");
+  return rcm;
+}
+
 }  // namespace
 
 void read_task(const YamlNode& task_node, const std::string& folder, Scenario& out) {
-  task_node.check_keys({"period_s", "duration_s", "position_only", "trajectory", "constraints"});
+  task_node.check_keys(
+      {"period_s", "duration_s", "position_only", "trajectory", "constraints", "constraint_feedback_per_s", "remote_centre"});
   task::TrackingProblem& problem = out.problem;
 
   const YamlNode period = task_node.child("period_s");
@@ -202,6 +259,12 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
     out.warnings.push_back(period.key() + ": the period " + format_number(problem.period_s) + " s is longer than the duration " +
                            format_number(out.duration_s) + " s");
   if (const auto p = task_node.find("position_only")) problem.position_only = p->as_bool();
+  problem.constraint_feedback_per_s.reset();  // default: k_c = 0.2 / T of the method that runs
+  if (const auto k = task_node.find("constraint_feedback_per_s")) {
+    const double value = k->as_number();
+    if (!(value >= 0.0)) k->fail("expected a constraint feedback gain k_c >= 0 1/s (0: off), got " + format_number(value));
+    problem.constraint_feedback_per_s = value;
+  }
 
   // p(0) = FK(theta(0)) (eqs 4.9, 4.15): every trajectory is placed relative to the start tip position.
   kinematics::Workspace ws(*problem.robot);
@@ -224,6 +287,9 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
       }
     }
   }
+  problem.remote_centre.reset();
+  if (const auto rcm = task_node.find("remote_centre"))
+    if (!rcm->is_null()) problem.remote_centre = read_remote_centre(*rcm, *problem.robot, ws, out.warnings);
 }
 
 }  // namespace holotrack::io::detail

@@ -16,6 +16,7 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
       n_(problem.dof()),
       m_(problem.constraint_rows()),
       kin_(*problem.robot),
+      drift_(problem),
       tip_volume_(problem.task_rows(), problem.dof()),
       tip_jacobian_(kinematics::Matrix6X::Zero(6, problem.dof())),
       command_(problem.dof()),
@@ -35,13 +36,15 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
   constrained_.reserve(problem.constraints.size());
   for (const auto& c : problem.constraints)
     constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
+  if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);
 }
 
 Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s) {
   plant_->reset(theta0_rad);
   controller_->reset();
   u_prev_.setZero();
-  Log log(row_count(duration_s, period_s_), n_, m_);
+  drift_.reset();
+  Log log(row_count(duration_s, period_s_), n_, m_, rcm_rows_.has_value());
   log.label = controller_->name();
   log.controller = controller_->name();
   log.plant = plant_->name();
@@ -100,6 +103,14 @@ void ClosedLoop::step(Log& log, int row) noexcept {
   log.pe_m.col(row) = kinematics::point_position_m(kin_, tip) + tip_offset;
   log.e_m.col(row) = pd_ - log.pe_m.col(row);
   log.d_m.col(row) = tip_offset;
+  if (m_ > 0) {  // at the true angles
+    drift_.update(kin_, t);
+    log.drift.col(row) = drift_.drift();
+  }
+  if (rcm_rows_) {
+    rcm_rows_->compute(kin_, false);
+    log.rcm_error_m[row] = rcm_rows_->segment_distance_m();
+  }
   if (exact_measurement && !constrained_.empty()) {  // computed at these angles for vc just above
     log.w_b[row] = constrained_.front().w_b();       // eq 2.68
     log.w_r[row] = constrained_.front().w_r();       // eq 2.69

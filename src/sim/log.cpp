@@ -4,7 +4,7 @@
 
 namespace holotrack::sim {
 
-Log::Log(int rows, int dof, int constraint_rows)
+Log::Log(int rows, int dof, int constraint_rows, bool remote_centre)
     : velocity_max(Eigen::VectorXd::Zero(dof)),
       t_s(Eigen::VectorXd::Zero(rows)),
       pd_m(Eigen::Matrix3Xd::Zero(3, rows)),
@@ -16,6 +16,8 @@ Log::Log(int rows, int dof, int constraint_rows)
       vc_end(Eigen::MatrixXd::Zero(constraint_rows, rows)),
       vc_plant(Eigen::MatrixXd::Zero(constraint_rows, rows)),
       vd(Eigen::MatrixXd::Zero(constraint_rows, rows)),
+      drift(Eigen::MatrixXd::Zero(constraint_rows, rows)),
+      rcm_error_m(Eigen::VectorXd::Zero(remote_centre ? rows : 0)),
       w_b(Eigen::VectorXd::Zero(rows)),
       w_r(Eigen::VectorXd::Zero(rows)),
       theta_rad(Eigen::MatrixXd::Zero(dof, rows)),

@@ -17,6 +17,17 @@ void ConstraintVelocity::evaluate(double t_s, Eigen::Ref<Eigen::VectorXd> vd) co
   vd = offset + amplitude * std::sin(omega_radps * t_s + phase_rad);
 }
 
+void ConstraintVelocity::integrate(double t0_s, double t1_s, Eigen::Ref<Eigen::VectorXd> displacement) const {
+  const double dt = t1_s - t0_s;
+  if (omega_radps == 0.0) {
+    displacement = (offset + amplitude * std::sin(phase_rad)) * dt;
+    return;
+  }
+  // int sin(w t + phi) dt = (cos(w t0 + phi) - cos(w t1 + phi)) / w
+  const double s = (std::cos(omega_radps * t0_s + phase_rad) - std::cos(omega_radps * t1_s + phase_rad)) / omega_radps;
+  displacement = offset * dt + amplitude * s;
+}
+
 void validate(const HolonomicConstraint& c, bool position_only, const std::string& source) {
   const std::string key = "constraints." + c.name;
   const int m = c.rows();

@@ -18,9 +18,19 @@ void TrackingProblem::validate(const std::string& source) const {
   if (!std::isfinite(period_s) || !(period_s > 0.0))
     throw Error({source, 0, "period_s"}, "expected a sampling period T > 0 s, got " + std::to_string(period_s));
   for (const auto& c : constraints) task::validate(c, position_only, source);
-  if (constraint_rows() >= dof())
-    throw Error({source, 0, "constraints"}, "expected fewer constraint rows than joints, got " +
-                                                std::to_string(constraint_rows()) + " for " + std::to_string(dof()));
+  if (remote_centre) {
+    task::validate(*remote_centre, source);
+    if (remote_centre->frame() > dof())
+      throw Error({source, 0, "remote_centre"}, "the shaft's frame is not on the chain");
+  }
+  const int rows = constraint_rows() + remote_centre_rows();
+  if (rows >= dof())
+    throw Error({source, 0, "constraints"}, "expected fewer constraint rows than joints (thesis 2.5: m < n), got " +
+                                                std::to_string(rows) + " for " + std::to_string(dof()) +
+                                                (remote_centre ? " (the remote centre counts 2)" : ""));
+  if (constraint_feedback_per_s && !(std::isfinite(*constraint_feedback_per_s) && *constraint_feedback_per_s >= 0.0))
+    throw Error({source, 0, "constraint_feedback_per_s"},
+                "expected a constraint feedback gain k_c >= 0 1/s, got " + std::to_string(*constraint_feedback_per_s));
   for (int i = 0; i < dof(); ++i)
     if (!std::isfinite(robot->limits().velocity_max[i]))
       throw Error({source, 0, "limits.velocity_max[" + std::to_string(i + 1) + "]"},

@@ -1,6 +1,7 @@
 #pragma once
 // The thesis 4.5 problem on Baxter (b = 4, constraint point 0.05 m from F_4, D = [1 0 0 0 0 0]),
-// shared by the controller tests.
+// shared by the controller tests. As in the thesis, without the constraint feedback (k_c = 0): tests of the
+// feedback set constraint_feedback_per_s themselves.
 #include <memory>
 #include <numbers>
 
@@ -23,6 +24,7 @@ inline task::TrackingProblem thesis_4_5_problem(double period_s = 0.05, bool wit
   p.tip = tip_point(*p.robot);
   p.position_only = true;
   p.period_s = period_s;
+  p.constraint_feedback_per_s = 0.0;
   if (with_constraint) {
     task::HolonomicConstraint c;
     c.name = "plane";

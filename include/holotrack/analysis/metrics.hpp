@@ -46,6 +46,15 @@ struct Metrics {
   ConstraintError vc;                 // algorithm level, A(theta) u (KC and QP meet eq 3.28b here)
   ConstraintError vc_end;             // end of period, A(theta + u T) u (SQP meets eq 3.84b here)
   ConstraintError vc_plant;           // the arm's mean constraint velocity over each period
+  // Drift of the constraint points along D (sim::Log::drift, m or rad): max over rows and constraint rows of
+  // |drift|, the largest |drift| of the last row, and sqrt(mean drift^2) over rows x constraint rows (0 without
+  // constraints).
+  double max_abs_drift = 0.0;
+  double final_abs_drift = 0.0;
+  double rms_drift = 0.0;
+  // Remote centre: distance of the trocar from the shaft (sim::Log::rcm_error_m), max and RMS over the rows.
+  double max_rcm_error_m = 0.0;
+  double rms_rcm_error_m = 0.0;
   double min_joint_margin_rad = 0.0;  // min over the run of the distance to the nearest position limit
   double max_velocity_ratio = 0.0;    // max_k max_i |u_i| / v_max_i
   SolveTimeStats solve_us;

@@ -21,17 +21,25 @@
 //    climbs w_b through the task null space and keeps both equalities.
 // Velocity limits (Table 3.4): Clamp clips each joint to +-v_max (the thesis); Scale divides u by
 // max(1, max_i |u_i| / v_max_i), keeping its direction. Then control::guard_command (one-period joint-limit box). J^+ is control::Pseudoinverse (damped near singularities, see pseudoinverse.hpp).
+// Constraint feedback (constraint_feedback.hpp): v_d is replaced by v_d(t) + k_c drift(theta), the drift measured
+// at the start of the period, where KC imposes the constraint.
+// Remote centre (remote_centre_rows.hpp) on its own, without holonomic constraints: A = J_rcm over all n joints
+// (b = n), v = -k_c e, solved by VelocityConstrainedTask; k_b and k_r must be 0 (w_b and w_r of that constraint are
+// not derived), K_0 is kept.
 // StepInfo: tracking_residual_m = |J_Ae u - u_p|, constraint_residual = |A u_1..b - v_d| at the returned u;
 // status Solved, or Fallback (u = 0, then guarded) when theta, t or the computed u is not finite.
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
 
+#include "holotrack/control/constraint_feedback.hpp"
 #include "holotrack/control/controller.hpp"
 #include "holotrack/control/manipulability_model.hpp"
 #include "holotrack/control/pseudoinverse.hpp"
+#include "holotrack/control/remote_centre_rows.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/control/tip_task.hpp"
+#include "holotrack/control/velocity_constrained_task.hpp"
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
 
@@ -40,8 +48,12 @@ namespace holotrack::control {
 class KinematicControl final : public Controller {
  public:
   // Validates the problem and the settings; throws holotrack::Error for invalid ones and when the constraints sit
-  // on more than one link ("KC supports constraints on one link only; use qp or sqp") or, stacked, are dependent.
+  // on more than one link ("KC supports constraints on one link only; use qp or sqp") or, stacked, are dependent,
+  // and for a remote centre together with holonomic constraints or with k_b, k_r != 0.
   KinematicControl(const task::TrackingProblem& problem, const KcSettings& settings);
+  // The problem-side rules above, without building anything (for scenario checks). Throws holotrack::Error with a
+  // key relative to the task ("constraints.<name>", "remote_centre").
+  static void check_supported(const task::TrackingProblem& problem, const KcSettings& settings);
 
   std::string name() const override { return "kc"; }
   void step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
@@ -52,12 +64,15 @@ class KinematicControl final : public Controller {
   // J_Ae (no constraint) or J_r (constrained) and its damping.
   bool velocity_limited() const { return velocity_limited_; }
   const Eigen::VectorXd& task_velocity() const { return u_p_; }
-  const Pseudoinverse& task_pseudoinverse() const { return constrained_ ? pinv_r_ : pinv_e_; }
+  const Pseudoinverse& task_pseudoinverse() const {
+    return rcm_ ? rcm_task_->task_pseudoinverse() : constrained_ ? pinv_r_ : pinv_e_;
+  }
   const KcSettings& settings() const { return settings_; }
 
  private:
   void unconstrained_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, Eigen::Ref<Eigen::VectorXd> u);
   void constrained_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, Eigen::Ref<Eigen::VectorXd> u);
+  void remote_centre_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, Eigen::Ref<Eigen::VectorXd> u);
   void limit_velocity(const Eigen::Ref<const Eigen::VectorXd>& theta, Eigen::Ref<Eigen::VectorXd> u);
 
   task::TrackingProblem problem_;
@@ -65,6 +80,12 @@ class KinematicControl final : public Controller {
   task::HolonomicConstraint stacked_;  // the constraints of link b as one, at the first one's point (0 rows: none)
   int n_, k_, b_, m_;
   bool constrained_;
+  bool rcm_;
+  double k_c_;  // constraint feedback gain (1/s)
+  ConstraintDrift drift_;
+  std::optional<RemoteCentreRows> rcm_rows_;
+  std::optional<VelocityConstrainedTask> rcm_task_;
+  Eigen::VectorXd rcm_target_;
   kinematics::Workspace kin_;
   kinematics::Matrix6X Je_;
   TipTask tip_task_;

@@ -21,12 +21,18 @@
 // a non-finite theta or t, or a solver failure, returns Fallback with u = 0 (guarded).
 // StepInfo: iterations of the solver(s); tracking_residual_m = |J_Ae u - (p_d' + k_1 e_p)| and
 // constraint_residual = |A u_1..b - v_d| (all constraints) at the returned u.
+// Constraint feedback (constraint_feedback.hpp): v_d,c(t) + k_c drift_c(theta) on the right of eq 3.28b, the drift
+// measured at the start of the period, where the QP imposes the constraint. A remote centre adds the 2 rows
+// J_rcm(theta) u = -k_c e(theta) (remote_centre_rows.hpp: its linearisation with the feedback gain).
 // At most max_dof joints (the eigen-decomposition uses fixed-capacity storage to stay allocation-free).
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <optional>
 
+#include "holotrack/control/constraint_feedback.hpp"
 #include "holotrack/control/controller.hpp"
 #include "holotrack/control/manipulability_model.hpp"
+#include "holotrack/control/remote_centre_rows.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/control/tip_task.hpp"
 #include "holotrack/kinematics/workspace.hpp"
@@ -69,7 +75,10 @@ class QpControl final : public Controller {
 
   task::TrackingProblem problem_;
   QpSettings settings_;
-  int n_, k_, m_;
+  int n_, k_, m_;  // m_: constraint rows, with the remote centre's
+  double k_c_;     // constraint feedback gain (1/s)
+  ConstraintDrift drift_;
+  std::optional<RemoteCentreRows> rcm_rows_;
   kinematics::Workspace kin_;
   TipTask tip_task_;
   ManipulabilityModel model_;

@@ -4,11 +4,20 @@
 //   s.t. p_d(t + T) - FK(theta + uT) = 0                                                        (3.84a)
 //        D Phi_cb J_b(theta + uT) u_1..b = v_d(t + T)   for every constraint                    (3.84b)
 //        lower <= u <= upper  (velocity limits, one-period joint-limit box, trust box, 3.84c-d)
+//        e_rcm(theta + uT) = 0                          the remote centre, 2 rows (remote_centre_rows.hpp)
+// Constraint feedback (constraint_feedback.hpp) is imposed where SQP imposes the constraint, at the end of the
+// period: D V_c(theta + uT) = v_d(t + T) + k_c drift(t + T), with the drift at t + T predicted to first order from
+// the one measured at theta, drift + int_t^{t+T} v_d - T D V_c; solved for D V_c this is the target
+//   (v_d(t + T) + k_c (drift + int_t^{t+T} v_d)) / (1 + k_c T)
+// on the right of eq 3.84b (k_c = 0: eq 3.84b as printed).
 // Both indexes are evaluated at the whole theta + uT (w_r depends on theta_2..b through the
 // constraint too). Without constraints the objective is -w of the tip (Table 3.4).
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
+#include "holotrack/control/constraint_feedback.hpp"
+#include "holotrack/control/remote_centre_rows.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
@@ -29,7 +38,8 @@ class SqpStepProblem final : public solvers::SmoothProblem {
                 Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper);
 
   int variables() const override { return n_; }
-  int equalities() const override { return rows_track_ + rows_constraints_; }
+  int equalities() const override { return rows_track_ + rows_constraints_ + rows_rcm_; }
+  void reset() { drift_.reset(); }  // a new run: the drift reference restarts
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad,
                   Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
 
@@ -40,12 +50,15 @@ class SqpStepProblem final : public solvers::SmoothProblem {
  private:
   const task::TrackingProblem& problem_;
   SqpSettings settings_;
-  int n_, rows_track_, rows_constraints_;
+  int n_, rows_track_, rows_constraints_, rows_rcm_;
+  double k_c_;
   kinematics::Workspace ws_;
+  ConstraintDrift drift_;
+  std::optional<RemoteCentreRows> rcm_rows_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;
   manipulability::GramVolume tip_volume_;
   kinematics::Matrix6X tip_J_;
-  Eigen::VectorXd theta_, u_prev_, theta_next_, vd_, residual_;
+  Eigen::VectorXd theta_, u_prev_, theta_next_, vd_, vd_integral_, residual_;
   Eigen::MatrixXd rows_derivative_;  // (dA/dq_j) u_1..b of one constraint, m x n
   Eigen::Vector3d pd_next_m_;
   double period_s_;

@@ -6,10 +6,13 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "holotrack/control/constraint_feedback.hpp"
 #include "holotrack/control/controller.hpp"
+#include "holotrack/control/remote_centre_rows.hpp"
 #include "holotrack/control/method.hpp"
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/kinematics/workspace.hpp"
@@ -22,7 +25,8 @@ namespace holotrack::sim {
 // One closed-loop run, column k = row k (struct of arrays, sized once). Units in the names; m = total
 // constraint rows (stacked in the order of problem.constraints), n = joints.
 struct Log {
-  Log(int rows, int dof, int constraint_rows);
+  Log(int rows, int dof, int constraint_rows, bool remote_centre = false);
+  bool has_remote_centre() const { return rcm_error_m.size() > 0; }
   int rows() const { return static_cast<int>(t_s.size()); }
   int dof() const { return static_cast<int>(theta_rad.rows()); }
   int constraint_rows() const { return static_cast<int>(vc.rows()); }
@@ -45,6 +49,9 @@ struct Log {
   Eigen::MatrixXd vc_end;          // A(theta_meas + u T) u: at the end of the period, where SQP meets eq 3.84b
   Eigen::MatrixXd vc_plant;        // A(theta_mid) (theta_true(t_k+T) - theta_true(t_k)) / T: what the arm did
   Eigen::MatrixXd vd;              // v_d(t_k)
+  Eigen::MatrixXd drift;           // drift of each constraint point along D at true theta (control::ConstraintDrift;
+                                   // m, or rad for rotation rows), reference started at the true start pose
+  Eigen::VectorXd rcm_error_m;     // distance of the trocar from the tool shaft at true theta (empty without an RCM)
   Eigen::VectorXd w_b, w_r;        // eqs 2.68-2.69 of the first constraint at true theta; without constraints
                                    // both are w(S J_e) of the tip (J_r = S J_e when m = 0)
   Eigen::MatrixXd theta_rad;       // true joint angles (n x rows)
@@ -83,6 +90,8 @@ class ClosedLoop {
   int n_, m_;
   kinematics::Workspace kin_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;
+  control::ConstraintDrift drift_;  // at the true angles, for the log
+  std::optional<control::RemoteCentreRows> rcm_rows_;
   manipulability::GramVolume tip_volume_;
   kinematics::Matrix6X tip_jacobian_;
   control::Command command_;

@@ -19,6 +19,8 @@ struct ConstraintVelocity {
   static ConstraintVelocity zero(int rows);
   bool is_scleronomic() const;  // constant in time (eq 2.36)
   void evaluate(double t_s, Eigen::Ref<Eigen::VectorXd> vd) const;
+  // int_{t0}^{t1} v_d dt in closed form (m or rad per row): what the constrained directions should have moved.
+  void integrate(double t0_s, double t1_s, Eigen::Ref<Eigen::VectorXd> displacement) const;
 };
 
 struct HolonomicConstraint {

@@ -1,10 +1,12 @@
 #pragma once
 // A tracking problem: everything a controller is configured from (thesis chapter 3).
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "holotrack/model/robot.hpp"
 #include "holotrack/task/constraint.hpp"
+#include "holotrack/task/remote_centre.hpp"
 #include "holotrack/task/trajectory.hpp"
 
 namespace holotrack::task {
@@ -16,10 +18,18 @@ struct TrackingProblem {
   std::vector<HolonomicConstraint> constraints;
   std::shared_ptr<const Trajectory> trajectory;
   double period_s = 0.05;  // T
+  std::optional<RemoteCentre> remote_centre;  // a trocar the tool shaft must pass through (2 more constraint rows)
+  // k_c (1/s) of the constraint feedback D V_c = v_d + k_c (drift), docs/methods.md; unset: the default
+  // default_feedback_fraction / T; 0 switches it off.
+  std::optional<double> constraint_feedback_per_s;
+  static constexpr double default_feedback_fraction = 0.2;  // k_c T: the drift decays by 20 % per period
+
+  double constraint_gain_per_s() const { return constraint_feedback_per_s.value_or(default_feedback_fraction / period_s); }
 
   int dof() const { return robot->dof(); }
   int task_rows() const { return position_only ? 3 : 6; }
-  int constraint_rows() const;  // sum of m over constraints
+  int constraint_rows() const;  // sum of m over constraints (holonomic ones; the RCM's rows are not included)
+  int remote_centre_rows() const { return remote_centre ? RemoteCentre::rows : 0; }
   // Throws holotrack::Error (file, key) when T <= 0, a constraint is infeasible (2.5), etc.
   void validate(const std::string& source) const;
 };

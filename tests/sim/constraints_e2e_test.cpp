@@ -1,0 +1,101 @@
+// End-to-end outcomes of the constraint features on the example scenarios, in the closed loop:
+//  * the constraint feedback (control/constraint_feedback.hpp) removes at least half of the constraint point's drift
+//    on the noisy kinematic plant (thesis 4.5 study with 1 mrad of angle noise);
+//  * the remote centre (examples/rcm_trocar.yaml) keeps the tool shaft within 1 mm of the trocar with every method;
+//  * two holonomic constraints on different links: QP and SQP meet both, KC refuses them naming the key.
+#include <gtest/gtest.h>
+
+#include "holotrack/analysis/metrics.hpp"
+#include "holotrack/error.hpp"
+#include "holotrack/io/scenario.hpp"
+#include "holotrack/sim/run.hpp"
+
+namespace holotrack {
+namespace {
+
+std::string example_path(const std::string& name) { return std::string(HOLOTRACK_SOURCE_DIR) + "/examples/" + name + ".yaml"; }
+
+const control::MethodSpec& method_named(const io::Scenario& s, const std::string& label) {
+  for (const auto& m : s.methods)
+    if (m.label == label) return m;
+  throw std::runtime_error("no method " + label);
+}
+
+analysis::Metrics run_metrics(const io::Scenario& s, const std::string& label) {
+  return analysis::compute_metrics(sim::run(s, method_named(s, label), sim::default_controller_factory()));
+}
+
+TEST(ConstraintFeedback, HalvesTheDriftOnTheNoisyPlant) {
+  // 20 s of the thesis 4.5 study on its kinematic plant (lag, latency, 14-bit encoders) with 1 mrad of white noise
+  // on the measured angles. Off: k_c = 0 (the thesis); on: the default 0.2 / T = 4 1/s.
+  const std::vector<std::pair<std::string, std::string>> common{{"task.duration_s", "20"}, {"plant.angle_noise_rad", "0.001"}};
+  auto off = common, on = common;
+  off.emplace_back("task.constraint_feedback_per_s", "0");
+  on.emplace_back("task.constraint_feedback_per_s", "4");
+  const auto s_off = io::load_scenario(example_path("thesis/scleronomic_experiment"), off);
+  const auto s_on = io::load_scenario(example_path("thesis/scleronomic_experiment"), on);
+  for (const std::string label : {"kc_kb5_kr10", "sqp_a090"}) {
+    SCOPED_TRACE(label);
+    const auto m_off = run_metrics(s_off, label), m_on = run_metrics(s_on, label);
+    ASSERT_GT(m_off.rms_drift, 1e-4) << "the plant must make the constraint drift for the test to mean anything";
+    EXPECT_LE(m_on.rms_drift, 0.5 * m_off.rms_drift) << m_on.rms_drift << " vs " << m_off.rms_drift;
+    EXPECT_LE(m_on.final_abs_drift, 0.5 * m_off.final_abs_drift) << m_on.final_abs_drift << " vs " << m_off.final_abs_drift;
+    if (label.rfind("kc", 0) == 0) {
+      // SQP's largest drift is the start-up transient (t = 0.25 s, one time constant 1/k_c of the feedback), so the
+      // maximum is asserted for KC only.
+      EXPECT_LE(m_on.max_abs_drift, 0.5 * m_off.max_abs_drift) << m_on.max_abs_drift << " vs " << m_off.max_abs_drift;
+    }
+  }
+}
+
+TEST(RemoteCentre, ShaftStaysWithinOneMillimetreOfTheTrocar) {
+  const auto s = io::load_scenario(example_path("rcm_trocar"));
+  ASSERT_TRUE(s.problem.remote_centre.has_value());
+  for (const auto& method : s.methods) {
+    SCOPED_TRACE(method.label);
+    const sim::Log log = sim::run(s, method, sim::default_controller_factory());
+    const auto m = analysis::compute_metrics(log);
+    ASSERT_EQ(log.rcm_error_m.size(), log.rows());
+    EXPECT_LT(m.max_rcm_error_m, 1e-3);
+    EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
+    EXPECT_LT(m.max_abs_error_m, 5e-3);  // the tool tip still tracks its path (Baxter's accuracy)
+  }
+}
+
+TEST(SeveralConstraints, QpAndSqpMeetTwoConstraintsOnDifferentLinksKcRefusesThem) {
+  // The thesis 4.5 elbow constraint (frame 4) plus a wrist constraint: the origin of F6 keeps zero velocity along
+  // z of its frame. 10 s on the ideal arm.
+  const std::string wrist =
+      "[{name: elbow_plane, link: right_lower_elbow, offset_m: [0.05, 0, 0], rows: [[1, 0, 0, 0, 0, 0]]},"
+      " {name: wrist, frame: 6, offset_m: [0, 0, 0], rows: [[0, 0, 1, 0, 0, 0]]}]";
+  const std::vector<std::pair<std::string, std::string>> overrides{
+      {"task.duration_s", "10"}, {"plant.type", "ideal"}, {"task.constraints", wrist},
+      {"methods", "[{name: qp, type: qp}, {name: sqp, type: sqp, alpha: 0.9}]"}};
+  const auto s = io::load_scenario(example_path("thesis/scleronomic_experiment"), overrides);
+  ASSERT_EQ(s.problem.constraint_rows(), 2);
+  for (const auto& method : s.methods) {
+    SCOPED_TRACE(method.label);
+    const sim::Log log = sim::run(s, method, sim::default_controller_factory());
+    const auto m = analysis::compute_metrics(log);
+    EXPECT_EQ(m.count(control::StepStatus::Solved), log.rows());
+    // Each row at the level the method imposes it: QP at u (eq 3.28b), SQP at theta + uT (eq 3.84b); k_c = 0 in
+    // the thesis file, so v_d is the target. Rounding of the solvers (1e-10 tolerance), 1e-8 with |A| ~ 1 m.
+    const Eigen::MatrixXd& vc = method.kind == control::MethodKind::Sqp ? log.vc_end : log.vc;
+    for (int r = 0; r < 2; ++r) EXPECT_LT((vc.row(r) - log.vd.row(r)).cwiseAbs().maxCoeff(), 1e-8) << "row " << r;
+    EXPECT_LT(m.max_abs_error_m, 5e-3);
+  }
+  try {
+    auto with_kc = overrides;
+    with_kc.back() = {"methods", "[{name: kc, type: kc}]"};
+    io::load_scenario(example_path("thesis/scleronomic_experiment"), with_kc);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    const std::string text = e.what();
+    EXPECT_NE(text.find("methods.kc.type"), std::string::npos) << text;
+    EXPECT_NE(text.find("task.constraints.wrist"), std::string::npos) << text;
+    EXPECT_NE(text.find("use qp or sqp"), std::string::npos) << text;
+  }
+}
+
+}  // namespace
+}  // namespace holotrack
