@@ -224,6 +224,41 @@ std::vector<Case> cases() {
         std::array<std::vector<task::SinusoidTerm>, 3>{});
     for (const auto& m : method_cases(3)) all.push_back({m.label + ", unreachable", problem, m, start});
   }
+  // The constraint feedback on (k_c = 0.2 / T), a remote centre, and two constraints on different links.
+  {
+    auto problem = test::thesis_4_5_problem(0.05, true);
+    problem.constraint_feedback_per_s.reset();
+    for (const auto& m : method_cases(3)) all.push_back({m.label + ", constraint feedback", problem, m, start});
+    auto two = problem;
+    task::HolonomicConstraint wrist = two.constraints.front();
+    wrist.name = "wrist";
+    wrist.point = two.robot->point_on_frame("w", 6, Eigen::Vector3d::Zero());
+    wrist.D.setZero();
+    wrist.D(0, 2) = 1.0;
+    two.constraints.push_back(wrist);
+    for (const auto& m : method_cases(3))
+      if (m.kind != control::MethodKind::Kc) all.push_back({m.label + ", two links", two, m, start});
+    auto rcm = test::thesis_4_5_problem(0.05, false);
+    rcm.constraint_feedback_per_s.reset();
+    task::RemoteCentre centre;
+    centre.shaft_start = rcm.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
+    centre.shaft_end = rcm.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
+    kinematics::Workspace ws(*rcm.robot);
+    kinematics::compute_forward(*rcm.robot, start, ws);
+    const Eigen::Vector3d a = kinematics::point_position_m(ws, centre.shaft_start);
+    const Eigen::Vector3d b = kinematics::point_position_m(ws, centre.shaft_end);
+    centre.trocar_m = a + 0.15 * (b - a).normalized();
+    rcm.remote_centre = centre;
+    rcm.tip = centre.shaft_end;
+    rcm.trajectory = std::make_shared<task::SinusoidTrajectory>(task::SinusoidTrajectory::thesis_4_9(b));
+    for (const auto& m : method_cases(3))
+      if (m.kind != control::MethodKind::Kc || (m.kc.k_b == 0.0 && m.kc.k_r == 0.0))
+        all.push_back({m.label + ", remote centre", rcm, m, start});
+    all.push_back({"kc K_0, remote centre",
+                   rcm,
+                   kc("kc K_0", 0.0, 0.0, control::WbPushMode::JointSpace, control::VelocityLimitMode::Scale, 0.5),
+                   start});
+  }
   std::mt19937 rng(5);
   Eigen::VectorXd random_start;
   const auto pose = random_pose_problem(rng, random_start);
