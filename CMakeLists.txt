@@ -56,6 +56,8 @@ endif()
 if(HOLOTRACK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# ROS 1 nodes: HOLOTRACK_BUILD_ROS=AUTO (on when Debian's ROS packages are found), ON or OFF (ros/CMakeLists.txt).
+add_subdirectory(ros)
 
 install(TARGETS holotrack holotrack_cli)
 install(DIRECTORY include/ DESTINATION include)
