@@ -1,6 +1,7 @@
 #include "holotrack_ros/control_period.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "holotrack/error.hpp"
 #include "holotrack/kinematics/forward.hpp"
@@ -37,6 +38,7 @@ const Eigen::VectorXd& ControlPeriod::step(const Eigen::Ref<const Eigen::VectorX
   if (stopped_) {
     u_.setZero();
     u_prev_.setZero();
+    tip_error_m_.setConstant(std::numeric_limits<double>::quiet_NaN());  // no state to measure it from
     return u_;
   }
   controller_->step(theta_rad, t_s, u_prev_, command_);

@@ -65,6 +65,7 @@ TEST_P(ControlPeriodTest, StaleOrMissingStateCommandsZeroVelocity) {
                      std::numeric_limits<double>::quiet_NaN()}) {
     EXPECT_TRUE(period.step(theta, age, 1.0).isZero()) << "age " << age;
     EXPECT_TRUE(period.stopped()) << "age " << age;
+    EXPECT_TRUE(period.tip_error_m().array().isNaN().all()) << "age " << age;
   }
   EXPECT_THROW(ControlPeriod(problem, *controller, 0.5), Error);
 }

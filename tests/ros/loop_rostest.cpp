@@ -112,20 +112,28 @@ std::vector<LogRow> read_log(const std::string& path, int n) {
 
 // max_k |p_d(t_k) - FK(theta_meas_k)| of the offline closed loop: the error as the controller sees it, like the
 // node's (the plant's +-5 mm accuracy offset is invisible to both).
-double offline_seen_error_m(const std::string& method, double duration_s, double latency_s) {
+double offline_seen_error_m(const std::string& scenario, const std::string& method, double duration_s,
+                            double latency_s) {
   std::ostringstream set;
   set << "task.duration_s=" << duration_s << ";plant.latency_s=" << latency_s;
-  const ros_nodes::ScenarioMethod s = ros_nodes::load_scenario_method(kScenario, method, set.str());
+  const ros_nodes::ScenarioMethod s = ros_nodes::load_scenario_method(scenario, method, set.str());
   const sim::Log log = sim::run(s.scenario, s.method, sim::default_controller_factory());
   return (log.pd_m - log.pm_m).colwise().norm().maxCoeff();
 }
 
-class RosLoop : public ::testing::TestWithParam<std::string> {};
+struct LoopCase {
+  std::string scenario;  // examples/thesis/<scenario>.yaml
+  std::string method;
+  int watchdog_periods;  // k T must cover the jitter of a 100 Hz JointState stream on a loaded machine
+};
+
+class RosLoop : public ::testing::TestWithParam<LoopCase> {};
 
 TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
-  const std::string method = GetParam();
+  const std::string scenario = std::string(HOLOTRACK_SOURCE_DIR) + "/examples/thesis/" + GetParam().scenario + ".yaml";
+  const std::string method = GetParam().method;
   const double duration_s = 5.0;
-  const ros_nodes::ScenarioMethod setup = ros_nodes::load_scenario_method(kScenario, method, "");
+  const ros_nodes::ScenarioMethod setup = ros_nodes::load_scenario_method(scenario, method, "");
   const task::TrackingProblem& problem = setup.problem;
   const model::Robot& robot = *problem.robot;
   const int n = robot.dof();
@@ -135,10 +143,11 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
   ros::NodeHandle nh;
   CommandListener listener(nh);
   const std::string log_path = g_dir + "/" + method + ".csv";
-  ChildProcess plant({HOLOTRACK_ROS_PLANT_PATH, "__name:=plant_" + method, "_scenario:=" + kScenario},
+  ChildProcess plant({HOLOTRACK_ROS_PLANT_PATH, "__name:=plant_" + method, "_scenario:=" + scenario},
                      g_dir + "/plant_" + method + ".out");
-  ChildProcess node({HOLOTRACK_ROS_NODE_PATH, "__name:=holotrack_ros_" + method, "_scenario:=" + kScenario,
-                     "_method:=" + method, "_duration_s:=5.0", "_log:=" + log_path},
+  ChildProcess node({HOLOTRACK_ROS_NODE_PATH, "__name:=holotrack_ros_" + method, "_scenario:=" + scenario,
+                     "_method:=" + method, "_duration_s:=5.0", "_log:=" + log_path,
+                     "_watchdog_periods:=" + std::to_string(GetParam().watchdog_periods)},
                     g_dir + "/node_" + method + ".out");
   ASSERT_TRUE(node.wait(duration_s + 60.0)) << node.output();
   EXPECT_EQ(node.exit_code(), 0) << node.output();
@@ -154,9 +163,10 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
   // Tracking, recomputed from the logged angles.
   kinematics::Workspace ws(robot);
   Eigen::Vector3d pd, pd_dot;
-  double max_error_m = 0.0;
+  double max_error_m = 0.0, max_state_age_s = 0.0;
   for (int k = 0; k < expected_rows; ++k) {
     const LogRow& r = rows[static_cast<std::size_t>(k)];
+    max_state_age_s = std::max(max_state_age_s, r.state_age_s);
     EXPECT_FALSE(r.stopped) << "watchdog stop at row " << k << " (state " << r.state_age_s << " s old)";
     EXPECT_NEAR(r.t_s, k * T, 1e-12);
     kinematics::compute_forward(robot, r.theta, ws);
@@ -174,39 +184,19 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
   double bound_m = 0.0;
   for (int extra = 0; extra <= 2; ++extra) {
     const double latency_s = setup.scenario.plant.latency_s + extra * plant_step_s;
-    const double offline_m = offline_seen_error_m(method, duration_s, latency_s);
+    const double offline_m = offline_seen_error_m(scenario, method, duration_s, latency_s);
     std::cout << method << ": offline, latency " << latency_s * 1e3 << " ms: max |p_d - FK(theta)| " << offline_m * 1e3
               << " mm" << std::endl;
     bound_m = std::max(bound_m, offline_m);
   }
   std::cout << method << ": max |p_d - FK(theta)| over ROS " << max_error_m * 1e3 << " mm, offline bound "
-            << bound_m * 1e3 << " mm" << std::endl;
+            << bound_m * 1e3 << " mm; oldest state used " << max_state_age_s * 1e3 << " ms" << std::endl;
   EXPECT_LE(max_error_m, 1.2 * bound_m + 0.5e-3);
 
   // Rate and messages, as heard here.
   const CommandListener::Heard heard = listener.heard();
-  // The node starts once one subscriber (here the plant or this listener) is connected; the other may join a
-  // moment later and miss the first command or two. Messages are lost only there, so message j is row
-  // j + skipped (the last message is the final zero command).
-  const int heard_count = static_cast<int>(heard.baxter.size());
-  const int skipped = expected_rows + 1 - heard_count;
-  ASSERT_GE(skipped, 0);
-  ASSERT_LE(skipped, 2) << "heard " << heard_count << " commands of " << expected_rows + 1;
   ASSERT_EQ(heard.array.size(), heard.baxter.size());
-  const int periods_heard = expected_rows - skipped;
-  const double span_s = heard.time_s[static_cast<std::size_t>(periods_heard - 1)] - heard.time_s.front();
-  const double rate_hz = (periods_heard - 1) / span_s;
-  double max_gap_s = 0.0;
-  for (int k = 1; k < periods_heard; ++k)
-    max_gap_s = std::max(max_gap_s, heard.time_s[static_cast<std::size_t>(k)] - heard.time_s[static_cast<std::size_t>(k - 1)]);
-  std::cout << method << ": " << periods_heard << " commands heard at " << rate_hz << " Hz (1/T = " << 1.0 / T
-            << " Hz), largest gap " << max_gap_s * 1e3 << " ms" << std::endl;
-  // Periods run at absolute deadlines t0 + k T: the mean rate is off only by the jitter of the first and last
-  // message over the span (a few ms in 5 s); 2 % leaves room for a heavily loaded machine. A late period is
-  // late by a scheduling delay and the next ones catch up: no gap of 4 T (three periods lost at once).
-  EXPECT_NEAR(rate_hz * T, 1.0, 0.02);
-  EXPECT_LT(max_gap_s, 4.0 * T);
-
+  ASSERT_GE(heard.baxter.size(), 2u);
   std::vector<std::string> names;
   for (int i = 0; i < n; ++i) names.push_back(robot.joint(i).name);
   EXPECT_EQ(names, (std::vector<std::string>{"right_s0", "right_s1", "right_e0", "right_e1", "right_w0", "right_w1",
@@ -217,18 +207,45 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
     ASSERT_EQ(msg.names, names);
     ASSERT_EQ(msg.command.size(), static_cast<std::size_t>(n));
     EXPECT_EQ(msg.command, heard.array[k]) << "message " << k;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n; ++i)
       EXPECT_LE(std::abs(msg.command[static_cast<std::size_t>(i)]), robot.limits().velocity_max[i]);
-      const std::size_t row = k + static_cast<std::size_t>(skipped);
-      if (row < rows.size()) {
-        EXPECT_EQ(msg.command[static_cast<std::size_t>(i)], rows[row].u[i]) << "message " << k;
-      }
-    }
   }
+  // Which period each command heard here belongs to: the log's rows in order (the last message is the final
+  // zero). The publishers keep one message (the newest command wins), so a publishing thread held up for more
+  // than T drops the older command; the node starts once one subscriber is connected, so the other may miss
+  // the first ones. At most 5 % of the periods may go unheard: more would mean the node does not keep its rate.
+  std::vector<int> row_of;
+  int row = 0;
+  for (std::size_t k = 0; k + 1 < heard.baxter.size(); ++k) {
+    while (row < expected_rows && !(Eigen::Map<const Eigen::VectorXd>(heard.baxter[k].command.data(), n) ==
+                                    rows[static_cast<std::size_t>(row)].u))
+      ++row;
+    ASSERT_LT(row, expected_rows) << "command " << k << " is none of the log's";
+    row_of.push_back(row++);
+  }
+  const int periods_heard = static_cast<int>(row_of.size());
+  EXPECT_GE(periods_heard, 0.95 * expected_rows) << "heard " << periods_heard << " of " << expected_rows;
+  const double span_s = heard.time_s[row_of.size() - 1] - heard.time_s.front();
+  const double rate_hz = (row_of.back() - row_of.front()) / span_s;  // periods per second, timed here
+  double max_gap_s = 0.0;
+  for (std::size_t k = 1; k < row_of.size(); ++k) max_gap_s = std::max(max_gap_s, heard.time_s[k] - heard.time_s[k - 1]);
+  std::cout << method << ": " << periods_heard << " of " << expected_rows << " commands heard, " << rate_hz
+            << " periods/s (1/T = " << 1.0 / T << " Hz), largest gap " << max_gap_s * 1e3 << " ms" << std::endl;
+  // Periods run at absolute deadlines t0 + k T: the mean rate is off only by the jitter of the first and last
+  // message over the span (a few ms in 5 s); 2 % leaves room for a heavily loaded machine. A late period is
+  // late by a scheduling delay and the next ones catch up: no gap of 4 T, or 100 ms for the QP's short T.
+  EXPECT_NEAR(rate_hz * T, 1.0, 0.02);
+  EXPECT_LT(max_gap_s, std::max(4.0 * T, 0.1));
   for (double v : heard.baxter.back().command) EXPECT_EQ(v, 0.0);  // the arm is left at rest
 }
 
-INSTANTIATE_TEST_SUITE_P(Thesis45, RosLoop, ::testing::Values("kc_kb5_kr10", "sqp_a090"));
+// Thesis 4.5 with KC and SQP at T = 50 ms (watchdog 150 ms); thesis 4.2's QP at its own T = 12 ms, 83 Hz
+// (watchdog 8 T = 96 ms: 3 T = 36 ms is less than a scheduling hiccup of a shared machine).
+INSTANTIATE_TEST_SUITE_P(Thesis, RosLoop,
+                         ::testing::Values(LoopCase{"scleronomic_experiment", "kc_kb5_kr10", 3},
+                                           LoopCase{"scleronomic_experiment", "sqp_a090", 3},
+                                           LoopCase{"preliminary", "qp", 8}),
+                         [](const auto& param_info) { return param_info.param.scenario + "_" + param_info.param.method; });
 
 TEST(RosWatchdog, SilentRobotGetsZeroVelocityWithinTheWatchdog) {
   const ros_nodes::ScenarioMethod setup = ros_nodes::load_scenario_method(kScenario, "", "");

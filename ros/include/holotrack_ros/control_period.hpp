@@ -24,7 +24,7 @@ class ControlPeriod {
 
   bool stopped() const { return stopped_; }                    // the last step was a watchdog stop
   const control::StepInfo& info() const { return command_.info; }
-  const Eigen::Vector3d& tip_error_m() const { return tip_error_m_; }  // p_d(t) - FK(theta) of the last step
+  const Eigen::Vector3d& tip_error_m() const { return tip_error_m_; }  // p_d(t) - FK(theta); NaN on a stop
   double watchdog_s() const { return watchdog_s_; }
   double period_s() const { return problem_->period_s; }
 
