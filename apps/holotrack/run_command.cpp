@@ -1,4 +1,4 @@
-// `holotrack run SCENARIO.yaml [--method M]... [--plant ideal|kinematic] [--alpha A] [--epsilon E] [--tolerance TOL]
+// `holotrack run SCENARIO.yaml [--method M]... [--plant ideal|kinematic|mujoco] [--alpha A] [--epsilon E] [--tolerance TOL]
 //  [--set key=value]... [--out DIR]`: closed-loop runs of a scenario's methods; writes DIR/<label>/log.csv and
 // DIR/summary.json (docs/outputs.md) and prints one line per method.
 #include <unistd.h>
@@ -157,7 +157,7 @@ void add_run_command(CLI::App& app) {
   run->add_option("--method", o->methods, "run only these method blocks: a type (kc, qp, sqp) or a name; repeatable")
       ->type_name("M");
   run->add_option("--plant", o->plant, "the simulated robot, overriding plant.type")
-      ->check(CLI::IsMember({"ideal", "kinematic"}));
+      ->check(CLI::IsMember({"ideal", "kinematic", "mujoco"}));
   run->add_option("--alpha", o->alpha, "eq 3.83 weight alpha for the selected sqp methods")->type_name("A");
   run->add_option("--epsilon", o->epsilon, "trust box epsilon (rad/s) for the selected sqp methods")->type_name("E");
   run->add_option("--tolerance", o->tolerance, "KKT / equality tolerance for the selected sqp methods")

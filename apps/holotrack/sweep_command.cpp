@@ -1,5 +1,5 @@
 // `holotrack sweep SCENARIO.yaml [--alpha GRID] [--kb GRID] [--kr GRID] [--alpha-b GRID] [--alpha-r GRID]
-//  [--method M]... [--jobs N] [--plant ideal|kinematic] [--set key=value]... [--feasible-error-mm E]
+//  [--method M]... [--jobs N] [--plant ideal|kinematic|mujoco] [--set key=value]... [--feasible-error-mm E]
 //  [--feasible-vc V] [--out DIR]`: one closed-loop run per weight (thesis 4.4-4.6), in parallel; writes
 // DIR/sweep.csv and DIR/pareto.csv (docs/outputs.md) and prints the Pareto sets.
 #include <unistd.h>
@@ -190,7 +190,7 @@ void add_sweep_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->type_name("N");
   sweep->add_option("--plant", o->plant, "the simulated robot, overriding plant.type")
-      ->check(CLI::IsMember({"ideal", "kinematic"}));
+      ->check(CLI::IsMember({"ideal", "kinematic", "mujoco"}));
   sweep->add_option("--set", o->sets, "override a scenario key before loading, e.g. --set task.duration_s=12")
       ->type_name("KEY=VALUE");
   sweep

@@ -11,6 +11,7 @@ const char* to_string(PlantKind kind) {
   switch (kind) {
     case PlantKind::Ideal: return "ideal";
     case PlantKind::Kinematic: return "kinematic";
+    case PlantKind::Mujoco: return "mujoco";
   }
   return "unknown";
 }
@@ -73,7 +74,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   s.problem.tip = model.tip;
   s.start_q = detail::read_start(root.child("start"), *model.robot);
   detail::read_task(root.child("task"), folder, s);
-  if (const auto plant = root.find("plant")) s.plant = detail::read_plant(*plant);
+  if (const auto plant = root.find("plant")) s.plant = detail::read_plant(*plant, folder, s.urdf_path, s.problem.dof());
   if (const auto methods = root.find("methods")) s.methods = detail::read_methods(*methods, s.problem.task_rows());
 
   validate_problem(s, root);

@@ -1,5 +1,6 @@
 // The scenario's methods and plant sections: one settings struct per method block (control/settings.hpp).
 #include <climits>
+#include <filesystem>
 #include <map>
 #include <numbers>
 
@@ -157,13 +158,16 @@ std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_
   return out;
 }
 
-PlantSpec read_plant(const YamlNode& plant) {
+PlantSpec read_plant(const YamlNode& plant, const std::string& folder, const std::string& urdf_path, int dof) {
   PlantSpec out;
+  out.mjcf_path = std::filesystem::path(urdf_path).replace_extension(".xml").string();
   if (plant.is_null()) return out;
   plant.check_keys({"type", "bandwidth_hz", "substeps", "latency_s", "encoder_resolution_rad", "encoder_resolution_deg",
-                    "angle_noise_rad", "angle_noise_deg", "position_disturbance_m", "position_disturbance_mm", "seed"});
+                    "angle_noise_rad", "angle_noise_deg", "position_disturbance_m", "position_disturbance_mm", "seed",
+                    "mjcf", "timestep_s", "kv", "gravity_compensation"});
   if (const auto t = plant.find("type"))
-    out.kind = t->as_enum<PlantKind>({{"ideal", PlantKind::Ideal}, {"kinematic", PlantKind::Kinematic}});
+    out.kind = t->as_enum<PlantKind>(
+        {{"ideal", PlantKind::Ideal}, {"kinematic", PlantKind::Kinematic}, {"mujoco", PlantKind::Mujoco}});
   auto non_negative = [](const YamlNode& node, double to_si, const char* what) {
     const double v = node.as_number() * to_si;
     if (!(v >= 0.0)) node.fail(std::string("expected ") + what + " >= 0, got " + format_number(v));
@@ -181,6 +185,23 @@ PlantSpec read_plant(const YamlNode& plant) {
   if (const auto d = plant.find_unit(length_keys("position_disturbance")))
     out.position_disturbance_m = non_negative(d->node, d->to_si, "a disturbance amplitude");
   if (const auto s = plant.find("seed")) out.seed = static_cast<unsigned>(s->as_integer(0, UINT_MAX));
+  if (const auto m = plant.find("mjcf")) {
+    std::filesystem::path path = m->as_string();
+    if (path.is_relative()) path = std::filesystem::path(folder) / path;
+    out.mjcf_path = path.lexically_normal().string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(out.mjcf_path, ec)) m->fail("no MuJoCo model (MJCF) file at '" + out.mjcf_path + "'");
+  }
+  if (const auto h = plant.find("timestep_s")) {
+    out.timestep_s = h->as_number();
+    if (!(out.timestep_s > 0.0)) h->fail("expected a time step > 0 s, got " + format_number(out.timestep_s));
+  }
+  if (const auto k = plant.find("kv")) {
+    out.kv = k->is_sequence() ? k->as_vector(dof) : Eigen::VectorXd::Constant(dof, k->as_number());
+    for (Eigen::Index i = 0; i < out.kv.size(); ++i)
+      if (!(out.kv[i] >= 0.0)) k->fail("expected gains >= 0 N m s/rad, got " + format_number(out.kv[i]));
+  }
+  if (const auto g = plant.find("gravity_compensation")) out.gravity_compensation = g->as_bool();
   return out;
 }
 

@@ -23,7 +23,9 @@ Eigen::VectorXd read_start(const YamlNode& start, const model::Robot& robot);
 // task: period_s, duration_s, position_only, trajectory, constraints -> out.problem (robot and tip already set),
 // out.duration_s, out.warnings.
 void read_task(const YamlNode& task, const std::string& folder, Scenario& out);
-PlantSpec read_plant(const YamlNode& plant);
+// plant: `folder` resolves a relative mjcf path; without one, a mujoco plant uses urdf_path with extension .xml.
+// kv has one gain or `dof`.
+PlantSpec read_plant(const YamlNode& plant, const std::string& folder, const std::string& urdf_path, int dof);
 std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows);
 
 // Runs `check`; a holotrack::Error it throws without a line is thrown again at `node` (its key kept when it is

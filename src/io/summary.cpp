@@ -44,14 +44,21 @@ json settings_json(const control::MethodSpec& method) {
 
 json plant_json(const PlantSpec& plant) {
   json out{{"kind", to_string(plant.kind)}};
-  if (plant.kind == PlantKind::Kinematic) {
+  if (plant.kind == PlantKind::Kinematic || plant.kind == PlantKind::Mujoco) {
     out["bandwidth_hz"] = plant.bandwidth_hz;
-    out["substeps"] = plant.substeps;
+    if (plant.kind == PlantKind::Kinematic) out["substeps"] = plant.substeps;
     out["latency_s"] = plant.latency_s;
     out["encoder_resolution_rad"] = plant.encoder_resolution_rad;
     out["angle_noise_rad"] = plant.angle_noise_rad;
     out["position_disturbance_m"] = plant.position_disturbance_m;
     out["seed"] = plant.seed;
+  }
+  if (plant.kind == PlantKind::Mujoco) {
+    out["mjcf"] = plant.mjcf_path;
+    out["timestep_s"] = plant.timestep_s;
+    out["kv"] = plant.kv.size() ? json(std::vector<double>(plant.kv.data(), plant.kv.data() + plant.kv.size()))
+                                : json("from bandwidth_hz");
+    out["gravity_compensation"] = plant.gravity_compensation;
   }
   return out;
 }

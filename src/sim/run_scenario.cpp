@@ -1,4 +1,5 @@
 #include "holotrack/sim/kinematic_plant.hpp"
+#include "holotrack/sim/mujoco_plant.hpp"
 #include "holotrack/sim/run.hpp"
 
 namespace holotrack::sim {
@@ -17,6 +18,20 @@ std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot&
       settings.position_disturbance_m = spec.position_disturbance_m;
       settings.seed = spec.seed;
       return std::make_unique<KinematicPlant>(robot.limits(), settings, period_s);
+    }
+    case io::PlantKind::Mujoco: {
+      MujocoPlantSettings settings;
+      settings.mjcf_path = spec.mjcf_path;
+      settings.timestep_s = spec.timestep_s;
+      settings.bandwidth_hz = spec.bandwidth_hz;
+      settings.kv = spec.kv;
+      settings.gravity_compensation = spec.gravity_compensation;
+      settings.latency_s = spec.latency_s;
+      settings.encoder_resolution_rad = spec.encoder_resolution_rad;
+      settings.angle_noise_rad = spec.angle_noise_rad;
+      settings.position_disturbance_m = spec.position_disturbance_m;
+      settings.seed = spec.seed;
+      return std::make_unique<MujocoPlant>(robot, settings, period_s);
     }
   }
   return std::make_unique<IdealPlant>(robot.dof());

@@ -232,7 +232,7 @@ TEST_F(RunCommand, FlagsSelectMethodsAndOverrideSettings) {
 
 TEST_F(RunCommand, UserErrorsExitWithTwoAndOneLine) {
   for (const std::string args : {"run short.yaml --method nope", "run missing.yaml", "run short.yaml --alpha 2",
-                                 "run short.yaml --method kc --alpha 0.5", "run short.yaml --plant mujoco",
+                                 "run short.yaml --method kc --alpha 0.5", "run short.yaml --plant gazebo",
                                  "run short.yaml --set task.period_s=-1"}) {
     const Result r = cli(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;

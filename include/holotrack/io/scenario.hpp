@@ -12,10 +12,11 @@
 
 namespace holotrack::io {
 
-enum class PlantKind { Ideal, Kinematic };
+enum class PlantKind { Ideal, Kinematic, Mujoco };
 const char* to_string(PlantKind kind);
 
-// The simulated robot (thesis 2.3): an internal joint-velocity loop as a first-order lag.
+// The simulated robot (thesis 2.3): an internal joint-velocity loop as a first-order lag (kinematic), or the arm's
+// dynamics in MuJoCo with a velocity servo per joint (mujoco, sim::MujocoPlant).
 struct PlantSpec {
   PlantKind kind = PlantKind::Ideal;
   double bandwidth_hz = 10.0;            // velocity loop, theta'' = 2 pi f (u - theta')
@@ -25,6 +26,11 @@ struct PlantSpec {
   double angle_noise_rad = 0.0;           // std of white noise on measured angles
   double position_disturbance_m = 0.0;    // amplitude of the tip accuracy disturbance (Baxter: 0.005)
   unsigned seed = 1;
+  // mujoco only.
+  std::string mjcf_path;                  // the MJCF, resolved; default: the scenario's URDF with extension .xml
+  double timestep_s = 0.001;              // largest MuJoCo step inside a period
+  Eigen::VectorXd kv;                     // servo gains per joint (N m s/rad); empty: from bandwidth_hz
+  bool gravity_compensation = true;       // the drive adds gravity (and Coriolis) torques
 };
 
 struct Scenario {
