@@ -1,0 +1,28 @@
+# The Python package `holotrack` in the build tree: build/python/holotrack/{__init__.py, _core*.so}.
+# PYTHONPATH=<build>/python makes `import holotrack` work; tests/python runs under ctest with it.
+# Debian's python3, whose packages (python3-numpy, python3-pytest) the set-up installs, unless told otherwise:
+# a python3 earlier on PATH (a virtualenv, pyenv) may lack them.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 REQUIRED CONFIG)
+
+set(HOLOTRACK_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+pybind11_add_module(holotrack_python bindings.cpp)
+set_target_properties(holotrack_python PROPERTIES
+  OUTPUT_NAME _core
+  LIBRARY_OUTPUT_DIRECTORY ${HOLOTRACK_PYTHON_DIR}/holotrack)
+# The static library goes into a shared object: position-independent code.
+set_target_properties(holotrack PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(holotrack_python PRIVATE holotrack holotrack_warnings)
+add_custom_command(TARGET holotrack_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/holotrack/__init__.py ${HOLOTRACK_PYTHON_DIR}/holotrack/__init__.py)
+
+if(HOLOTRACK_BUILD_TESTS)
+  add_test(NAME python_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${HOLOTRACK_PYTHON_DIR};HOLOTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR};HOLOTRACK_CLI=$<TARGET_FILE:holotrack_cli>"
+    TIMEOUT 900)
+endif()
