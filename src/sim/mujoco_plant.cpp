@@ -57,7 +57,7 @@ MujocoPlant::MujocoPlant(const model::Robot& robot, const MujocoPlantSettings& s
   const std::string& path = settings_.mjcf_path;
   const ErrorLocation where{path, 0, "plant.mjcf"};
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(where, "no MuJoCo model (MJCF) file at '" + path + "'");
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(where, "no MuJoCo model (MJCF) file at '" + path + "' (plant.mjcf; by default the model's URDF with extension .xml)");
   {
     char message[1000] = "";
     std::lock_guard<std::mutex> lock(load_mutex());

@@ -91,6 +91,13 @@ def test_mujoco_plant_from_python():
 def test_errors_name_the_key():
     with pytest.raises(holotrack.Error, match="plant.type"):
         holotrack.run(THESIS / "scleronomic_experiment.yaml", plant="gazebo")
+    path = str(THESIS / "scleronomic_experiment.yaml")
+    with pytest.raises(holotrack.Error, match=r"plant.kv: expected 7 values, got 2"):
+        holotrack.load_scenario(path, {"plant.type": "mujoco", "plant.kv": "[1, 2]"})
+    with pytest.raises(holotrack.Error, match=r"plant.mjcf: no MuJoCo model"):
+        holotrack.load_scenario(path, {"plant.type": "mujoco", "plant.mjcf": "nope.xml"})
+    with pytest.raises(holotrack.Error, match=r"plant.timestep_s: expected a time step > 0"):
+        holotrack.load_scenario(path, {"plant.type": "mujoco", "plant.timestep_s": "0"})
     with pytest.raises(holotrack.Error, match="no_such_method"):
         holotrack.run(THESIS / "scleronomic_experiment.yaml", ["no_such_method"])
 

@@ -344,6 +344,21 @@ TEST(MujocoPlant, ScenarioRunsTheThesisStudyWithinTheKinematicPlantsBound) {
   EXPECT_EQ(mb.count(control::StepStatus::Solved), mb.rows);
 }
 
+TEST(MujocoPlant, ScenarioKeysReachThePlant) {
+  // kv as one number for all joints, gravity compensation off, a coarser step: what make_plant builds.
+  const std::string path = std::string(HOLOTRACK_SOURCE_DIR) + "/examples/thesis/scleronomic_experiment.yaml";
+  const io::Scenario s = io::load_scenario(
+      path, {{"plant.type", "mujoco"}, {"plant.kv", "3.5"}, {"plant.gravity_compensation", "false"}, {"plant.timestep_s", "0.004"}});
+  const auto plant = sim::make_plant(s.plant, *s.problem.robot, 0.05);
+  auto* mujoco = dynamic_cast<sim::MujocoPlant*>(plant.get());
+  ASSERT_NE(mujoco, nullptr);
+  plant->reset(s.start_q);
+  EXPECT_EQ(mujoco->servo_gains(), Eigen::VectorXd::Constant(7, 3.5));
+  EXPECT_FALSE(mujoco->settings().gravity_compensation);
+  EXPECT_EQ(mujoco->substeps(0.05), 13);  // ceil(0.05 / 0.004): the step divides the period
+  EXPECT_EQ(mujoco->settings().latency_s, 0.01);
+}
+
 TEST(MujocoPlant, ApplyAllocatesNothing) {
 #ifndef HOLOTRACK_COUNT_MALLOC
   GTEST_SKIP() << "malloc counting needs glibc without sanitizers";
