@@ -13,8 +13,10 @@ pybind11_add_module(holotrack_python bindings.cpp)
 set_target_properties(holotrack_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${HOLOTRACK_PYTHON_DIR}/holotrack)
-# The static library goes into a shared object: position-independent code.
+# The static library goes into a shared object: position-independent code, without the cost -fPIC has by default
+# (GCC assumes any global function may be interposed and stops inlining across functions of one file).
 set_target_properties(holotrack PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(holotrack PRIVATE -fno-semantic-interposition)
 target_link_libraries(holotrack_python PRIVATE holotrack holotrack_warnings)
 add_custom_command(TARGET holotrack_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/holotrack/__init__.py ${HOLOTRACK_PYTHON_DIR}/holotrack/__init__.py)
