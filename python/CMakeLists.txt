@@ -21,7 +21,8 @@ target_link_libraries(holotrack_python PRIVATE holotrack holotrack_warnings)
 add_custom_command(TARGET holotrack_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/holotrack/__init__.py ${HOLOTRACK_PYTHON_DIR}/holotrack/__init__.py)
 
-if(HOLOTRACK_BUILD_TESTS)
+# Under the sanitizers the module cannot load into an uninstrumented python3 (the ASan runtime must come first).
+if(HOLOTRACK_BUILD_TESTS AND NOT HOLOTRACK_SANITIZE)
   add_test(NAME python_tests
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
   set_tests_properties(python_tests PROPERTIES
