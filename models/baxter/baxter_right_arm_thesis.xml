@@ -2,7 +2,8 @@
 <!-- MuJoCo model of baxter_right_arm_thesis: the bodies, joints and inertials of baxter_right_arm_thesis.urdf, number for number
      (official Baxter description, baxter_common, BSD license: LICENSE.baxter_common), one body per URDF
      link (same name, same frame), plus a velocity servo per joint. sim::MujocoPlant takes the joint ranges
-     and the servo gains from the scenario; the values here make the file usable on its own. -->
+     and the servo gains from the scenario; the kv here are the ones it derives for 10 Hz at the thesis'
+     start (2 pi 10 M_ii - damping), so that the file is a usable arm on its own. -->
 <mujoco model="baxter_right_arm_thesis">
   <compiler angle="radian" eulerseq="XYZ"/>
   <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler"/>
@@ -59,12 +60,12 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="right_s0" joint="right_s0" kv="1" ctrllimited="true" ctrlrange="-2.0 2.0" forcelimited="true" forcerange="-50.0 50.0"/>
-    <velocity name="right_s1" joint="right_s1" kv="1" ctrllimited="true" ctrlrange="-2.0 2.0" forcelimited="true" forcerange="-100.0 100.0"/>
-    <velocity name="right_e0" joint="right_e0" kv="1" ctrllimited="true" ctrlrange="-2.0 2.0" forcelimited="true" forcerange="-50.0 50.0"/>
-    <velocity name="right_e1" joint="right_e1" kv="1" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-50.0 50.0"/>
-    <velocity name="right_w0" joint="right_w0" kv="1" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-15.0 15.0"/>
-    <velocity name="right_w1" joint="right_w1" kv="1" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-15.0 15.0"/>
-    <velocity name="right_w2" joint="right_w2" kv="1" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-15.0 15.0"/>
+    <velocity name="right_s0" joint="right_s0" kv="206.7" ctrllimited="true" ctrlrange="-2.0 2.0" forcelimited="true" forcerange="-50.0 50.0"/>
+    <velocity name="right_s1" joint="right_s1" kv="152.7" ctrllimited="true" ctrlrange="-2.0 2.0" forcelimited="true" forcerange="-100.0 100.0"/>
+    <velocity name="right_e0" joint="right_e0" kv="34.0" ctrllimited="true" ctrlrange="-2.0 2.0" forcelimited="true" forcerange="-50.0 50.0"/>
+    <velocity name="right_e1" joint="right_e1" kv="35.2" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-50.0 50.0"/>
+    <velocity name="right_w0" joint="right_w0" kv="0.87" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-15.0 15.0"/>
+    <velocity name="right_w1" joint="right_w1" kv="1.0" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-15.0 15.0"/>
+    <velocity name="right_w2" joint="right_w2" kv="0" ctrllimited="true" ctrlrange="-4.0 4.0" forcelimited="true" forcerange="-15.0 15.0"/>
   </actuator>
 </mujoco>

@@ -359,6 +359,17 @@ TEST(MujocoPlant, ScenarioKeysReachThePlant) {
   EXPECT_EQ(mujoco->settings().latency_s, 0.01);
 }
 
+TEST(MujocoPlant, TheMjcfsGainsAreTheOnesDerivedAtTheThesisStart) {
+  // The kv written in the MJCF (so that it is a usable arm on its own) are 2 pi 10 M_ii - D_i at the Table 4.2
+  // start, rounded to 0.1 % or 0.05 N m s/rad.
+  sim::MujocoPlant plant(test::baxter_thesis(), servo_only(thesis_mjcf()), 0.05);
+  Eigen::VectorXd written(7);
+  for (int a = 0; a < 7; ++a) written[a] = plant.mujoco_model()->actuator_gainprm[a * mjNGAIN];
+  plant.reset(test::table_4_2_start());
+  for (int i = 0; i < 7; ++i)
+    EXPECT_NEAR(written[i], plant.servo_gains()[i], std::max(0.05, 1e-3 * plant.servo_gains()[i])) << i;
+}
+
 TEST(MujocoPlant, ApplyAllocatesNothing) {
 #ifndef HOLOTRACK_COUNT_MALLOC
   GTEST_SKIP() << "malloc counting needs glibc without sanitizers";
