@@ -148,8 +148,9 @@ TEST(MujocoPlant, VelocityServoFollowsTheDiscreteClosedForm) {
     worst = std::max(worst, (plant.true_velocity() - v).cwiseAbs().maxCoeff());
     worst_theta = std::max(worst_theta, (plant.true_theta() - theta).cwiseAbs().maxCoeff());
   }
-  EXPECT_LT(worst, 2e-3 * u.cwiseAbs().maxCoeff());
-  EXPECT_LT(worst_theta, 2e-3 * u.cwiseAbs().maxCoeff() * 4 * T);
+  // Measured: 1e-4 of u for the velocity, 4e-5 of the displacement.
+  EXPECT_LT(worst, 1e-3 * u.cwiseAbs().maxCoeff());
+  EXPECT_LT(worst_theta, 1e-3 * u.cwiseAbs().maxCoeff() * 4 * T);
   // And it settles on u: the loop has no steady-state error (the feed-forward cancels damping and gravity). The
   // coupled loop's slowest mode is slower than f: after 0.2 s 0.6 % of u is left, after 2 s nothing.
   for (int period = 0; period < 36; ++period) plant.apply(u, T);
@@ -159,8 +160,9 @@ TEST(MujocoPlant, VelocityServoFollowsTheDiscreteClosedForm) {
 TEST(MujocoPlant, EachJointAloneHasTheKinematicPlantsBandwidthToTheCouplingOfM) {
   // K_v,i = 2 pi f M_ii - D_i: a joint that moved alone in a diagonal M would be exactly the kinematic plant's
   // first-order lag. The other joints' servos hold them only as stiffly as their own loops, so the coupling of M
-  // lets them drift: the commanded joint's velocity follows the lag within what the coupling explains, measured
-  // as the largest |M_ij| / sqrt(M_ii M_jj) of the row (below 0.5 for Baxter at the start).
+  // (the largest |M_ij| / sqrt(M_ii M_jj) of a row is 0.21 to 0.65 for Baxter at the start) lets them move and
+  // changes the commanded joint's response: over 0.3 s it follows the lag within 10 % of u (measured: 5.7 % at
+  // worst, joint e0), and within the coupling's own size in any case.
   const model::Robot robot = test::baxter_thesis();
   const double T = 0.05, f = 10.0;
   sim::MujocoPlant plant(robot, servo_only(thesis_mjcf()), T);
@@ -185,7 +187,8 @@ TEST(MujocoPlant, EachJointAloneHasTheKinematicPlantsBandwidthToTheCouplingOfM) 
       worst = std::max(worst, std::abs(plant.true_velocity()[joint] - kinematic.true_velocity()[joint]));
     }
     if (lag_sets_it) {
-      EXPECT_LT(worst, coupling * u[joint] + 0.02 * u[joint]) << "joint " << joint;
+      EXPECT_LT(worst, 0.1 * u[joint]) << "joint " << joint;
+      EXPECT_LT(worst, coupling * u[joint]) << "joint " << joint;
     }
     // Settled on u after 0.3 s to the coupled loop's slowest mode (measured: 1.3e-4 of u at worst).
     EXPECT_NEAR(plant.true_velocity()[joint], u[joint], 1e-3 * u[joint]) << "joint " << joint << " settles on u";
