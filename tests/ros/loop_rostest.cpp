@@ -5,6 +5,7 @@
 //    same scenario's offline closed loop (sim::run) of the same length, as the bound;
 //  * rate: the receive times of the commands at this node, against 1/T;
 //  * messages: JointCommand mode, names, limits; the Float64MultiArray twin; the final zero command;
+//  * the plant node: closed-form motion of the ideal plant under velocity commands, other modes refused;
 //  * shutdown: every process ends with exit code 0 on its own or on SIGINT.
 #include <baxter_core_msgs/JointCommand.h>
 #include <gtest/gtest.h>
@@ -311,6 +312,108 @@ TEST(RosWatchdog, SilentRobotGetsZeroVelocityWithinTheWatchdog) {
   EXPECT_NE(node.output().find("watchdog: no fresh JointState"), std::string::npos) << node.output();
   std::cout << "watchdog: first zero command " << (first_zero_s - last_state_s) * 1e3
             << " ms after the last state (k T = " << watchdog_periods * T * 1e3 << " ms)" << std::endl;
+}
+
+// The plant node on its own, with the ideal plant (theta' = u exactly) so that the expected angles are a closed
+// form: a command in another mode is refused, a velocity command (joints named in reverse order) is integrated
+// while it is fresh and for the 0.2 s command timeout after the last one, then the arm stands still.
+class StateListener {
+ public:
+  explicit StateListener(ros::NodeHandle& nh)
+      : sub_(nh.subscribe("/robot/joint_states", 100, &StateListener::on_state, this)) {}
+  bool last(sensor_msgs::JointState& out, long& count) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    count = count_;
+    if (count_ == 0) return false;
+    out = last_;
+    return true;
+  }
+
+ private:
+  void on_state(const sensor_msgs::JointState::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_ = *msg;
+    ++count_;
+  }
+  std::mutex mutex_;
+  sensor_msgs::JointState last_;
+  long count_ = 0;
+  ros::Subscriber sub_;
+};
+
+TEST(RosPlant, PlaysVelocityCommandsByNameAndStopsWithoutThem) {
+  const ros_nodes::ScenarioMethod setup = ros_nodes::load_scenario_method(kScenario, "", "plant.type=ideal");
+  const model::Robot& robot = *setup.problem.robot;
+  const int n = robot.dof();
+  const Eigen::VectorXd& q0 = setup.scenario.start_q;
+  ros::NodeHandle nh;
+  StateListener states(nh);
+  ros::Publisher command_pub = nh.advertise<baxter_core_msgs::JointCommand>("/robot/limb/right/joint_command", 10);
+  ChildProcess plant({HOLOTRACK_ROS_PLANT_PATH, "__name:=plant_ideal", "_scenario:=" + kScenario,
+                      "_set:=plant.type=ideal"},
+                     g_dir + "/plant_ideal.out");
+  auto angles = [&](Eigen::VectorXd& q) {
+    sensor_msgs::JointState msg;
+    long count = 0;
+    if (!states.last(msg, count)) return false;
+    q.resize(n);
+    for (int i = 0; i < n; ++i) q[i] = msg.position[static_cast<std::size_t>(i)];
+    EXPECT_EQ(msg.name[0], "right_s0");
+    return true;
+  };
+  Eigen::VectorXd q;
+  const double give_up = now_s() + 20.0;
+  while ((!angles(q) || command_pub.getNumSubscribers() == 0) && now_s() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(angles(q)) << plant.output();
+  ASSERT_GT(command_pub.getNumSubscribers(), 0u);
+  EXPECT_EQ(q, q0);
+
+  // Position mode: refused, the arm does not move.
+  baxter_core_msgs::JointCommand cmd;
+  cmd.mode = baxter_core_msgs::JointCommand::POSITION_MODE;
+  for (int i = n - 1; i >= 0; --i) {
+    cmd.names.push_back(robot.joint(i).name);
+    cmd.command.push_back(0.5);
+  }
+  for (int k = 0; k < 15; ++k) {
+    command_pub.publish(cmd);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(angles(q));
+  EXPECT_EQ(q, q0);
+
+  // Velocity mode: right_s0 (last in this message's order) at 0.2 rad/s for 1 s, every 20 ms.
+  const double v = 0.2;
+  cmd.mode = baxter_core_msgs::JointCommand::VELOCITY_MODE;
+  std::fill(cmd.command.begin(), cmd.command.end(), 0.0);
+  cmd.command.back() = v;
+  const double first_s = now_s();
+  double last_s = first_s;
+  while (now_s() - first_s < 1.0) {
+    command_pub.publish(cmd);
+    last_s = now_s();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  Eigen::VectorXd q_end, q_later;
+  ASSERT_TRUE(angles(q_end));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(angles(q_later));
+  ASSERT_TRUE(plant.interrupt(10.0));
+  EXPECT_EQ(plant.exit_code(), 0) << plant.output();
+  std::cout << plant.output();
+
+  // Held from the first command to 0.2 s (the timeout) after the last: v (last - first + 0.2). The plant steps
+  // every 10 ms and the messages take a scheduling delay, so 30 ms early to 50 ms late.
+  const double moved = q_end[0] - q0[0];
+  const double expected = v * (last_s - first_s + 0.2);
+  std::cout << "plant: right_s0 moved " << moved << " rad, expected " << expected << " rad" << std::endl;
+  EXPECT_GE(moved, expected - v * 0.03);
+  EXPECT_LE(moved, expected + v * 0.05);
+  for (int i = 1; i < n; ++i) EXPECT_EQ(q_end[i], q0[i]) << robot.joint(i).name;
+  EXPECT_EQ(q_later, q_end);  // no command: the arm stands still
+  EXPECT_NE(plant.output().find("JointCommand mode 1 refused"), std::string::npos) << plant.output();
 }
 
 }  // namespace
