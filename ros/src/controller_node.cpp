@@ -35,6 +35,9 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   wait_for_state_s_ = private_nh.param("wait_for_state_s", wait_for_state_s_);
   start_tolerance_rad_ = private_nh.param("start_tolerance_rad", start_tolerance_rad_);
   baxter_ = private_nh.param("baxter", baxter_);
+  const int min_subscribers = private_nh.param("min_subscribers", 1);
+  if (min_subscribers < 0) throw Error({"", 0, "~min_subscribers"}, "expected a count >= 0, got " + std::to_string(min_subscribers));
+  min_subscribers_ = static_cast<unsigned>(min_subscribers);
   log_path_ = private_nh.param<std::string>("log", "");
   log_ = std::make_unique<ControlLog>(sim::row_count(duration_s_, problem.period_s) + 1, state_.joint_names());
   theta_ = Eigen::VectorXd::Zero(n);
@@ -81,7 +84,7 @@ bool ControllerNode::wait_for_first_state() {
       // Start with a state and a listener for the commands (the first ones would be lost otherwise).
       if (states_received_ > 0) {
         theta_ = state_.values();
-        if (command_publisher().getNumSubscribers() > 0) break;
+        if (command_publisher().getNumSubscribers() >= min_subscribers_) break;
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -95,8 +98,9 @@ bool ControllerNode::wait_for_first_state() {
       return false;
     }
   }
-  if (command_publisher().getNumSubscribers() == 0)
-    ROS_WARN("holotrack_ros: nothing subscribes to %s yet; starting anyway", command_publisher().getTopic().c_str());
+  if (command_publisher().getNumSubscribers() < min_subscribers_)
+    ROS_WARN("holotrack_ros: %u of %u subscribers to %s; starting anyway", command_publisher().getNumSubscribers(),
+             min_subscribers_, command_publisher().getTopic().c_str());
   // The trajectory starts at FK(start_q): starting far from it would make the first command a jump.
   const double deviation = (theta_ - setup_.scenario.start_q).cwiseAbs().maxCoeff();
   if (!(deviation <= start_tolerance_rad_)) {

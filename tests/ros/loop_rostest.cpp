@@ -128,6 +128,27 @@ struct LoopCase {
   int watchdog_periods;  // k T must cover the jitter of a 100 Hz JointState stream on a loaded machine
 };
 
+// The log row of each command in `commands` but the last (the final zero): rows matched in order, exactly.
+std::vector<int> match_rows(const std::vector<std::vector<double>>& commands, const std::vector<LogRow>& rows, int n) {
+  std::vector<int> row_of;
+  int row = 0;
+  const int count = static_cast<int>(rows.size());
+  for (std::size_t k = 0; k + 1 < commands.size(); ++k) {
+    if (static_cast<int>(commands[k].size()) != n) {
+      ADD_FAILURE() << "command " << k << " has " << commands[k].size() << " values";
+      return {};
+    }
+    const Eigen::Map<const Eigen::VectorXd> u(commands[k].data(), n);
+    while (row < count && !(u == rows[static_cast<std::size_t>(row)].u)) ++row;
+    if (row == count) {
+      ADD_FAILURE() << "command " << k << " is none of the log's rows (in order)";
+      return {};
+    }
+    row_of.push_back(row++);
+  }
+  return row_of;
+}
+
 class RosLoop : public ::testing::TestWithParam<LoopCase> {};
 
 TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
@@ -148,7 +169,8 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
                      g_dir + "/plant_" + method + ".out");
   ChildProcess node({HOLOTRACK_ROS_NODE_PATH, "__name:=holotrack_ros_" + method, "_scenario:=" + scenario,
                      "_method:=" + method, "_duration_s:=5.0", "_log:=" + log_path,
-                     "_watchdog_periods:=" + std::to_string(GetParam().watchdog_periods)},
+                     "_watchdog_periods:=" + std::to_string(GetParam().watchdog_periods),
+                     "_min_subscribers:=2"},  // the plant and this listener, so that the plant hears the first command
                     g_dir + "/node_" + method + ".out");
   ASSERT_TRUE(node.wait(duration_s + 60.0)) << node.output();
   EXPECT_EQ(node.exit_code(), 0) << node.output();
@@ -156,6 +178,15 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
   ASSERT_TRUE(plant.interrupt(10.0)) << plant.output();
   EXPECT_EQ(plant.exit_code(), 0) << plant.output();
   std::cout << node.output() << plant.output();
+  {
+    // The plant played (nearly) every command: "holotrack_ros_plant: S steps, C commands played, R refused".
+    const std::string out = plant.output();
+    const std::size_t at = out.find(" commands played");
+    ASSERT_NE(at, std::string::npos) << out;
+    const std::size_t from = out.rfind(", ", at);
+    const int played = std::stoi(out.substr(from + 2, at - from - 2));
+    EXPECT_GE(played, 0.95 * (sim::row_count(duration_s, T) + 1)) << out;
+  }
 
   const std::vector<LogRow> rows = read_log(log_path, n);
   const int expected_rows = sim::row_count(duration_s, T);
@@ -196,8 +227,8 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
 
   // Rate and messages, as heard here.
   const CommandListener::Heard heard = listener.heard();
-  ASSERT_EQ(heard.array.size(), heard.baxter.size());
   ASSERT_GE(heard.baxter.size(), 2u);
+  ASSERT_GE(heard.array.size(), 2u);
   std::vector<std::string> names;
   for (int i = 0; i < n; ++i) names.push_back(robot.joint(i).name);
   EXPECT_EQ(names, (std::vector<std::string>{"right_s0", "right_s1", "right_e0", "right_e1", "right_w0", "right_w1",
@@ -207,23 +238,19 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
     ASSERT_EQ(msg.mode, baxter_core_msgs::JointCommand::VELOCITY_MODE);
     ASSERT_EQ(msg.names, names);
     ASSERT_EQ(msg.command.size(), static_cast<std::size_t>(n));
-    EXPECT_EQ(msg.command, heard.array[k]) << "message " << k;
     for (int i = 0; i < n; ++i)
       EXPECT_LE(std::abs(msg.command[static_cast<std::size_t>(i)]), robot.limits().velocity_max[i]);
   }
   // Which period each command heard here belongs to: the log's rows in order (the last message is the final
   // zero). The publishers keep one message (the newest command wins), so a publishing thread held up for more
-  // than T drops the older command; the node starts once one subscriber is connected, so the other may miss
-  // the first ones. At most 5 % of the periods may go unheard: more would mean the node does not keep its rate.
-  std::vector<int> row_of;
-  int row = 0;
-  for (std::size_t k = 0; k + 1 < heard.baxter.size(); ++k) {
-    while (row < expected_rows && !(Eigen::Map<const Eigen::VectorXd>(heard.baxter[k].command.data(), n) ==
-                                    rows[static_cast<std::size_t>(row)].u))
-      ++row;
-    ASSERT_LT(row, expected_rows) << "command " << k << " is none of the log's";
-    row_of.push_back(row++);
-  }
+  // than T drops the older command. At most 5 % of the periods may go unheard: more would mean the node does
+  // not keep its rate.
+  std::vector<std::vector<double>> baxter_commands;
+  for (const auto& msg : heard.baxter) baxter_commands.push_back(msg.command);
+  const std::vector<int> row_of = match_rows(baxter_commands, rows, n);
+  const std::vector<int> array_row_of = match_rows(heard.array, rows, n);
+  ASSERT_FALSE(row_of.empty());
+  EXPECT_GE(static_cast<double>(array_row_of.size()), 0.95 * expected_rows);
   const int periods_heard = static_cast<int>(row_of.size());
   EXPECT_GE(periods_heard, 0.95 * expected_rows) << "heard " << periods_heard << " of " << expected_rows;
   const double span_s = heard.time_s[row_of.size() - 1] - heard.time_s.front();
@@ -238,6 +265,7 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
   EXPECT_NEAR(rate_hz * T, 1.0, 0.02);
   EXPECT_LT(max_gap_s, std::max(4.0 * T, 0.1));
   for (double v : heard.baxter.back().command) EXPECT_EQ(v, 0.0);  // the arm is left at rest
+  for (double v : heard.array.back()) EXPECT_EQ(v, 0.0);
 }
 
 // Thesis 4.5 with KC and SQP at T = 50 ms (watchdog 150 ms); thesis 4.2's QP at its own T = 12 ms, 83 Hz

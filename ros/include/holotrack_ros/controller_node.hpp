@@ -44,6 +44,7 @@ class ControllerNode {
   std::string log_path_;
   double duration_s_ = 0.0, wait_for_state_s_ = 30.0, start_tolerance_rad_ = 0.05;
   bool baxter_ = true;
+  unsigned min_subscribers_ = 1;  // on the command topic before the first period
 
   ros::Subscriber state_sub_;
   ros::Publisher array_pub_, baxter_pub_;
