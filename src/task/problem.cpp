@@ -18,6 +18,17 @@ void TrackingProblem::validate(const std::string& source) const {
   if (!std::isfinite(period_s) || !(period_s > 0.0))
     throw Error({source, 0, "period_s"}, "expected a sampling period T > 0 s, got " + std::to_string(period_s));
   for (const auto& c : constraints) task::validate(c, position_only, source);
+  // Thesis 2.5's m < b over every constraint up to a link: the rows on frames 1..b all act on joints 1..b.
+  for (const auto& c : constraints) {
+    int rows_up_to = 0;
+    for (const auto& other : constraints)
+      if (other.frame() <= c.frame()) rows_up_to += other.rows();
+    if (rows_up_to >= c.frame())
+      throw Error({source, 0, "constraints." + c.name},
+                  "expected fewer constraint rows on frames 1.." + std::to_string(c.frame()) + " than b = " +
+                      std::to_string(c.frame()) + " (thesis 2.5: m < b, all constraints up to this link), got " +
+                      std::to_string(rows_up_to));
+  }
   if (remote_centre) {
     task::validate(*remote_centre, source);
     if (remote_centre->frame() > dof())

@@ -397,8 +397,16 @@ TEST(ClosedLoop, StepsAllocateNothing) {
 #ifndef HOLOTRACK_COUNT_MALLOC
   GTEST_SKIP() << "malloc counting needs glibc without sanitizers";
 #endif
-  for (const bool constrained : {false, true}) {
-    const auto problem = thesis_problem(constrained, true);
+  for (const int variant : {0, 1, 2}) {  // no constraint, the thesis constraint, the thesis constraint and a remote centre
+    const bool constrained = variant > 0;
+    auto problem = thesis_problem(constrained, true);
+    if (variant == 2) {  // the log's RCM column
+      task::RemoteCentre rcm;
+      rcm.shaft_start = problem.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
+      rcm.shaft_end = problem.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
+      rcm.trocar_m = Eigen::Vector3d(0.8, -0.2, 0.3);
+      problem.remote_centre = rcm;
+    }
     Eigen::VectorXd u(7);
     u << 0.05, -0.03, 0.02, 0.04, -0.05, 0.01, 0.1;
     FixedCommand controller(problem, u);
@@ -407,7 +415,8 @@ TEST(ClosedLoop, StepsAllocateNothing) {
     for (sim::Plant* plant : {static_cast<sim::Plant*>(&ideal), static_cast<sim::Plant*>(&kinematic)}) {
       sim::ClosedLoop loop(problem, controller, *plant);
       sim::Log log = loop.start(table_4_2(), 5.0);
-      EXPECT_EQ(allocations_during_steps(loop, log), 0) << plant->name() << (constrained ? " constrained" : "");
+      EXPECT_EQ(allocations_during_steps(loop, log), 0) << plant->name() << " variant " << variant;
+      EXPECT_EQ(log.has_remote_centre(), variant == 2);
       EXPECT_GT((log.theta_rad.col(log.rows() - 1) - log.theta_rad.col(0)).norm(), 0.1);  // it did move
     }
   }
