@@ -36,8 +36,7 @@ std::vector<Eigen::VectorXd> closed_loop_states(control::Controller& controller,
   return states;
 }
 
-TEST(SqpStepProblem, DerivativesMatchCentralDifferences) {
-  const auto p = test::thesis_4_5_problem();
+void expect_derivatives_match_central_differences(const task::TrackingProblem& p) {
   control::SqpStepProblem nlp(p, thesis_settings());
   std::mt19937 rng(21);
   const int n = 7, m = nlp.equalities();
@@ -62,6 +61,21 @@ TEST(SqpStepProblem, DerivativesMatchCentralDifferences) {
       EXPECT_LT((jac.col(j) - fd).lpNorm<Eigen::Infinity>(), 1e-9 + 1e-6 * jac.cwiseAbs().maxCoeff()) << "dc/du_" << j + 1;
     }
   }
+}
+
+TEST(SqpStepProblem, DerivativesMatchCentralDifferences) { expect_derivatives_match_central_differences(test::thesis_4_5_problem()); }
+
+// With the constraint feedback on (it moves only the targets) and a remote centre: its 2 rows e(theta + uT) with
+// the Jacobian T J_rcm(theta + uT).
+TEST(SqpStepProblem, DerivativesMatchCentralDifferencesWithARemoteCentre) {
+  auto p = test::thesis_4_5_problem();
+  p.constraint_feedback_per_s.reset();
+  task::RemoteCentre rcm;
+  rcm.shaft_start = p.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
+  rcm.shaft_end = p.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.05, 0.25));
+  rcm.trocar_m = Eigen::Vector3d(0.9, -0.2, 0.3);
+  p.remote_centre = rcm;
+  expect_derivatives_match_central_differences(p);
 }
 
 // KKT at the returned u, checked without the solver's multipliers: grad f = J' lambda + sum over
