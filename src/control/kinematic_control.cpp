@@ -14,6 +14,9 @@
 namespace holotrack::control {
 namespace {
 
+// KC's constraint feedback may take at most this share of a joint's velocity limit through A^+.
+constexpr double kMaxCorrectionShare = 0.1;
+
 const task::TrackingProblem& validated(const task::TrackingProblem& problem, const KcSettings& settings) {
   problem.validate("");
   settings.validate(problem.task_rows(), "", "kc");
@@ -188,12 +191,23 @@ void KinematicControl::constrained_command(const Eigen::Ref<const Eigen::VectorX
     c.vd.evaluate(t_s, vd_.segment(row, c.rows()));
     row += c.rows();
   }
-  drift_.add_correction(k_c_, vd_);  // constraint feedback at the start of the period
   rhs_ = v_p_;
-  if (vd_.isZero(0.0)) {
+  work_m_.setZero();
+  drift_.add_correction(k_c_, work_m_);  // constraint feedback at the start of the period
+  if (vd_.isZero(0.0) && work_m_.isZero(0.0)) {
     x0_.setZero();  // scleronomic (eq 3.4)
   } else {
     pinv_a_.compute(cj.constraint_rows());
+    if (!work_m_.isZero(0.0)) {
+      // The correction's own joint velocities A^+ (k_c drift), scaled to at most a tenth of the velocity limits: near
+      // a singularity of A a small correction costs large joint velocities that the limits would clip.
+      pinv_a_.solve(work_m_, x0_);
+      double ratio = 0.0;
+      const auto& v = problem_.robot->limits().velocity_max;
+      for (int i = 0; i < b_; ++i) ratio = std::max(ratio, std::abs(x0_[i]) / v[i]);
+      if (ratio > kMaxCorrectionShare) work_m_ *= kMaxCorrectionShare / ratio;
+      vd_ += work_m_;
+    }
     pinv_a_.solve(vd_, x0_);  // A^+ v_d (eq 3.6)
     rhs_.noalias() -= cj.tip_jacobian().topRows(k_).leftCols(b_) * x0_;  // what A^+ v_d already does at the tip
   }
