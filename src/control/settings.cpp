@@ -42,6 +42,18 @@ void SqpSettings::validate(const std::string& source, const std::string& key) co
   require(max_iterations >= 1, source, key + ".max_iterations", "at least 1", max_iterations);
   require(finite_nonnegative(time_budget_us), source, key + ".time_budget_us", "a budget >= 0 us", time_budget_us);
   require(finite_nonnegative(smoothing_weight), source, key + ".smoothing_weight", "a weight >= 0", smoothing_weight);
+  require(horizon >= 1 && horizon <= 50, source, key + ".horizon", "a horizon of 1 to 50 periods", horizon);
+  require(std::isfinite(horizon_metric) && horizon_metric > 0.0, source, key + ".horizon_metric", "a metric > 0", horizon_metric);
+  require(finite_nonnegative(objective.thesis), source, key + ".objective.thesis", "a weight >= 0", objective.thesis);
+  require(finite_nonnegative(objective.tip_manipulability), source, key + ".objective.tip_manipulability", "a weight >= 0",
+          objective.tip_manipulability);
+  require(finite_nonnegative(objective.joint_limit_distance), source, key + ".objective.joint_limit_distance", "a weight >= 0",
+          objective.joint_limit_distance);
+  require(finite_nonnegative(objective.velocity_norm), source, key + ".objective.velocity_norm", "a weight >= 0",
+          objective.velocity_norm);
+  if (backend == SqpBackend::NloptSlsqp && (horizon > 1 || !objective.is_thesis()))
+    throw Error({source, 0, key + ".backend"},
+                "expected backend own with a horizon or another objective: nlopt_slsqp runs the one-step eq 3.83 only");
 }
 
 }  // namespace holotrack::control

@@ -14,7 +14,8 @@ const std::vector<std::string> kCommonKeys{"name", "type", "period_s"};
 const std::vector<std::string> kKcKeys{"kp_per_s", "k_b", "k_r", "wb_push", "k_joint_limits", "velocity_limits", "pinv_tolerance"};
 const std::vector<std::string> kQpKeys{"k1_per_s", "alpha_b", "alpha_r", "derivatives", "fd_delta_rad", "regularization"};
 const std::vector<std::string> kSqpKeys{"alpha",          "epsilon_radps",    "tolerance", "max_iterations",
-                                        "time_budget_us", "smoothing_weight", "backend",   "hessian"};
+                                        "time_budget_us", "smoothing_weight", "backend",   "hessian",
+                                        "horizon",        "horizon_metric",   "objective"};
 
 const char* type_word(MethodKind kind) {
   switch (kind) {
@@ -94,6 +95,17 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
   if (const auto v = b.find("hessian"))
     s.hessian = v->as_enum<control::SqpHessian>(
         {{"bfgs", control::SqpHessian::Bfgs}, {"exact_objective", control::SqpHessian::ExactObjective}});
+  if (const auto n = b.find("horizon")) s.horizon = static_cast<int>(n->as_integer(1, 50));  // receding horizon N
+  number(b, "horizon_metric", s.horizon_metric);
+  if (const auto o = b.find("objective")) {  // weighted sum of objective terms; an unnamed term has weight 0
+    o->expect_map();
+    o->check_keys({"thesis", "tip_manipulability", "joint_limit_distance", "velocity_norm"});
+    s.objective = control::SqpObjectiveWeights{0.0, 0.0, 0.0, 0.0};
+    number(*o, "thesis", s.objective.thesis);
+    number(*o, "tip_manipulability", s.objective.tip_manipulability);
+    number(*o, "joint_limit_distance", s.objective.joint_limit_distance);
+    number(*o, "velocity_norm", s.objective.velocity_norm);
+  }
 }
 
 // The settings' own validate() names "methods.<label>.<field>" without a line: find the field in the block, or

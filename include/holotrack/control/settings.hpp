@@ -35,6 +35,16 @@ struct QpSettings {
   void validate(const std::string& source, const std::string& key) const;
 };
 
+// Weights of the SQP objective, a weighted sum of terms evaluated at the end of each period
+// (docs/methods.md, "SQP objectives"). The default is the thesis' eq 3.83 alone.
+struct SqpObjectiveWeights {
+  double thesis = 1.0;                // (1 - alpha)(-w_b) + alpha (-w_r), or -w of the tip without constraints
+  double tip_manipulability = 0.0;    // -w(S J_e), the tip's Yoshikawa index (eq 2.49)
+  double joint_limit_distance = 0.0;  // -beta(theta), the joint-limit potential of Table 3.4
+  double velocity_norm = 0.0;         // |u|^2 (rad/s)^2: the minimum joint-velocity norm
+  bool is_thesis() const { return thesis == 1.0 && tip_manipulability == 0.0 && joint_limit_distance == 0.0 && velocity_norm == 0.0; }
+};
+
 // Sequential quadratic programming (thesis 3.3.5, eqs 3.79-3.85, Algorithm 13).
 struct SqpSettings {
   double alpha = 0.5;                // eq 3.83: (1 - alpha)(-w_b) + alpha (-w_r)
@@ -45,6 +55,9 @@ struct SqpSettings {
   double smoothing_weight = 0.0;     // optional w_s |u - u_prev|^2 (0 = faithful to eq 3.83)
   SqpBackend backend = SqpBackend::Own;
   SqpHessian hessian = SqpHessian::Bfgs;
+  int horizon = 1;                   // N periods planned ahead (receding horizon, first command applied); 1 = eq 3.83
+  double horizon_metric = 1e-3;      // mu of the horizon SQP's fixed metric mu I (+ the exact quadratic terms)
+  SqpObjectiveWeights objective;
   void validate(const std::string& source, const std::string& key) const;
 };
 

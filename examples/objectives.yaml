@@ -1,0 +1,42 @@
+# Other SQP objectives on the thesis 4.5 study (ideal plant): the same tracking and elbow constraint, with the objective
+# of eq 3.83 replaced by, or summed with, other terms evaluated at the end of the period (docs/methods.md,
+# "SQP objectives"). Each block names its weights; a term it does not name has weight 0.
+# Run it:  holotrack run examples/objectives.yaml
+name: objectives
+description: "Thesis 4.5 with SQP objectives: eq 3.83, the tip manipulability, the joint-limit distance, the minimum velocity norm."
+model:
+  urdf: ../models/baxter/baxter_right_arm_thesis.urdf   # Baxter's right arm with Table 4.1 limits
+  base_link: base
+  tip_link: thesis_end_effector
+start:
+  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]         # Table 4.2 (tip at Table 4.3's 1071, -109, 326 mm)
+task:
+  period_s: 0.05                 # T of KC and SQP (thesis 4.2)
+  duration_s: 40
+  position_only: true            # S of eq 4.1
+  trajectory:
+    type: thesis_4_9             # about p(0) = FK(theta(0))
+  constraints:
+    - name: elbow_plane          # thesis 4.3: b = 4, L_c = 50 mm from F4 towards F5
+      link: right_lower_elbow    # the child link of joint 4, i.e. F4
+      offset_m: [0.05, 0, 0]     # F5 lies along x of F4
+      rows: [[1, 0, 0, 0, 0, 0]] # eq 4.10; v_d = 0 (scleronomic)
+plant:
+  type: ideal
+methods:
+  - name: thesis
+    type: sqp
+    alpha: 0.90                  # eq 3.83 (the default objective)
+  - name: min_velocity
+    type: sqp
+    objective: {velocity_norm: 1}            # |u|^2
+  - name: joint_limits
+    type: sqp
+    objective: {joint_limit_distance: 1}     # -beta(theta + u T), Table 3.4
+  - name: tip_manipulability
+    type: sqp
+    objective: {tip_manipulability: 1}       # -w(S J_e(theta + u T)), eq 2.49
+  - name: weighted
+    type: sqp
+    alpha: 0.90
+    objective: {thesis: 1, velocity_norm: 0.01, joint_limit_distance: 0.1}

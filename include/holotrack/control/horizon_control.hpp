@@ -1,0 +1,80 @@
+#pragma once
+// The receding-horizon SQP (docs/methods.md, "Receding-horizon SQP"): at each period the N-stage program of
+// HorizonProblem is solved by an SQP on DenseQp with a damped-BFGS Hessian of the Lagrangian (started from
+// mu I + the exact Hessian of the quadratic terms, kept from step to step and shifted by one stage with the plan),
+// the l1 merit function and a backtracking line search, an elastic mode when the linearised equalities cannot all be met, and a warm start from the previous
+// solution shifted by one stage. The first command u_0 is applied. With N = 1 it is the one-step SQP of eq 3.83
+// (used for the objectives other than eq 3.83's, SqpObjectiveWeights).
+#include <Eigen/Core>
+#include <chrono>
+#include <memory>
+
+#include "holotrack/control/controller.hpp"
+#include "holotrack/control/horizon_problem.hpp"
+#include "holotrack/control/settings.hpp"
+#include "holotrack/solvers/dense_qp.hpp"
+
+namespace holotrack::control {
+
+struct HorizonResult {
+  enum class Status { Converged, Infeasible, MaxIterations, TimeLimit, Failed } status = Status::Failed;
+  int iterations = 0;
+  int qp_iterations = 0;
+  double objective = 0.0;
+  double constraint_violation = 0.0;  // |c(U)|_inf over all stages
+  double last_step = 0.0;             // |d|_inf of the last QP step
+  bool elastic = false;
+  bool shifted_start = false;         // started from the previous solution shifted by one stage
+  bool trust_relaxed = false;         // the rows could not be met: the trust box between stages was dropped
+};
+
+class HorizonSqpController final : public Controller {
+ public:
+  // Throws holotrack::Error when the problem is not position-only or the settings are invalid.
+  HorizonSqpController(task::TrackingProblem problem, SqpSettings settings);
+
+  std::string name() const override;
+  void step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
+            Command& command) noexcept override;
+  void reset() noexcept override;
+
+  // Of the last step, for tests and logs.
+  const HorizonResult& last_result() const { return result_; }
+  const Eigen::VectorXd& plan() const { return x_; }  // U = [u_0; ...; u_N-1]
+  const Eigen::VectorXd& last_lower() const { return lower_; }
+  const Eigen::VectorXd& last_upper() const { return upper_; }
+  HorizonProblem& horizon_problem() { return nlp_; }
+
+  // The step below which a converged iterate stops (|d|_inf, rad/s), relative to the equality tolerance.
+  static constexpr double step_tolerance_radps = 1e-7;
+  static constexpr double elastic_weight = 1e6;  // rho of the elastic QP, 0.5 rho |J d + c|^2
+
+ private:
+  void solve(double deadline_us, const std::chrono::steady_clock::time_point& start) noexcept;
+  bool qp_step();  // d from the QP (or its elastic form); false when both fail
+  void reset_hessian() noexcept;
+  void shift_hessian() noexcept;
+  void bfgs_update() noexcept;  // from s_, y_
+
+  task::TrackingProblem problem_;
+  SqpSettings settings_;
+  HorizonProblem nlp_;
+  int nv_, ne_, nr_;
+  solvers::DenseQp qp_, elastic_qp_;
+  Eigen::MatrixXd B_;  // damped-BFGS model of the Lagrangian's Hessian, kept (shifted) from step to step
+  Eigen::VectorXd s_, y_, Bs_;
+  Eigen::MatrixXd jac_, jac_trial_, H_elastic_;
+  Eigen::VectorXd x_, x_trial_, d_, grad_, grad_trial_, c_, c_trial_, g_elastic_, neg_c_;
+  Eigen::VectorXd lower_, upper_, row_lower_, row_upper_, d_lower_, d_upper_, d_row_lower_, d_row_upper_, row_x_;
+  Eigen::VectorXd u_safe_, last_command_;
+  Eigen::MatrixXd empty_rows_;
+  Eigen::VectorXd empty_vec_;
+  double penalty_ = 0.0;  // nu of the l1 merit f + nu |c|_1
+  bool have_plan_ = false;
+  bool elastic_ = false;
+  HorizonResult result_;
+};
+
+std::unique_ptr<Controller> make_horizon_controller(const task::TrackingProblem& problem, const SqpSettings& settings);
+
+}  // namespace holotrack::control

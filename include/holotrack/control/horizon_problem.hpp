@@ -1,0 +1,85 @@
+#pragma once
+// The nonlinear program of the receding-horizon SQP: N stages of the thesis' one-step problem (eqs 3.83-3.85),
+// condensed into the commands U = [u_0; ...; u_N-1] (the angles theta_k+1 = theta + T (u_0 + ... + u_k) are
+// eliminated, not kept as variables):
+//   min  sum_k  f(theta_k+1, u_k)                       f: the weighted objective terms (SqpObjectiveWeights)
+//               + w_s |u_k - u_k-1|^2                   (u_-1 = u_prev; the optional smoothing weight)
+//   s.t. p_d(t + (k+1)T) - FK(theta_k+1) = 0                      eq 3.84a at every stage
+//        D Phi_cb J_b(theta_k+1) u_k,1..b = v_d(t + (k+1)T)       eq 3.84b at every stage, every constraint
+//        velocity limits on every u_k; u_0 also in the one-period joint box and the trust box around u_prev
+//        (the physical box wins where they do not meet, as in the one-step SQP)             bounds
+//        |u_k - u_k-1| <= epsilon, theta^- <= theta_k+1 <= theta^+   for k >= 1             linear rows
+//        theta^- <= theta_N + (T v_max / (2 epsilon)) u_N-1 <= theta^+  (N > 1)      terminal braking rows
+// The terminal rows keep the horizon recursively feasible: from u_N-1 the trust box brakes a joint within
+// T u^2 / (2 epsilon) <= (T v_max / (2 epsilon)) |u|, so the plan never ends where the next one must break a limit.
+// The equality Jacobian is lower block-triangular: block (k, j <= k) is [-T J_v(theta_k+1); T (dA/dq) u_k]
+// (+ [0; A] on the diagonal), i.e. one forward kinematics, Jacobian and index gradient per stage fill all of it;
+// the objective gradient is a suffix sum over the stages. The rows are constant (built once).
+#include <Eigen/Core>
+#include <vector>
+
+#include "holotrack/control/settings.hpp"
+#include "holotrack/kinematics/workspace.hpp"
+#include "holotrack/manipulability/constrained.hpp"
+#include "holotrack/manipulability/gram_volume.hpp"
+#include "holotrack/task/problem.hpp"
+
+namespace holotrack::control {
+
+class HorizonProblem {
+ public:
+  // problem must outlive this object; it must be position-only.
+  HorizonProblem(const task::TrackingProblem& problem, const SqpSettings& settings);
+
+  int stages() const { return N_; }
+  int dof() const { return n_; }
+  int variables() const { return N_ * n_; }
+  int stage_equalities() const { return 3 + rows_constraints_; }
+  int equalities() const { return N_ * stage_equalities(); }
+  // Trust rows (k = 1..N-1), joint-limit rows (k = 1..N-1), then the terminal braking rows (N > 1 only).
+  int rows() const { return N_ > 1 ? (2 * N_ - 1) * n_ : 0; }
+  int trust_rows() const { return (N_ - 1) * n_; }
+
+  // Fixes theta, t and u_prev; writes the bounds on U (variables()) and the sides of the rows (rows()).
+  void set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
+                Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper, Eigen::Ref<Eigen::VectorXd> row_lower,
+                Eigen::Ref<Eigen::VectorXd> row_upper);
+  // The constant row matrix (rows() x variables()): u_k - u_k-1 and T (u_0 + ... + u_k), k = 1..N-1.
+  const Eigen::MatrixXd& row_matrix() const { return rows_; }
+  // The exact (constant) Hessian of the quadratic terms: 2 w_v I + 2 w_s D'D (variables() square).
+  const Eigen::MatrixXd& quadratic_hessian() const { return quadratic_hessian_; }
+
+  // F(U); fills grad (variables()), c (equalities()) and the Jacobian (equalities() x variables()). No allocation.
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
+                  Eigen::Ref<Eigen::MatrixXd> jacobian);
+  // Residuals of the first stage at u_0 (the command applied): |tracking|_inf (m) and |constraint|_inf.
+  void first_stage_residuals(const Eigen::Ref<const Eigen::VectorXd>& u0, double& tracking_m, double& constraint);
+
+  // The stage objective f(theta_next, u) without the smoothing term and its gradients in theta_next and u
+  // (exposed for the finite-difference tests). No allocation.
+  double stage_objective(const Eigen::Ref<const Eigen::VectorXd>& theta_next, const Eigen::Ref<const Eigen::VectorXd>& u,
+                         Eigen::Ref<Eigen::VectorXd> grad_theta, Eigen::Ref<Eigen::VectorXd> grad_u);
+
+ private:
+  // Kinematics at theta_next into ws_ and constrained_ (with index gradients when the objective needs them).
+  void stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& theta_next, bool gradients);
+  double objective_terms(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad_theta,
+                         Eigen::Ref<Eigen::VectorXd> grad_u);
+
+  const task::TrackingProblem& problem_;
+  SqpSettings settings_;
+  int N_, n_, rows_constraints_;
+  double period_s_;
+  kinematics::Workspace ws_;
+  std::vector<manipulability::ConstrainedJacobian> constrained_;
+  manipulability::GramVolume tip_volume_;
+  kinematics::Matrix6X tip_J_;
+  Eigen::MatrixXd rows_, quadratic_hessian_;
+  Eigen::MatrixXd pd_m_;   // 3 x N: p_d(t + (k+1)T)
+  Eigen::MatrixXd vd_;     // rows_constraints x N
+  Eigen::MatrixXd angle_grad_;  // n x N: T df_k/dtheta_k+1
+  Eigen::VectorXd theta_, u_prev_, theta_next_, grad_theta_, grad_u_, suffix_, residual_, work_n_;
+  Eigen::MatrixXd stage_block_, rows_derivative_;
+};
+
+}  // namespace holotrack::control

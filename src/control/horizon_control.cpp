@@ -1,0 +1,288 @@
+#include "holotrack/control/horizon_control.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "holotrack/control/command_guard.hpp"
+#include "holotrack/error.hpp"
+
+namespace holotrack::control {
+namespace {
+
+const task::TrackingProblem& checked(const task::TrackingProblem& problem, const SqpSettings& settings) {
+  if (!problem.position_only)
+    throw Error({"", 0, "task.position_only"}, "sqp tracks the tip position only (full pose: use kc or qp)");
+  settings.validate("", "sqp");
+  return problem;
+}
+
+StepStatus step_status(const HorizonResult& r, double tolerance) {
+  using S = HorizonResult::Status;
+  switch (r.status) {
+    case S::Converged: return StepStatus::Solved;
+    case S::Infeasible: return r.constraint_violation <= 1e3 * tolerance ? StepStatus::Inaccurate : StepStatus::Infeasible;
+    case S::MaxIterations: return StepStatus::MaxIterations;
+    case S::TimeLimit: return StepStatus::TimeLimit;
+    case S::Failed: return StepStatus::Fallback;
+  }
+  return StepStatus::Fallback;
+}
+
+}  // namespace
+
+HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSettings settings)
+    : problem_(std::move(problem)),
+      settings_(settings),
+      nlp_(checked(problem_, settings_), settings_),
+      nv_(nlp_.variables()),
+      ne_(nlp_.equalities()),
+      nr_(nlp_.rows()),
+      qp_(nv_, ne_, std::max(nr_, 1)),
+      elastic_qp_(nv_, 1, std::max(nr_, 1)),
+      B_(Eigen::MatrixXd::Zero(nv_, nv_)),
+      s_(Eigen::VectorXd::Zero(nv_)),
+      y_(Eigen::VectorXd::Zero(nv_)),
+      Bs_(Eigen::VectorXd::Zero(nv_)),
+      jac_(Eigen::MatrixXd::Zero(ne_, nv_)),
+      jac_trial_(Eigen::MatrixXd::Zero(ne_, nv_)),
+      H_elastic_(Eigen::MatrixXd::Zero(nv_, nv_)),
+      x_(Eigen::VectorXd::Zero(nv_)),
+      x_trial_(Eigen::VectorXd::Zero(nv_)),
+      d_(Eigen::VectorXd::Zero(nv_)),
+      grad_(Eigen::VectorXd::Zero(nv_)),
+      grad_trial_(Eigen::VectorXd::Zero(nv_)),
+      c_(Eigen::VectorXd::Zero(ne_)),
+      c_trial_(Eigen::VectorXd::Zero(ne_)),
+      g_elastic_(Eigen::VectorXd::Zero(nv_)),
+      neg_c_(Eigen::VectorXd::Zero(ne_)),
+      lower_(Eigen::VectorXd::Zero(nv_)),
+      upper_(Eigen::VectorXd::Zero(nv_)),
+      row_lower_(Eigen::VectorXd::Zero(nr_)),
+      row_upper_(Eigen::VectorXd::Zero(nr_)),
+      d_lower_(Eigen::VectorXd::Zero(nv_)),
+      d_upper_(Eigen::VectorXd::Zero(nv_)),
+      d_row_lower_(Eigen::VectorXd::Zero(nr_)),
+      d_row_upper_(Eigen::VectorXd::Zero(nr_)),
+      row_x_(Eigen::VectorXd::Zero(nr_)),
+      u_safe_(Eigen::VectorXd::Zero(problem_.dof())),
+      last_command_(Eigen::VectorXd::Zero(problem_.dof())),
+      empty_rows_(Eigen::MatrixXd::Zero(0, nv_)),
+      empty_vec_(Eigen::VectorXd::Zero(0)) {
+  reset_hessian();
+}
+
+// B_0 = mu I + the exact Hessian of the quadratic terms (positive definite since mu > 0).
+void HorizonSqpController::reset_hessian() noexcept {
+  B_ = nlp_.quadratic_hessian();
+  B_.diagonal().array() += settings_.horizon_metric;
+}
+
+// The plan moves one stage on: so does the quasi-Newton model, block (k, j) <- block (k+1, j+1); the last stage
+// keeps its diagonal block and loses its coupling.
+void HorizonSqpController::shift_hessian() noexcept {
+  const int n = problem_.dof(), N = nlp_.stages();
+  for (int j = 0; j + 1 < N; ++j)
+    for (int k = 0; k + 1 < N; ++k) B_.block(k * n, j * n, n, n) = B_.block((k + 1) * n, (j + 1) * n, n, n);
+  const int last = (N - 1) * n;
+  for (int k = 0; k + 1 < N; ++k) {
+    B_.block(last, k * n, n, n).setZero();
+    B_.block(k * n, last, n, n).setZero();
+  }
+}
+
+// Powell's damped BFGS (Nocedal & Wright, Procedure 18.2) with s the step and y the change of the Lagrangian's gradient.
+void HorizonSqpController::bfgs_update() noexcept {
+  Bs_.noalias() = B_ * s_;
+  const double sBs = s_.dot(Bs_);
+  if (!(sBs > 1e-14 * B_.diagonal().maxCoeff() * s_.squaredNorm()) || s_.lpNorm<Eigen::Infinity>() < 1e-13) return;
+  double sy = s_.dot(y_);
+  if (sy < 0.2 * sBs) {
+    const double theta = 0.8 * sBs / (sBs - sy);
+    y_ = theta * y_ + (1.0 - theta) * Bs_;
+    sy = s_.dot(y_);
+  }
+  if (!(sy > 1e-300) || !y_.allFinite()) return;
+  const double inv_sy = 1.0 / sy, inv_sBs = 1.0 / sBs;
+  for (int j = 0; j < nv_; ++j) B_.col(j) += (y_[j] * inv_sy) * y_ - (Bs_[j] * inv_sBs) * Bs_;
+  if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) reset_hessian();
+}
+
+std::string HorizonSqpController::name() const { return "sqp-horizon-" + std::to_string(settings_.horizon); }
+
+void HorizonSqpController::reset() noexcept {
+  have_plan_ = false;
+  reset_hessian();
+}
+
+bool HorizonSqpController::qp_step() {
+  const Eigen::MatrixXd& rows = nlp_.row_matrix();
+  neg_c_ = -c_;
+  d_lower_ = lower_ - x_;
+  d_upper_ = upper_ - x_;
+  if (nr_ > 0) {
+    row_x_.noalias() = rows * x_;
+    d_row_lower_ = row_lower_ - row_x_;
+    d_row_upper_ = row_upper_ - row_x_;
+  }
+  solvers::QpInfo info = qp_.solve(B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
+  result_.qp_iterations += info.iterations;
+  if (info.status == solvers::QpStatus::NonConvex) {  // the quasi-Newton model lost its definiteness numerically
+    reset_hessian();
+    info = qp_.solve(B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
+    result_.qp_iterations += info.iterations;
+  }
+  if (info.status == solvers::QpStatus::Solved) {
+    elastic_ = false;
+    return true;
+  }
+  // Elastic mode: minimise f's model + rho/2 |J d + c|^2 within the bounds and rows.
+  H_elastic_ = B_;
+  H_elastic_.noalias() += elastic_weight * jac_.transpose() * jac_;
+  g_elastic_ = grad_;
+  g_elastic_.noalias() += elastic_weight * jac_.transpose() * c_;
+  info = elastic_qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_,
+                           d_);
+  result_.qp_iterations += info.iterations;
+  if (info.status == solvers::QpStatus::Solved) {
+    elastic_ = true;
+    return true;
+  }
+  // The rows themselves cannot be met: a joint runs towards its limit faster than the trust box between stages
+  // lets it brake. The physical limits win: drop the trust rows (k >= 1) and keep the joint-limit rows.
+  const int trust = nlp_.trust_rows();
+  d_row_lower_.head(trust).setConstant(-std::numeric_limits<double>::infinity());
+  d_row_upper_.head(trust).setConstant(std::numeric_limits<double>::infinity());
+  info = elastic_qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_,
+                           d_);
+  result_.qp_iterations += info.iterations;
+  if (info.status == solvers::QpStatus::Solved) {
+    elastic_ = true;
+    result_.trust_relaxed = true;
+    return true;
+  }
+  return false;
+}
+
+void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clock::time_point& start) noexcept {
+  using S = HorizonResult::Status;
+  const double tol = settings_.tolerance;
+  elastic_ = false;
+  penalty_ = 0.0;
+  double f = nlp_.evaluate(x_, grad_, c_, jac_);
+  result_.status = S::MaxIterations;
+  for (int it = 1; it <= settings_.max_iterations; ++it) {
+    if (!qp_step()) {
+      result_.status = S::Failed;
+      break;
+    }
+    result_.iterations = it;
+    const double step = d_.lpNorm<Eigen::Infinity>();
+    const double violation = c_.lpNorm<Eigen::Infinity>();
+    result_.last_step = step;
+    if (step <= step_tolerance_radps && (violation <= tol || elastic_)) {  // KKT: a null step of a feasible point
+      result_.status = violation <= tol ? S::Converged : S::Infeasible;
+      break;
+    }
+    // Merit: l1 exact penalty f + nu |c|_1 (nu above the multipliers, eqs 3.68-3.69 in one scalar), or in elastic
+    // mode the elastic objective f + rho/2 |c|^2 itself. D is the directional derivative along d.
+    double merit0, slope;
+    if (!elastic_) {
+      const double lambda_max = ne_ > 0 ? qp_.equality_multipliers().lpNorm<Eigen::Infinity>() : 0.0;
+      penalty_ = std::max(1.1 * lambda_max, 0.5 * (penalty_ + 1.1 * lambda_max));
+      merit0 = f + penalty_ * c_.lpNorm<1>();
+      slope = grad_.dot(d_) - penalty_ * c_.lpNorm<1>();
+    } else {
+      merit0 = f + 0.5 * elastic_weight * c_.squaredNorm();
+      neg_c_.noalias() = jac_ * d_;  // J d (neg_c_ is free here)
+      slope = grad_.dot(d_) + elastic_weight * c_.dot(neg_c_);
+    }
+    slope = std::min(slope, 0.0);
+    double alpha = 1.0, f_trial = 0.0;
+    bool accepted = false;
+    for (int ls = 0; ls < 30 && !accepted; ++ls, alpha *= 0.5) {
+      x_trial_ = x_ + alpha * d_;
+      f_trial = nlp_.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+      const double merit = elastic_ ? f_trial + 0.5 * elastic_weight * c_trial_.squaredNorm()
+                                    : f_trial + penalty_ * c_trial_.lpNorm<1>();
+      accepted = std::isfinite(merit) && merit <= merit0 + 1e-4 * alpha * slope + 1e-15 * std::abs(merit0);
+      // Near the solution the merit's change is at rounding level: a tiny full step that does not raise the
+      // violation is taken.
+      if (!accepted && ls == 0 && step <= 1e-6)
+        accepted = std::isfinite(merit) && c_trial_.lpNorm<Eigen::Infinity>() <= std::max(violation, tol);
+      if (accepted) break;
+    }
+    if (!accepted) break;  // no decrease along d: keep x (MaxIterations)
+    // y = grad L(x+) - grad L(x), grad L = grad f - J' lambda with the QP's multipliers (DenseQp's sign convention).
+    if (!elastic_) {
+      s_ = x_trial_ - x_;
+      y_ = grad_trial_ - grad_;
+      y_.noalias() -= jac_trial_.transpose() * qp_.equality_multipliers();
+      y_.noalias() += jac_.transpose() * qp_.equality_multipliers();
+      bfgs_update();
+    }
+    x_.swap(x_trial_);
+    grad_.swap(grad_trial_);
+    c_.swap(c_trial_);
+    jac_.swap(jac_trial_);
+    f = f_trial;
+    if (budget_us > 0.0 &&
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() > budget_us) {
+      result_.status = S::TimeLimit;
+      break;
+    }
+  }
+  result_.objective = f;
+  result_.constraint_violation = c_.lpNorm<Eigen::Infinity>();
+  result_.elastic = elastic_;
+  if (result_.status != S::Converged && result_.status != S::Failed && elastic_ && result_.constraint_violation > tol)
+    result_.status = S::Infeasible;
+}
+
+void HorizonSqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                                const Eigen::Ref<const Eigen::VectorXd>& u_prev, Command& command) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  StepInfo& info = command.info;
+  info = StepInfo{};
+  const int n = problem_.dof(), N = nlp_.stages();
+  result_ = HorizonResult{};
+  if (!theta.allFinite() || !std::isfinite(t_s)) {
+    command.u.setZero();
+    info.status = StepStatus::Fallback;
+    have_plan_ = false;
+  } else {
+    for (int i = 0; i < n; ++i) u_safe_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;
+    nlp_.set_step(theta, t_s, u_safe_, lower_, upper_, row_lower_, row_upper_);
+    // Warm start: the previous plan shifted by one stage (its last stage repeated) when the command applied is the
+    // one this controller returned; otherwise u_prev at every stage.
+    const bool shifted = have_plan_ && (u_safe_ - last_command_).lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + last_command_.lpNorm<Eigen::Infinity>());
+    if (shifted) {
+      for (int k = 0; k + 1 < N; ++k) x_.segment(k * n, n) = x_.segment((k + 1) * n, n);
+      shift_hessian();
+    } else {
+      for (int k = 0; k < N; ++k) x_.segment(k * n, n) = u_safe_;
+    }
+    result_.shifted_start = shifted;
+    x_ = x_.cwiseMax(lower_).cwiseMin(upper_);
+    solve(settings_.time_budget_us, start);
+    if (!x_.allFinite()) {  // cannot happen with finite data; never hand it on
+      x_.setZero();
+      result_.status = HorizonResult::Status::Failed;
+    }
+    info.status = step_status(result_, settings_.tolerance);
+    info.iterations = result_.iterations;
+    command.u = x_.head(n);
+    have_plan_ = result_.status != HorizonResult::Status::Failed;
+  }
+  info.guard_clipped = guard_command(problem_.robot->limits(), theta, problem_.period_s, command.u);
+  last_command_ = command.u;
+  if (theta.allFinite()) nlp_.first_stage_residuals(command.u, info.tracking_residual_m, info.constraint_residual);
+  info.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::unique_ptr<Controller> make_horizon_controller(const task::TrackingProblem& problem, const SqpSettings& settings) {
+  return std::make_unique<HorizonSqpController>(problem, settings);
+}
+
+}  // namespace holotrack::control

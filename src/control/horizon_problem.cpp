@@ -1,0 +1,247 @@
+#include "holotrack/control/horizon_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "holotrack/control/command_guard.hpp"
+#include "holotrack/control/joint_limit_potential.hpp"
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/kinematics/hessian.hpp"
+#include "holotrack/kinematics/jacobian.hpp"
+
+namespace holotrack::control {
+namespace {
+
+int max_constraint_rows(const task::TrackingProblem& problem) {
+  int rows = 0;
+  for (const auto& c : problem.constraints) rows = std::max(rows, c.rows());
+  return std::max(rows, 1);
+}
+
+}  // namespace
+
+HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSettings& settings)
+    : problem_(problem),
+      settings_(settings),
+      N_(settings.horizon),
+      n_(problem.dof()),
+      rows_constraints_(problem.constraint_rows()),
+      period_s_(problem.period_s),
+      ws_(*problem.robot),
+      tip_volume_(3, problem.dof()),
+      tip_J_(kinematics::Matrix6X::Zero(6, n_)),
+      rows_(Eigen::MatrixXd::Zero(N_ > 1 ? (2 * N_ - 1) * n_ : 0, N_ * n_)),
+      quadratic_hessian_(Eigen::MatrixXd::Zero(N_ * n_, N_ * n_)),
+      pd_m_(Eigen::MatrixXd::Zero(3, N_)),
+      vd_(Eigen::MatrixXd::Zero(std::max(rows_constraints_, 1), N_)),
+      angle_grad_(Eigen::MatrixXd::Zero(problem.dof(), N_)),
+      theta_(Eigen::VectorXd::Zero(n_)),
+      u_prev_(Eigen::VectorXd::Zero(n_)),
+      theta_next_(Eigen::VectorXd::Zero(n_)),
+      grad_theta_(Eigen::VectorXd::Zero(n_)),
+      grad_u_(Eigen::VectorXd::Zero(n_)),
+      suffix_(Eigen::VectorXd::Zero(n_)),
+      residual_(Eigen::VectorXd::Zero(max_constraint_rows(problem))),
+      work_n_(Eigen::VectorXd::Zero(n_)),
+      stage_block_(Eigen::MatrixXd::Zero(3 + rows_constraints_, n_)),
+      rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)) {
+  constrained_.reserve(problem.constraints.size());
+  for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, true);
+  const double T = period_s_;
+  const int trust = (N_ - 1) * n_;
+  for (int k = 1; k < N_; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int r = (k - 1) * n_ + i;
+      rows_(r, k * n_ + i) = 1.0;  // u_k - u_k-1 (trust box between stages)
+      rows_(r, (k - 1) * n_ + i) = -1.0;
+      for (int j = 0; j <= k; ++j) rows_(trust + r, j * n_ + i) = T;  // theta_k+1 - theta = T sum_j<=k u_j
+    }
+  if (N_ > 1) {
+    const auto& vmax = problem.robot->limits().velocity_max;
+    for (int i = 0; i < n_; ++i) {
+      const int r = 2 * trust + i;
+      for (int j = 0; j < N_; ++j) rows_(r, j * n_ + i) = T;
+      rows_(r, (N_ - 1) * n_ + i) += T * vmax[i] / (2.0 * settings_.epsilon_radps);  // braking distance bound
+    }
+  }
+  // 2 w_v I + 2 w_s D'D, D the differences u_k - u_k-1 (u_-1 = u_prev is data).
+  const double wv = settings_.objective.velocity_norm, ws = settings_.smoothing_weight;
+  for (int k = 0; k < N_; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int a = k * n_ + i;
+      quadratic_hessian_(a, a) = 2.0 * wv + 2.0 * ws * (k + 1 < N_ ? 2.0 : 1.0);
+      if (k + 1 < N_) quadratic_hessian_(a, a + n_) = quadratic_hessian_(a + n_, a) = -2.0 * ws;
+    }
+}
+
+void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                              const Eigen::Ref<const Eigen::VectorXd>& u_prev, Eigen::Ref<Eigen::VectorXd> lower,
+                              Eigen::Ref<Eigen::VectorXd> upper, Eigen::Ref<Eigen::VectorXd> row_lower,
+                              Eigen::Ref<Eigen::VectorXd> row_upper) {
+  theta_ = theta;
+  u_prev_ = u_prev;
+  const auto& limits = problem_.robot->limits();
+  for (int k = 0; k < N_; ++k) {
+    const double t_k = t_s + (k + 1) * period_s_;
+    Eigen::Vector3d velocity;
+    problem_.trajectory->evaluate(t_k, pd_m_.col(k), velocity);
+    int row = 0;
+    for (const auto& c : problem_.constraints) {
+      c.vd.evaluate(t_k, vd_.col(k).segment(row, c.rows()));
+      row += c.rows();
+    }
+  }
+  // Stage 0: the one-step SQP's box (eqs 3.84c-d and the trust box; the physical box wins where they do not meet).
+  command_box(limits, theta, period_s_, lower.head(n_), upper.head(n_));
+  const double eps = settings_.epsilon_radps;
+  for (int i = 0; i < n_; ++i) {
+    const double lo = std::max(lower[i], u_prev[i] - eps), hi = std::min(upper[i], u_prev[i] + eps);
+    if (lo <= hi) {
+      lower[i] = lo, upper[i] = hi;
+    } else {
+      lower[i] = upper[i] = std::clamp(u_prev[i], lower[i], upper[i]);
+    }
+  }
+  for (int k = 1; k < N_; ++k) {
+    lower.segment(k * n_, n_) = -limits.velocity_max;
+    upper.segment(k * n_, n_) = limits.velocity_max;
+  }
+  // Rows: the trust box between stages, and theta^- <= theta_k+1 <= theta^+ (relaxed to "no further out" for
+  // a joint that is already outside its range, which the stage-0 box brings back).
+  const int trust = (N_ - 1) * n_;
+  for (int k = 1; k < N_; ++k)
+    for (int i = 0; i < n_; ++i) {
+      const int r = (k - 1) * n_ + i;
+      row_lower[r] = -eps, row_upper[r] = eps;
+      row_lower[trust + r] = std::min(limits.position_lower[i] - theta[i], 0.0);
+      row_upper[trust + r] = std::max(limits.position_upper[i] - theta[i], 0.0);
+    }
+  if (N_ > 1)
+    for (int i = 0; i < n_; ++i) {
+      row_lower[2 * trust + i] = std::min(limits.position_lower[i] - theta[i], 0.0);
+      row_upper[2 * trust + i] = std::max(limits.position_upper[i] - theta[i], 0.0);
+    }
+}
+
+void HorizonProblem::stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& theta_next, bool gradients) {
+  kinematics::compute_forward(*problem_.robot, theta_next, ws_);
+  const bool need_objective_indexes = gradients && settings_.objective.thesis > 0.0;
+  for (std::size_t i = 0; i < constrained_.size(); ++i)
+    constrained_[i].compute(ws_, i == 0 && need_objective_indexes ? manipulability::ConstrainedJacobian::Level::Gradients
+                                                                  : manipulability::ConstrainedJacobian::Level::ConstraintRows);
+  kinematics::point_jacobian(*problem_.robot, ws_, problem_.tip, tip_J_);
+}
+
+double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad_theta,
+                                       Eigen::Ref<Eigen::VectorXd> grad_u) {
+  const SqpObjectiveWeights& w = settings_.objective;
+  const double alpha = settings_.alpha;
+  double f = 0.0;
+  grad_theta.setZero();
+  grad_u.setZero();
+  const bool tip_index_for_thesis = constrained_.empty() && w.thesis > 0.0;
+  const double tip_weight = w.tip_manipulability + (tip_index_for_thesis ? w.thesis : 0.0);
+  if (w.thesis > 0.0 && !constrained_.empty()) {  // eq 3.83 with 3.81-3.82 at theta_k+1
+    const auto& first = constrained_.front();
+    f -= w.thesis * ((1.0 - alpha) * first.w_b() + alpha * first.w_r());
+    grad_theta.noalias() -= w.thesis * ((1.0 - alpha) * first.grad_w_b() + alpha * first.grad_w_r());
+  }
+  if (tip_weight > 0.0) {  // -w(S J_e), eq 2.49; dw/dq_j = w <X, dJ/dq_j>
+    const double tip_w = tip_volume_.compute(tip_J_.topRows<3>(), true);
+    kinematics::contract_jacobian_derivatives(*problem_.robot, tip_J_, tip_volume_.dual(), work_n_);
+    f -= tip_weight * tip_w;
+    grad_theta.noalias() -= (tip_weight * tip_w) * work_n_;
+  }
+  if (w.joint_limit_distance > 0.0) {  // -beta(theta), Table 3.4
+    const auto& limits = problem_.robot->limits();
+    f -= w.joint_limit_distance * joint_limit_potential(limits, theta_next_);
+    joint_limit_potential_gradient(limits, theta_next_, work_n_);
+    grad_theta.noalias() -= w.joint_limit_distance * work_n_;
+  }
+  if (w.velocity_norm > 0.0) {  // |u|^2
+    f += w.velocity_norm * u.squaredNorm();
+    grad_u.noalias() += 2.0 * w.velocity_norm * u;
+  }
+  return f;
+}
+
+double HorizonProblem::stage_objective(const Eigen::Ref<const Eigen::VectorXd>& theta_next, const Eigen::Ref<const Eigen::VectorXd>& u,
+                                       Eigen::Ref<Eigen::VectorXd> grad_theta, Eigen::Ref<Eigen::VectorXd> grad_u) {
+  theta_next_ = theta_next;
+  stage_kinematics(theta_next_, true);
+  return objective_terms(u, grad_theta, grad_u);
+}
+
+double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad,
+                                Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  const double T = period_s_;
+  const int me = stage_equalities();
+  const double ws = settings_.smoothing_weight;
+  double f = 0.0;
+  jacobian.setZero();
+  theta_next_ = theta_;
+  for (int k = 0; k < N_; ++k) {
+    const auto uk = U.segment(k * n_, n_);
+    theta_next_.noalias() += T * uk;  // theta_k+1 = theta + T sum_j<=k u_j
+    stage_kinematics(theta_next_, true);
+    f += objective_terms(uk, grad_theta_, grad_u_);
+    grad.segment(k * n_, n_) = grad_u_;
+    angle_grad_.col(k) = T * grad_theta_;  // reaches u_0..u_k (suffix sum below)
+    // eq 3.84a: p_d - FK(theta_k+1); d/du_j = -T J_v(theta_k+1) for j <= k.
+    auto ck = c.segment(k * me, me);
+    ck.head<3>() = pd_m_.col(k) - kinematics::point_position_m(ws_, problem_.tip);
+    stage_block_.topRows<3>() = -T * tip_J_.topRows<3>();
+    // eq 3.84b: A(theta_k+1) u_k,1..b - v_d; d/du_j = T (dA/dq) u_k,1..b for j <= k, + A on u_k itself.
+    int row = 3;
+    for (const auto& cj : constrained_) {
+      const int m = cj.m(), b = cj.b();
+      const auto ub = uk.head(b);
+      ck.segment(row, m).noalias() = cj.constraint_rows() * ub;
+      ck.segment(row, m) -= vd_.col(k).segment(row - 3, m);
+      auto dAu = rows_derivative_.topRows(m);
+      cj.constraint_rows_derivative_times(ws_, ub, dAu);
+      stage_block_.middleRows(row, m) = T * dAu;
+      row += m;
+    }
+    for (int j = 0; j <= k; ++j) jacobian.block(k * me, j * n_, me, n_) = stage_block_;
+    row = 3;
+    for (const auto& cj : constrained_) {
+      jacobian.block(k * me + row, k * n_, cj.m(), cj.b()) += cj.constraint_rows();
+      row += cj.m();
+    }
+    if (ws > 0.0) {  // w_s |u_k - u_k-1|^2, u_-1 = u_prev
+      if (k == 0)
+        work_n_ = uk - u_prev_;
+      else
+        work_n_ = uk - U.segment((k - 1) * n_, n_);
+      f += ws * work_n_.squaredNorm();
+      grad.segment(k * n_, n_).noalias() += 2.0 * ws * work_n_;
+      if (k > 0) grad.segment((k - 1) * n_, n_).noalias() -= 2.0 * ws * work_n_;
+    }
+  }
+  suffix_.setZero();
+  for (int k = N_ - 1; k >= 0; --k) {
+    suffix_ += angle_grad_.col(k);
+    grad.segment(k * n_, n_) += suffix_;
+  }
+  return f;
+}
+
+void HorizonProblem::first_stage_residuals(const Eigen::Ref<const Eigen::VectorXd>& u0, double& tracking_m, double& constraint) {
+  theta_next_ = theta_ + u0 * period_s_;
+  kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
+  tracking_m = (pd_m_.col(0) - kinematics::point_position_m(ws_, problem_.tip)).lpNorm<Eigen::Infinity>();
+  constraint = 0.0;
+  int row = 0;
+  for (auto& cj : constrained_) {
+    cj.compute(ws_, manipulability::ConstrainedJacobian::Level::ConstraintRows);
+    auto r = residual_.head(cj.m());
+    r.noalias() = cj.constraint_rows() * u0.head(cj.b());
+    r -= vd_.col(0).segment(row, cj.m());
+    constraint = std::max(constraint, r.lpNorm<Eigen::Infinity>());
+    row += cj.m();
+  }
+}
+
+}  // namespace holotrack::control
