@@ -165,6 +165,16 @@ control::MethodSpec sqp(const std::string& label, double alpha) {
   return m;
 }
 
+// The receding-horizon SQP (control/horizon_control.hpp), also the path of the objectives other than eq 3.83's.
+control::MethodSpec sqp_horizon(const std::string& label, int horizon, control::SqpObjectiveWeights objective,
+                                double smoothing_weight) {
+  control::MethodSpec m = sqp(label, 0.9);
+  m.sqp.horizon = horizon;
+  m.sqp.objective = objective;
+  m.sqp.smoothing_weight = smoothing_weight;
+  return m;
+}
+
 // Every method configuration that has its own code path in a step.
 std::vector<control::MethodSpec> method_cases(int rows) {
   using control::VelocityLimitMode;
@@ -177,6 +187,8 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       qp("qp finite differences", 1.0, 1.0, control::QpDerivatives::FiniteDifference),
       qp("qp exact gradient", 1.0, 1.0, control::QpDerivatives::Exact),
       sqp("sqp", 0.9),
+      sqp_horizon("sqp horizon 5, smoothing", 5, {1.0, 0.0, 0.0, 0.0}, 0.1),
+      sqp_horizon("sqp one step, every objective term", 1, {1.0, 1.0, 1.0, 0.1}, 0.0),
   };
 }
 
