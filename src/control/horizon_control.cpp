@@ -181,7 +181,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     const double step = d_.lpNorm<Eigen::Infinity>();
     const double violation = c_.lpNorm<Eigen::Infinity>();
     result_.last_step = step;
-    if (step <= step_tolerance_radps && (violation <= tol || elastic_)) {  // KKT: a null step of a feasible point
+    if (step <= step_ratio * tol && (violation <= tol || elastic_)) {  // KKT: a null step of a feasible point
       result_.status = violation <= tol ? S::Converged : S::Infeasible;
       break;
     }
@@ -209,7 +209,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       accepted = std::isfinite(merit) && merit <= merit0 + 1e-4 * alpha * slope + 1e-15 * std::abs(merit0);
       // Near the solution the merit's change is at rounding level: a tiny full step that does not raise the
       // violation is taken.
-      if (!accepted && ls == 0 && step <= 1e-6)
+      if (!accepted && ls == 0 && step <= std::max(1e-6, step_ratio * tol))
         accepted = std::isfinite(merit) && c_trial_.lpNorm<Eigen::Infinity>() <= std::max(violation, tol);
       if (accepted) break;
     }

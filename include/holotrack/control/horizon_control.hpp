@@ -45,8 +45,9 @@ class HorizonSqpController final : public Controller {
   const Eigen::VectorXd& last_upper() const { return upper_; }
   HorizonProblem& horizon_problem() { return nlp_; }
 
-  // The step below which a converged iterate stops (|d|_inf, rad/s), relative to the equality tolerance.
-  static constexpr double step_tolerance_radps = 1e-7;
+  // A feasible iterate (|c|_inf <= tolerance) stops when the QP step |d|_inf is below step_ratio * tolerance
+  // (1e-7 rad/s at the default tolerance 1e-10; the BFGS step, not the distance to the optimum).
+  static constexpr double step_ratio = 1e3;
   static constexpr double elastic_weight = 1e6;  // rho of the elastic QP, 0.5 rho |J d + c|^2
 
  private:

@@ -1,0 +1,65 @@
+// One step of the receding-horizon SQP (control/horizon_control.hpp) on the thesis 4.5 problem (Baxter, b = 4,
+// alpha = 0.9, T = 0.05 s) with the trust box epsilon = 0.1 rad/s and smoothing weight 0.01 (examples/
+// horizon_scleronomic.yaml), at N = 5, 10, 20 and tolerances 1e-10 (default) and 1e-6, beside the one-step SQP of eq 3.83 at the same epsilon. Each
+// benchmark cycles through the 400 states of a real 20 s closed loop of the same controller (ideal plant), so the
+// warm start by shifting sees the states it would see in the loop; per-step median_us / p99_us from StepTimer.
+//   build/bench/horizon_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include "holotrack/control/method.hpp"
+#include "support/step_timing.hpp"
+#include "support/thesis_states.hpp"
+
+namespace holotrack::bench {
+namespace {
+
+control::MethodSpec sqp(int horizon, double tolerance) {
+  control::MethodSpec m;
+  m.label = "sqp";
+  m.kind = control::MethodKind::Sqp;
+  m.sqp.alpha = 0.9;
+  m.sqp.epsilon_radps = 0.1;
+  m.sqp.horizon = horizon;
+  m.sqp.tolerance = tolerance;
+  if (horizon > 1) m.sqp.smoothing_weight = 0.01;
+  return m;
+}
+
+void horizon_step(benchmark::State& state, int horizon, double tolerance) {
+  const auto problem = thesis_4_5_problem(0.05);
+  const auto method = sqp(horizon, tolerance);
+  auto recorder = control::make_controller(problem, method);
+  const auto states = record_states(*recorder, problem, 400);
+  auto controller = control::make_controller(problem, method);
+  control::Command cmd(problem.dof());
+  StepTimer timer(1 << 18);
+  std::size_t k = 0;
+  long iterations = 0, solved = 0, steps = 0;
+  for (auto _ : state) {
+    const LoopState& s = states[k];
+    timer.time([&] { controller->step(s.theta, s.t_s, s.u_prev, cmd); });
+    benchmark::DoNotOptimize(cmd.u.data());
+    benchmark::ClobberMemory();
+    iterations += cmd.info.iterations;
+    solved += cmd.info.status == control::StepStatus::Solved;
+    ++steps;
+    k = (k + 1) % states.size();
+    if (k == 0) controller->reset();
+  }
+  timer.report(state);
+  state.counters["iterations"] = double(iterations) / double(steps);
+  state.counters["solved_fraction"] = double(solved) / double(steps);
+}
+
+BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-10, 1, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e-10, 5, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e-10, 10, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-10, 20, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-6, 1, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e-6, 5, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e-6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace holotrack::bench
+BENCHMARK_MAIN();
