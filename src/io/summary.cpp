@@ -36,7 +36,13 @@ json settings_json(const control::MethodSpec& method) {
               {"tolerance", s.tolerance},
               {"max_iterations", s.max_iterations},
               {"time_budget_us", s.time_budget_us},
-              {"smoothing_weight", s.smoothing_weight}};
+              {"smoothing_weight", s.smoothing_weight},
+              {"horizon", s.horizon},
+              {"objective",
+               {{"thesis", s.objective.thesis},
+                {"tip_manipulability", s.objective.tip_manipulability},
+                {"joint_limit_distance", s.objective.joint_limit_distance},
+                {"velocity_norm", s.objective.velocity_norm}}}};
     }
   }
   return json::object();
