@@ -101,10 +101,16 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
     o->expect_map();
     o->check_keys({"thesis", "tip_manipulability", "joint_limit_distance", "velocity_norm"});
     s.objective = control::SqpObjectiveWeights{0.0, 0.0, 0.0, 0.0};
-    number(*o, "thesis", s.objective.thesis);
-    number(*o, "tip_manipulability", s.objective.tip_manipulability);
-    number(*o, "joint_limit_distance", s.objective.joint_limit_distance);
-    number(*o, "velocity_norm", s.objective.velocity_norm);
+    const auto weight = [&](const char* key, double& field) {
+      if (const auto w = o->find(key)) {
+        field = w->as_number();
+        if (!(field >= 0.0)) w->fail("expected a weight >= 0, got " + format_number(field));
+      }
+    };
+    weight("thesis", s.objective.thesis);
+    weight("tip_manipulability", s.objective.tip_manipulability);
+    weight("joint_limit_distance", s.objective.joint_limit_distance);
+    weight("velocity_norm", s.objective.velocity_norm);
   }
 }
 

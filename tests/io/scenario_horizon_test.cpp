@@ -1,0 +1,72 @@
+// The SQP's horizon and objective keys (docs/scenario.md): read into SqpSettings, and every bad value refused with
+// one holotrack::Error naming the file, the line and the dotted key.
+#include <gtest/gtest.h>
+
+#include "holotrack/error.hpp"
+#include "holotrack/io/scenario.hpp"
+#include "scenario_files.hpp"
+
+namespace holotrack {
+namespace {
+
+using test::base_scenario;
+using test::line_of;
+using test::replace;
+
+const std::string kAlpha = "    alpha: 0.9\n";
+
+io::Scenario load(const std::string& text) {
+  test::TempFolder dir;
+  return io::load_scenario(dir.write("scenario.yaml", text));
+}
+
+void expect_error(const char* name, const std::string& text, const std::string& key, const std::string& needle,
+                  const std::string& part) {
+  SCOPED_TRACE(name);
+  test::TempFolder dir;
+  const std::string path = dir.write("scenario.yaml", text);
+  try {
+    io::load_scenario(path);
+    ADD_FAILURE() << "loaded without error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().file, path) << e.what();
+    EXPECT_EQ(e.where().line, line_of(text, needle)) << e.what();
+    EXPECT_EQ(e.where().key, key) << e.what();
+    EXPECT_NE(e.message().find(part), std::string::npos) << "'" << part << "' not in: " << e.what();
+  }
+}
+
+TEST(ScenarioHorizon, ReadsHorizonAndObjectiveWeights) {
+  const auto s = load(replace(base_scenario(), kAlpha,
+                              kAlpha + "    horizon: 10\n    horizon_metric: 0.01\n    objective: {velocity_norm: 0.5, thesis: 2}\n"));
+  const auto& sqp = s.methods.back().sqp;
+  EXPECT_EQ(sqp.horizon, 10);
+  EXPECT_EQ(sqp.horizon_metric, 0.01);
+  EXPECT_EQ(sqp.objective.thesis, 2.0);
+  EXPECT_EQ(sqp.objective.velocity_norm, 0.5);
+  EXPECT_EQ(sqp.objective.tip_manipulability, 0.0);  // a term not named has weight 0
+  EXPECT_EQ(sqp.objective.joint_limit_distance, 0.0);
+  // Without the keys: the one-step eq 3.83.
+  const auto d = load(base_scenario());
+  EXPECT_EQ(d.methods.back().sqp.horizon, 1);
+  EXPECT_TRUE(d.methods.back().sqp.objective.is_thesis());
+}
+
+TEST(ScenarioHorizon, RefusesBadValues) {
+  const std::string b = base_scenario();
+  expect_error("horizon 0", replace(b, kAlpha, kAlpha + "    horizon: 0\n"), "methods.sqp.horizon", "horizon: 0", "[1, 50]");
+  expect_error("horizon 2.5", replace(b, kAlpha, kAlpha + "    horizon: 2.5\n"), "methods.sqp.horizon", "horizon: 2.5", "integer");
+  expect_error("unknown term", replace(b, kAlpha, kAlpha + "    objective:\n      speed: 1\n"), "methods.sqp.objective.speed",
+               "speed: 1", "unknown key 'speed'");
+  expect_error("negative weight", replace(b, kAlpha, kAlpha + "    objective:\n      velocity_norm: -1\n"),
+               "methods.sqp.objective.velocity_norm", "velocity_norm: -1", "weight >= 0");
+  expect_error("objective not a mapping", replace(b, kAlpha, kAlpha + "    objective: 3\n"), "methods.sqp.objective",
+               "objective: 3", "mapping");
+  expect_error("metric 0", replace(b, kAlpha, kAlpha + "    horizon_metric: 0\n"), "methods.sqp.horizon_metric",
+               "horizon_metric: 0", "metric > 0");
+  expect_error("nlopt with a horizon", replace(b, kAlpha, kAlpha + "    horizon: 5\n    backend: nlopt_slsqp\n"),
+               "methods.sqp.backend", "backend: nlopt_slsqp", "nlopt_slsqp runs the one-step eq 3.83 only");
+}
+
+}  // namespace
+}  // namespace holotrack
