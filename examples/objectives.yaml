@@ -36,6 +36,9 @@ methods:
   - name: tip_manipulability
     type: sqp
     objective: {tip_manipulability: 1}       # -w(S J_e(theta + u T)), eq 2.49
+  - name: relative
+    type: sqp
+    objective: {relative_manipulability: 1}  # -w_n(theta + u T), the relative index (eq 2.51)
   - name: weighted
     type: sqp
     alpha: 0.90

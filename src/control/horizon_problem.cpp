@@ -9,6 +9,7 @@
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/hessian.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
+#include "holotrack/manipulability/indexes.hpp"
 
 namespace holotrack::control {
 namespace {
@@ -28,6 +29,7 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       n_(problem.dof()),
       rows_constraints_(problem.constraint_rows()),
       period_s_(problem.period_s),
+      chain_length_m_(manipulability::chain_length_m(*problem.robot, problem.tip)),
       ws_(*problem.robot),
       tip_volume_(3, problem.dof()),
       tip_J_(kinematics::Matrix6X::Zero(6, n_)),
@@ -147,11 +149,19 @@ double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& 
     f -= w.thesis * ((1.0 - alpha) * first.w_b() + alpha * first.w_r());
     grad_theta.noalias() -= w.thesis * ((1.0 - alpha) * first.grad_w_b() + alpha * first.grad_w_r());
   }
-  if (tip_weight > 0.0) {  // -w(S J_e), eq 2.49; dw/dq_j = w <X, dJ/dq_j>
+  if (tip_weight > 0.0 || w.relative_manipulability > 0.0) {  // -w(S J_e), eq 2.49; dw/dq_j = w <X, dJ/dq_j>
     const double tip_w = tip_volume_.compute(tip_J_.topRows<3>(), true);
     kinematics::contract_jacobian_derivatives(*problem_.robot, tip_J_, tip_volume_.dual(), work_n_);
+    // work_n_ = <X, dJ/dq_j> = (dw/dq_j) / w
     f -= tip_weight * tip_w;
     grad_theta.noalias() -= (tip_weight * tip_w) * work_n_;
+    if (w.relative_manipulability > 0.0 && tip_w > 0.0) {
+      // w_n = (w^2)^(1/3) / l_w^2 (3 position rows, manipulability::relative_manipulability);
+      // dw_n/dq = (2/3) w_n (dw/dq) / w = (2/3) w_n <X, dJ/dq>.
+      const double wn = std::cbrt(tip_w * tip_w) / (chain_length_m_ * chain_length_m_);
+      f -= w.relative_manipulability * wn;
+      grad_theta.noalias() -= (w.relative_manipulability * 2.0 / 3.0 * wn) * work_n_;
+    }
   }
   if (w.joint_limit_distance > 0.0) {  // -beta(theta), Table 3.4
     const auto& limits = problem_.robot->limits();

@@ -51,6 +51,8 @@ void SqpSettings::validate(const std::string& source, const std::string& key) co
           objective.joint_limit_distance);
   require(finite_nonnegative(objective.velocity_norm), source, key + ".objective.velocity_norm", "a weight >= 0",
           objective.velocity_norm);
+  require(finite_nonnegative(objective.relative_manipulability), source, key + ".objective.relative_manipulability",
+          "a weight >= 0", objective.relative_manipulability);
   if (backend == SqpBackend::NloptSlsqp && (horizon > 1 || !objective.is_thesis()))
     throw Error({source, 0, key + ".backend"},
                 "expected backend own with a horizon or another objective: nlopt_slsqp runs the one-step eq 3.83 only");

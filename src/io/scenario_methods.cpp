@@ -99,8 +99,8 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
   number(b, "horizon_metric", s.horizon_metric);
   if (const auto o = b.find("objective")) {  // weighted sum of objective terms; an unnamed term has weight 0
     o->expect_map();
-    o->check_keys({"thesis", "tip_manipulability", "joint_limit_distance", "velocity_norm"});
-    s.objective = control::SqpObjectiveWeights{0.0, 0.0, 0.0, 0.0};
+    o->check_keys({"thesis", "tip_manipulability", "joint_limit_distance", "velocity_norm", "relative_manipulability"});
+    s.objective = control::SqpObjectiveWeights{0.0, 0.0, 0.0, 0.0, 0.0};
     const auto weight = [&](const char* key, double& field) {
       if (const auto w = o->find(key)) {
         field = w->as_number();
@@ -111,6 +111,7 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
     weight("tip_manipulability", s.objective.tip_manipulability);
     weight("joint_limit_distance", s.objective.joint_limit_distance);
     weight("velocity_norm", s.objective.velocity_norm);
+    weight("relative_manipulability", s.objective.relative_manipulability);
   }
 }
 

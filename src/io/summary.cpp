@@ -42,7 +42,8 @@ json settings_json(const control::MethodSpec& method) {
                {{"thesis", s.objective.thesis},
                 {"tip_manipulability", s.objective.tip_manipulability},
                 {"joint_limit_distance", s.objective.joint_limit_distance},
-                {"velocity_norm", s.objective.velocity_norm}}}};
+                {"velocity_norm", s.objective.velocity_norm},
+                {"relative_manipulability", s.objective.relative_manipulability}}}};
     }
   }
   return json::object();

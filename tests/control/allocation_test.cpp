@@ -188,7 +188,7 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       qp("qp exact gradient", 1.0, 1.0, control::QpDerivatives::Exact),
       sqp("sqp", 0.9),
       sqp_horizon("sqp horizon 5, smoothing", 5, {1.0, 0.0, 0.0, 0.0}, 0.1),
-      sqp_horizon("sqp one step, every objective term", 1, {1.0, 1.0, 1.0, 0.1}, 0.0),
+      sqp_horizon("sqp one step, every objective term", 1, {1.0, 1.0, 1.0, 0.1, 1.0}, 0.0),
   };
 }
 

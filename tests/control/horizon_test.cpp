@@ -13,6 +13,8 @@
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/kinematics/forward.hpp"
+#include "holotrack/kinematics/jacobian.hpp"
+#include "holotrack/manipulability/indexes.hpp"
 #include "support/thesis_problem.hpp"
 
 namespace holotrack {
@@ -33,7 +35,7 @@ TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
     const auto problem = test::thesis_4_5_problem(0.05, constrained);
     auto s = horizon_settings(3, 0.5);
     s.smoothing_weight = 0.3;
-    s.objective = {1.0, 0.7, 0.5, 0.2};  // every term at once
+    s.objective = {1.0, 0.7, 0.5, 0.2, 0.4};  // every term at once
     control::HorizonProblem nlp(problem, s);
     const int nv = nlp.variables(), ne = nlp.equalities();
     Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows());
@@ -63,7 +65,8 @@ TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
 // Each objective term alone, against central differences of the stage objective in theta and u.
 TEST(HorizonProblem, EveryObjectiveTermHasItsExactGradient) {
   const auto problem = test::thesis_4_5_problem(0.05, true);
-  const control::SqpObjectiveWeights terms[] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+  const control::SqpObjectiveWeights terms[] = {{1, 0, 0, 0, 0}, {0, 1, 0, 0, 0}, {0, 0, 1, 0, 0}, {0, 0, 0, 1, 0},
+                                                {0, 0, 0, 0, 1}};
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> uniform(-0.3, 0.3);
   for (const auto& w : terms) {
@@ -92,6 +95,15 @@ TEST(HorizonProblem, EveryObjectiveTermHasItsExactGradient) {
   const Eigen::VectorXd theta = test::table_4_2_start();
   EXPECT_NEAR(nlp.stage_objective(theta, u, gt, gu),
               -2.0 * control::joint_limit_potential(problem.robot->limits(), theta) + 0.5 * u.squaredNorm(), 1e-15);
+  // The relative index against the foundation's relative_manipulability of the tip's position Jacobian.
+  s.objective = {0, 0, 0, 0, 1.0};
+  control::HorizonProblem relative(problem, s);
+  kinematics::Workspace ws(*problem.robot);
+  kinematics::compute_forward(*problem.robot, theta, ws);
+  kinematics::Matrix6X J(6, 7);
+  kinematics::point_jacobian(*problem.robot, ws, problem.tip, J);
+  const double wn = manipulability::relative_manipulability(J.topRows<3>(), manipulability::chain_length_m(*problem.robot, problem.tip));
+  EXPECT_NEAR(relative.stage_objective(theta, u, gt, gu), -wn, 1e-12 * wn);
 }
 
 // With N = 1 the program is the one-step SQP's (eq 3.83): both solvers give the same command.

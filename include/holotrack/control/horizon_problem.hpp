@@ -70,6 +70,7 @@ class HorizonProblem {
   SqpSettings settings_;
   int N_, n_, rows_constraints_;
   double period_s_;
+  double chain_length_m_;  // l_w of the relative index
   kinematics::Workspace ws_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;
   manipulability::GramVolume tip_volume_;

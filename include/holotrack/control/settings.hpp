@@ -42,7 +42,11 @@ struct SqpObjectiveWeights {
   double tip_manipulability = 0.0;    // -w(S J_e), the tip's Yoshikawa index (eq 2.49)
   double joint_limit_distance = 0.0;  // -beta(theta), the joint-limit potential of Table 3.4
   double velocity_norm = 0.0;         // |u|^2 (rad/s)^2: the minimum joint-velocity norm
-  bool is_thesis() const { return thesis == 1.0 && tip_manipulability == 0.0 && joint_limit_distance == 0.0 && velocity_norm == 0.0; }
+  double relative_manipulability = 0.0;  // -w_n = -det(S J_e S J_e')^(1/3) / l_w^2, the relative index of the tip
+  bool is_thesis() const {
+    return thesis == 1.0 && tip_manipulability == 0.0 && joint_limit_distance == 0.0 && velocity_norm == 0.0 &&
+           relative_manipulability == 0.0;
+  }
 };
 
 // Sequential quadratic programming (thesis 3.3.5, eqs 3.79-3.85, Algorithm 13).
