@@ -45,7 +45,7 @@ std::map<std::string, Outcome> run_example(const std::string& plant, const std::
 TEST(HorizonSqp, RemovesTheInfeasibleStepsOfTheOneStepSqpOnTheIdealArm) {
   auto r = run_example("ideal", "10");
   // The one-step SQP with epsilon = 0.1 rad/s: joint 3 runs into its limit at ~1.9 rad/s (t = 1.5 s) and the
-  // equalities fail for a stretch (measured: 40 infeasible steps in 10 s, 24.8 mm). The 5-25 mm.
+  // equalities fail for stretches (measured: 53 infeasible steps in 10 s, 24.8 mm). The 5-25 mm.
   EXPECT_GE(r["sqp_eps01"].infeasible, 10);
   EXPECT_GT(r["sqp_eps01"].max_error_m, 0.005);
   EXPECT_GE(r["sqp_eps02"].infeasible, 1);  // measured: 2 steps, 2.6 mm
@@ -66,8 +66,8 @@ TEST(HorizonSqp, RemovesTheInfeasibleStepsOfTheOneStepSqpOnTheIdealArm) {
 TEST(HorizonSqp, StaysWithinBaxtersAccuracyOnTheKinematicArm) {
   auto r = run_example("kinematic", "10");
   // The realistic plant adds a 5 mm slow disturbance of the tip, lag and quantisation: the horizon variant stays at
-  // the disturbance's level (6 mm allows 1 mm above it), the one-step SQP does not (measured: 381 mm, with the own
-  // solver failing and falling back, at 0.1 rad/s; 15.8 mm at 0.2 rad/s).
+  // the disturbance's level (6 mm allows 1 mm above it), the one-step SQP does not (measured over 10 s: 49.9 mm and
+  // 68 steps not solved, its own solver failing and falling back, at 0.1 rad/s; 15.8 mm and 12 infeasible at 0.2).
   for (const std::string label : {"horizon10_eps01", "horizon10_eps02"}) {
     SCOPED_TRACE(label);
     EXPECT_LE(r[label].infeasible, 2);
