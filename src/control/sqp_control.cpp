@@ -27,18 +27,12 @@ StepStatus step_status(const solvers::SqpResult& r, double tolerance) {
   return StepStatus::Fallback;
 }
 
-const task::TrackingProblem& require_position_only(const task::TrackingProblem& problem) {
-  if (!problem.position_only)
-    throw Error({"", 0, "task.position_only"}, "sqp tracks the tip position only (full pose: use kc or qp)");
-  return problem;
-}
-
 }  // namespace
 
 SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings)
     : problem_(std::move(problem)),
       settings_(settings),
-      nlp_(require_position_only(problem_), settings_),
+      nlp_(problem_, settings_),
       own_(problem_.dof(), nlp_.equalities(), own_settings(settings_)),
       lower_(Eigen::VectorXd::Zero(problem_.dof())),
       upper_(Eigen::VectorXd::Zero(problem_.dof())),
@@ -50,7 +44,10 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
 
 std::string SqpController::name() const { return settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt"; }
 
-void SqpController::reset() noexcept { own_.reset_hessian(); }
+void SqpController::reset() noexcept {
+  own_.reset_hessian();
+  nlp_.reset();
+}
 
 void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                          const Eigen::Ref<const Eigen::VectorXd>& u_prev, Command& command) noexcept {

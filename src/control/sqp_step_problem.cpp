@@ -23,10 +23,10 @@ SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSe
     : problem_(problem),
       settings_(settings),
       n_(problem.dof()),
-      rows_track_(3),
+      rows_track_(problem.task_rows()),
       rows_constraints_(problem.constraint_rows()),
       ws_(*problem.robot),
-      tip_volume_(3, problem.dof()),
+      tip_volume_(problem.task_rows(), problem.dof()),
       tip_J_(kinematics::Matrix6X::Zero(6, n_)),
 
       theta_(Eigen::VectorXd::Zero(n_)),
@@ -36,9 +36,11 @@ SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSe
       residual_(Eigen::VectorXd::Zero(rows_constraints_)),
       rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)),
       pd_next_m_(Eigen::Vector3d::Zero()),
+      orientation_(problem),
+      analytic_J_(kinematics::Matrix6X::Zero(6, n_)),
       period_s_(problem.period_s) {
   constrained_.reserve(problem.constraints.size());
-  for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, true);
+  for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
 }
 
 void SqpStepProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
@@ -49,6 +51,14 @@ void SqpStepProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
   const double t_next = t_s + period_s_;
   Eigen::Vector3d velocity;
   problem_.trajectory->evaluate(t_next, pd_next_m_, velocity);
+  if (rows_track_ == 6) {
+    Eigen::Vector3d current = Eigen::Vector3d::Zero();
+    if (orientation_.holds() && !orientation_.latched()) {  // the held orientation: the tip's at the first step
+      kinematics::compute_forward(*problem_.robot, theta, ws_);
+      current = kinematics::rpy_from_rotation(kinematics::point_rotation(ws_, problem_.tip));
+    }
+    orientation_.desired(t_next, current, rpy_d_next_rad_, rpy_rate_work_);
+  }
   int row = 0;
   for (const auto& c : problem_.constraints) {
     c.vd.evaluate(t_next, vd_.segment(row, c.rows()));
@@ -76,7 +86,7 @@ double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eige
   const kinematics::Matrix6X* Je = nullptr;
   if (constrained_.empty()) {
     kinematics::point_jacobian(*problem_.robot, ws_, problem_.tip, tip_J_);
-    const double w = tip_volume_.compute(tip_J_.topRows<3>(), true);
+    const double w = tip_volume_.compute(tip_J_.topRows(rows_track_), true);
     f = -w;
     // dw/dtheta_j = w <X, dJ/dq_j>, one contraction of the tip's kinematic Hessian.
     kinematics::contract_jacobian_derivatives(*problem_.robot, tip_J_, tip_volume_.dual(), grad);
@@ -99,6 +109,14 @@ double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eige
   // eq 3.85: p_d(t+T) - FK(theta + uT) = 0, d/du = -T J_v(theta + uT).
   c.head<3>() = pd_next_m_ - kinematics::point_position_m(ws_, problem_.tip);
   jacobian.topRows<3>() = -T * Je->topRows<3>();
+  if (rows_track_ == 6) {
+    // wrap(phi_d(t+T) - RPY(theta + uT)) = 0, d/du = -T E^-1(phi) J_omega (eq 2.29), pitch kept off +-pi/2.
+    Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws_, problem_.tip));
+    for (int i = 0; i < 3; ++i) c[3 + i] = wrap_angle(rpy_d_next_rad_[i] - rpy[i]);
+    rpy.y() = std::clamp(rpy.y(), -max_rpy_pitch_rad, max_rpy_pitch_rad);
+    kinematics::analytic_jacobian(*Je, rpy, analytic_J_);
+    jacobian.middleRows<3>(3) = -T * analytic_J_.bottomRows<3>();
+  }
   // eq 3.84b: A(theta + uT) u_1..b - v_d(t+T) = 0, d/du_j = A e_j [j < b] + T (dA/dq_j) u_1..b.
   int row = rows_track_;
   for (const auto& cj : constrained_) {
@@ -121,6 +139,10 @@ void SqpStepProblem::residuals(const Eigen::Ref<const Eigen::VectorXd>& u, doubl
   theta_next_ = theta_ + u * period_s_;
   kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
   tracking_m = (pd_next_m_ - kinematics::point_position_m(ws_, problem_.tip)).lpNorm<Eigen::Infinity>();
+  if (rows_track_ == 6) {
+    const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws_, problem_.tip));
+    for (int i = 0; i < 3; ++i) tracking_m = std::max(tracking_m, std::abs(wrap_angle(rpy_d_next_rad_[i] - rpy[i])));
+  }
   constraint = 0.0;
   int row = 0;
   for (auto& cj : constrained_) {

@@ -2,25 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
 
 namespace holotrack::control {
-namespace {
-
-// Keeps E(phi) of eq 2.28 invertible: |pitch| <= pi/2 - 1e-6 bounds |E^-1| by about 1e6.
-constexpr double kMaxPitchRad = std::numbers::pi / 2 - 1e-6;
-
-double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }  // (-pi, pi]
-
-}  // namespace
-
 TipTask::TipTask(const task::TrackingProblem& problem)
     : trajectory_(problem.trajectory),
       tip_(problem.tip),
       rows_(problem.task_rows()),
+      orientation_(problem),
       jacobian_(Eigen::MatrixXd::Zero(rows_, problem.dof())),
       error_(Eigen::VectorXd::Zero(rows_)),
       feedforward_(Eigen::VectorXd::Zero(rows_)),
@@ -37,13 +28,10 @@ void TipTask::evaluate(const kinematics::Workspace& kin, const kinematics::Matri
     return;
   }
   rpy_rad_ = kinematics::rpy_from_rotation(kinematics::point_rotation(kin, tip_));
-  if (!holding_ && rpy_rad_.allFinite()) {
-    held_rpy_rad_ = rpy_rad_;
-    holding_ = true;
-  }
-  for (int i = 0; i < 3; ++i) error_[3 + i] = wrap_angle(held_rpy_rad_[i] - rpy_rad_[i]);
-  feedforward_.tail<3>().setZero();
-  rpy_rad_.y() = std::clamp(rpy_rad_.y(), -kMaxPitchRad, kMaxPitchRad);
+  orientation_.desired(t_s, rpy_rad_, desired_rpy_rad_, desired_rate_radps_);
+  for (int i = 0; i < 3; ++i) error_[3 + i] = wrap_angle(desired_rpy_rad_[i] - rpy_rad_[i]);
+  feedforward_.tail<3>() = desired_rate_radps_;
+  rpy_rad_.y() = std::clamp(rpy_rad_.y(), -max_rpy_pitch_rad, max_rpy_pitch_rad);
   kinematics::analytic_jacobian(tip_J, rpy_rad_, analytic_);  // eq 2.29
   jacobian_ = analytic_;
 }

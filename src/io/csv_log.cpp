@@ -100,6 +100,12 @@ std::string log_csv_text(const sim::Log& log) {
     scalar(log.constraint_residual[k]);
     append_cell(out, static_cast<int>(log.guard_clipped[static_cast<std::size_t>(k)]));
     scalar(log.min_joint_margin_rad[k]);
+    if (log.has_orientation()) {
+      col3(log.rpy_d_rad);
+      col3(log.rpy_e_rad);
+      col3(log.e_rpy_rad);
+      scalar(log.angle_error_rad[k]);
+    }
     out.push_back('\n');
   }
   return out;
@@ -171,6 +177,12 @@ std::vector<std::string> log_csv_header(const sim::Log& log) {
   add_indexed(h, "u", n);
   h.insert(h.end(), {"status", "iterations", "solve_us", "tracking_residual_m", "constraint_residual", "guard_clipped",
                      "min_joint_margin_rad"});
+  if (log.has_orientation()) {  // full pose: desired and actual RPY, the wrapped RPY error, the rotation angle error
+    for (const char* axis : {"roll", "pitch", "yaw"}) h.push_back(std::string("rpy_d_") + axis + "_rad");
+    for (const char* axis : {"roll", "pitch", "yaw"}) h.push_back(std::string("rpy_e_") + axis + "_rad");
+    for (const char* axis : {"roll", "pitch", "yaw"}) h.push_back(std::string(axis) + "_error_rad");
+    h.push_back("angle_error_rad");
+  }
   return h;
 }
 

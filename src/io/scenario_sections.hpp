@@ -23,6 +23,10 @@ Eigen::VectorXd read_start(const YamlNode& start, const model::Robot& robot);
 // task: period_s, duration_s, position_only, trajectory, constraints -> out.problem (robot and tip already set),
 // out.duration_s, out.warnings.
 void read_task(const YamlNode& task, const std::string& folder, Scenario& out);
+// task.orientation (full pose): hold | constant | sinusoids | waypoints, placed relative to start_rpy (the tip's
+// RPY at theta(0)) where relative; checked to keep the desired pitch off +-pi/2 over the run. Null for hold.
+std::shared_ptr<const task::Trajectory> read_orientation(const YamlNode& orientation, const Eigen::Vector3d& start_rpy,
+                                                         double duration_s, double period_s);
 PlantSpec read_plant(const YamlNode& plant);
 std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows);
 

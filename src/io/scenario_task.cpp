@@ -189,7 +189,7 @@ void warn_singular_start(const YamlNode& item, const task::TrackingProblem& prob
 }  // namespace
 
 void read_task(const YamlNode& task_node, const std::string& folder, Scenario& out) {
-  task_node.check_keys({"period_s", "duration_s", "position_only", "trajectory", "constraints"});
+  task_node.check_keys({"period_s", "duration_s", "position_only", "trajectory", "orientation", "constraints"});
   task::TrackingProblem& problem = out.problem;
 
   const YamlNode period = task_node.child("period_s");
@@ -208,6 +208,12 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   kinematics::compute_forward(*problem.robot, out.start_q, ws);
   const Eigen::Vector3d start_m = kinematics::point_position_m(ws, problem.tip);
   problem.trajectory = read_trajectory(task_node.child("trajectory"), folder, start_m, out.warnings);
+  problem.orientation_rpy = nullptr;
+  if (const auto orientation = task_node.find("orientation"); orientation && !orientation->is_null()) {
+    if (problem.position_only) orientation->fail("expected position_only: false for a desired orientation (full pose)");
+    const Eigen::Vector3d start_rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws, problem.tip));
+    problem.orientation_rpy = read_orientation(*orientation, start_rpy, out.duration_s, problem.period_s);
+  }
 
   problem.constraints.clear();
   if (const auto constraints = task_node.find("constraints")) {

@@ -56,8 +56,28 @@ json plant_json(const PlantSpec& plant) {
   return out;
 }
 
+json orientation_json(const analysis::OrientationMetrics& o) {
+  auto rpy = [](const Eigen::Vector3d& v) { return json{{"roll", v.x()}, {"pitch", v.y()}, {"yaw", v.z()}}; };
+  return {{"ise_rad2s", rpy(o.ise)},
+          {"iae_rads", rpy(o.iae)},
+          {"itae_rads2", rpy(o.itae)},
+          {"itse_rad2s2", rpy(o.itse)},
+          {"l2_rad", rpy(o.l2)},
+          {"max_abs_error_axis_rad", rpy(o.max_abs_error_axis_rad)},
+          {"max_angle_error_rad", o.max_angle_error_rad},
+          {"iae_angle_rads", o.iae_angle}};
+}
+
+json method_metrics_json(const SummaryEntry& entry, const analysis::Metrics& m);
+
 json method_json(const SummaryEntry& entry) {
   const analysis::Metrics& m = entry.metrics;
+  json out = method_metrics_json(entry, m);
+  if (m.orientation.present) out["orientation"] = orientation_json(m.orientation);
+  return out;
+}
+
+json method_metrics_json(const SummaryEntry& entry, const analysis::Metrics& m) {
   json status = json::object();
   for (int s = 0; s < control::step_status_count; ++s)
     status[control::to_string(static_cast<control::StepStatus>(s))] = m.status_counts[static_cast<std::size_t>(s)];

@@ -19,6 +19,9 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
       tip_volume_(problem.task_rows(), problem.dof()),
       tip_jacobian_(kinematics::Matrix6X::Zero(6, problem.dof())),
       command_(problem.dof()),
+      orientation_(problem),
+      rpy_d_(Eigen::Vector3d::Zero()),
+      rpy_rate_(Eigen::Vector3d::Zero()),
       u_prev_(Eigen::VectorXd::Zero(n_)),
       theta_meas_(Eigen::VectorXd::Zero(n_)),
       theta_true_(Eigen::VectorXd::Zero(n_)),
@@ -41,7 +44,14 @@ Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, doubl
   plant_->reset(theta0_rad);
   controller_->reset();
   u_prev_.setZero();
+  orientation_.reset();
   Log log(row_count(duration_s, period_s_), n_, m_);
+  if (!problem_->position_only) {
+    log.rpy_d_rad.setZero(3, log.rows());
+    log.rpy_e_rad.setZero(3, log.rows());
+    log.e_rpy_rad.setZero(3, log.rows());
+    log.angle_error_rad.setZero(log.rows());
+  }
   log.label = controller_->name();
   log.controller = controller_->name();
   log.plant = plant_->name();
@@ -91,6 +101,8 @@ void ClosedLoop::step(Log& log, int row) noexcept {
   // What the controller sees: the model at measured theta; the constraint velocity its command asks for.
   kinematics::compute_forward(robot, theta_meas_, kin_);
   log.pm_m.col(row) = kinematics::point_position_m(kin_, tip);
+  if (!problem_->position_only)  // phi_d(t); a held orientation is latched from the measured start, as the controllers do
+    orientation_.desired(t, kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip)), rpy_d_, rpy_rate_);
   if (m_ > 0) compute_constraint_velocity(kin_, u, log.vc.col(row));
   const bool exact_measurement = theta_true_ == theta_meas_;
   if (!exact_measurement) kinematics::compute_forward(robot, theta_true_, kin_);
@@ -100,6 +112,13 @@ void ClosedLoop::step(Log& log, int row) noexcept {
   log.pe_m.col(row) = kinematics::point_position_m(kin_, tip) + tip_offset;
   log.e_m.col(row) = pd_ - log.pe_m.col(row);
   log.d_m.col(row) = tip_offset;
+  if (!problem_->position_only) {
+    const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip));
+    log.rpy_d_rad.col(row) = rpy_d_;
+    log.rpy_e_rad.col(row) = rpy;
+    for (int i = 0; i < 3; ++i) log.e_rpy_rad(i, row) = control::wrap_angle(rpy_d_[i] - rpy[i]);
+    log.angle_error_rad[row] = control::rotation_angle_between(rpy_d_, rpy);
+  }
   if (exact_measurement && !constrained_.empty()) {  // computed at these angles for vc just above
     log.w_b[row] = constrained_.front().w_b();       // eq 2.68
     log.w_r[row] = constrained_.front().w_r();       // eq 2.69

@@ -17,6 +17,8 @@ void TrackingProblem::validate(const std::string& source) const {
   if (!trajectory) throw Error({source, 0, "trajectory"}, "no trajectory");
   if (!std::isfinite(period_s) || !(period_s > 0.0))
     throw Error({source, 0, "period_s"}, "expected a sampling period T > 0 s, got " + std::to_string(period_s));
+  if (orientation_rpy && position_only)
+    throw Error({source, 0, "orientation"}, "a desired orientation needs the full-pose task (position_only: false)");
   for (const auto& c : constraints) task::validate(c, position_only, source);
   if (constraint_rows() >= dof())
     throw Error({source, 0, "constraints"}, "expected fewer constraint rows than joints, got " +

@@ -227,8 +227,17 @@ std::vector<Case> cases() {
   std::mt19937 rng(5);
   Eigen::VectorXd random_start;
   const auto pose = random_pose_problem(rng, random_start);
-  for (const auto& m : method_cases(6))  // SQP tracks the position only (docs/methods.md)
-    if (m.kind != control::MethodKind::Sqp) all.push_back({m.label + ", random 6-row", pose, m, random_start});
+  for (const auto& m : method_cases(6)) all.push_back({m.label + ", random 6-row", pose, m, random_start});
+  // Full pose on Baxter with a desired orientation path (task::TrackingProblem::orientation_rpy), with and without
+  // the 4.5 constraint.
+  for (const bool constrained : {false, true}) {
+    auto problem = test::thesis_4_5_problem(0.05, constrained);
+    problem.position_only = false;
+    std::array<std::vector<task::SinusoidTerm>, 3> terms;
+    terms[2].push_back({0.15, 0.6, 0.0});
+    problem.orientation_rpy = std::make_shared<task::SinusoidTrajectory>(Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d::Zero(), terms);
+    for (const auto& m : method_cases(6)) all.push_back({m.label + ", Baxter full pose" + (constrained ? ", constraint" : ""), problem, m, start});
+  }
   return all;
 }
 

@@ -28,6 +28,21 @@ struct ConstraintError {
   double rms = 0.0;      // sqrt(mean (v_c - v_d)^2), mean over rows x constraint rows (0 without constraints)
 };
 
+// Full pose: the same integrals per RPY axis of the wrapped error e_o = wrap(phi_d - phi) (rad, s), and the
+// rotation angle between the desired and the actual orientation (free of the RPY singularity).
+struct OrientationMetrics {
+  bool present = false;  // the run tracked the full pose
+  Eigen::Vector3d ise = Eigen::Vector3d::Zero();   // rad^2 s
+  Eigen::Vector3d iae = Eigen::Vector3d::Zero();   // rad s
+  Eigen::Vector3d itae = Eigen::Vector3d::Zero();  // rad s^2
+  Eigen::Vector3d itse = Eigen::Vector3d::Zero();  // rad^2 s^2
+  Eigen::Vector3d l2 = Eigen::Vector3d::Zero();    // rad
+  Eigen::Vector3d max_abs_error_axis_rad = Eigen::Vector3d::Zero();
+  double max_angle_error_rad = 0.0;  // max_k angle(R_d, R)
+  double iae_angle = 0.0;            // int angle dt (rad s)
+};
+OrientationMetrics compute_orientation_metrics(const sim::Log& log);
+
 struct Metrics {
   int rows = 0;
   double duration_s = 0.0;  // t_N - t_0
@@ -52,6 +67,7 @@ struct Metrics {
   std::array<int, control::step_status_count> status_counts{};  // indexed by StepStatus
   int guard_clipped_steps = 0;
   int iterations_max = 0;
+  OrientationMetrics orientation;
 
   int count(control::StepStatus status) const { return status_counts[static_cast<std::size_t>(status)]; }
 };

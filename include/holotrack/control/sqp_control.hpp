@@ -15,7 +15,7 @@ namespace holotrack::control {
 
 class SqpController final : public Controller {
  public:
-  // Throws holotrack::Error when the problem is not position-only (full pose: not yet for SQP).
+  // Position-only or full pose (3 or 6 tracking equalities at the end of the period, sqp_step_problem.hpp).
   SqpController(task::TrackingProblem problem, SqpSettings settings);
 
   std::string name() const override;

@@ -2,13 +2,16 @@
 // The nonlinear program of one SQP control step (thesis eqs 3.79-3.85), in the command u:
 //   min  (1 - alpha)(-w_b(theta + uT)) + alpha(-w_r(theta + uT)) [+ w_s |u - u_prev|^2]      (3.83)
 //   s.t. p_d(t + T) - FK(theta + uT) = 0                                                        (3.84a)
+//        wrap(phi_d(t + T) - RPY(theta + uT)) = 0   full pose only (eq 2.8; d/du = -T E^-1 J_omega)
 //        D Phi_cb J_b(theta + uT) u_1..b = v_d(t + T)   for every constraint                    (3.84b)
 //        lower <= u <= upper  (velocity limits, one-period joint-limit box, trust box, 3.84c-d)
 // Both indexes are evaluated at the whole theta + uT (w_r depends on theta_2..b through the
-// constraint too). Without constraints the objective is -w of the tip (Table 3.4).
+// constraint too). Without constraints the objective is -w of the tip (Table 3.4); the indexes use the task's
+// rows S (position-only: 3, full pose: 6), as in KC and QP.
 #include <Eigen/Core>
 #include <vector>
 
+#include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
@@ -33,7 +36,10 @@ class SqpStepProblem final : public solvers::SmoothProblem {
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad,
                   Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
 
-  // Residuals at u without derivatives: |tracking|_inf (m) and |constraint|_inf at the end of the period.
+  // Forgets the held orientation (full pose without problem.orientation_rpy): the next set_step latches it.
+  void reset() { orientation_.reset(); }
+  // Residuals at u without derivatives: |tracking|_inf (m, and rad for the RPY rows) and |constraint|_inf at the
+  // end of the period.
   void residuals(const Eigen::Ref<const Eigen::VectorXd>& u, double& tracking_m, double& constraint);
   int tracking_rows() const { return rows_track_; }
 
@@ -48,6 +54,9 @@ class SqpStepProblem final : public solvers::SmoothProblem {
   Eigen::VectorXd theta_, u_prev_, theta_next_, vd_, residual_;
   Eigen::MatrixXd rows_derivative_;  // (dA/dq_j) u_1..b of one constraint, m x n
   Eigen::Vector3d pd_next_m_;
+  OrientationReference orientation_;
+  Eigen::Vector3d rpy_d_next_rad_ = Eigen::Vector3d::Zero(), rpy_rate_work_ = Eigen::Vector3d::Zero();
+  kinematics::Matrix6X analytic_J_;  // blkdiag(I, E^-1) J of the tip at theta + uT (eq 2.29)
   double period_s_;
 };
 

@@ -11,6 +11,7 @@
 
 #include "holotrack/control/controller.hpp"
 #include "holotrack/control/method.hpp"
+#include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
@@ -56,6 +57,11 @@ struct Log {
   Eigen::VectorXd tracking_residual_m, constraint_residual;  // StepInfo
   std::vector<unsigned char> guard_clipped;                  // 0 / 1
   Eigen::VectorXd min_joint_margin_rad;  // min_i min(theta_i - lower_i, upper_i - theta_i), true theta
+  // Full pose only (0 columns when position-only): desired RPY phi_d(t_k) (Z-Y-X, eq 2.8), the tip's RPY at true
+  // theta, their wrapped difference e_o = wrap(phi_d - phi) and the rotation angle between the two orientations.
+  Eigen::Matrix3Xd rpy_d_rad, rpy_e_rad, e_rpy_rad;
+  Eigen::VectorXd angle_error_rad;
+  bool has_orientation() const { return angle_error_rad.size() > 0; }
 };
 
 // Rows of a run: floor(duration / T + 1e-9) + 1 (t = 0 and t = duration both logged when T divides it).
@@ -86,6 +92,8 @@ class ClosedLoop {
   manipulability::GramVolume tip_volume_;
   kinematics::Matrix6X tip_jacobian_;
   control::Command command_;
+  control::OrientationReference orientation_;  // full pose: phi_d(t), held from the measured start like the controllers'
+  Eigen::Vector3d rpy_d_, rpy_rate_;
   Eigen::VectorXd u_prev_, theta_meas_, theta_true_, theta_next_, velocity_, vd_work_;
   Eigen::Vector3d pd_, pd_dot_;
 };

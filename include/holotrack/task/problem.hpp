@@ -15,6 +15,9 @@ struct TrackingProblem {
   bool position_only = true;                  // S of eq 4.1 on the tip task and the indexes
   std::vector<HolonomicConstraint> constraints;
   std::shared_ptr<const Trajectory> trajectory;
+  // Full pose only: the desired tip orientation as Z-Y-X RPY angles (rad) and their rates (rad/s), read through
+  // the Trajectory interface (its three components are angles here). Null: hold the start orientation.
+  std::shared_ptr<const Trajectory> orientation_rpy;
   double period_s = 0.05;  // T
 
   int dof() const { return robot->dof(); }
