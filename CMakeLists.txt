@@ -21,6 +21,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(Qhull REQUIRED)
+find_package(fcl REQUIRED)  # Debian libfcl-dev: distances between shapes (src/geometry)
 
 add_library(holotrack_warnings INTERFACE)
 target_compile_options(holotrack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wswitch -Wshadow -Wnon-virtual-dtor)
@@ -41,7 +42,7 @@ target_include_directories(holotrack PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(holotrack
   PUBLIC Eigen3::Eigen
-  PRIVATE holotrack_warnings urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt Qhull::qhull_r)
+  PRIVATE holotrack_warnings urdfdom::urdfdom_model yaml-cpp nlohmann_json::nlohmann_json NLopt::nlopt Qhull::qhull_r fcl)
 target_compile_definitions(holotrack PUBLIC HOLOTRACK_VERSION="${PROJECT_VERSION}")
 
 file(GLOB HOLOTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/holotrack/*.cpp)
