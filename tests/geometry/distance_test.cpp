@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "holotrack/geometry/fcl_distance.hpp"
@@ -128,17 +129,27 @@ TEST(BodyDistance, DerivativeIsTheNormalAlongTheNearestPointsMotion) {
   }
 }
 
-TEST(BodyDistance, ClosedFormAllocatesNothingAndFclQueryIsCounted) {
+TEST(BodyDistance, ClosedFormAllocatesNothingAndFclQueriesAreCounted) {
   const Eigen::Vector3d p(0, 0, 0), q(0.3, 0, 0);
-  const geometry::Shape ball = Sphere{Eigen::Vector3d(0.1, 0.3, 0), 0.05};
+  const geometry::Shape shapes[3] = {Sphere{Eigen::Vector3d(0.1, 0.3, 0), 0.05},
+                                     Capsule{Eigen::Vector3d(0, 0.3, -0.1), Eigen::Vector3d(0.2, 0.3, 0.1), 0.05},
+                                     Plane{Eigen::Vector3d::UnitZ(), -0.2}};
+  const char* names[3] = {"sphere", "capsule", "plane (box)"};
   double d = 0;
-  EXPECT_EQ(allocations_during([&] { d = body_distance(p, q, 0.02, ball).distance_m; }), 0);
-  const long fcl_allocations = allocations_during([&] { d += geometry::fcl_body_distance(p, q, 0.02, ball); });
-  std::printf("[ measured ] FCL capsule-sphere distance query: %ld heap allocations\n", fcl_allocations);
-  RecordProperty("fcl_allocations_per_query", static_cast<int>(fcl_allocations));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(allocations_during([&] { d += body_distance(p, q, 0.02, shapes[k]).distance_m; }), 0) << names[k];
+    std::optional<geometry::FclDistance> built;
+    const long setup = allocations_during([&] { built.emplace(shapes[k], 0.02, 0.3); });
 #ifdef HOLOTRACK_COUNT_MALLOC
-  EXPECT_GT(fcl_allocations, 0);  // why the step uses the closed forms (docs/obstacles.md)
+    EXPECT_GT(setup, 0) << "the counter must see the set-up's allocations";
 #endif
+    geometry::FclDistance& query = *built;
+    d += query.distance(p, q);  // first query
+    const Eigen::Vector3d shift(0.01, 0.02, 0.0);
+    const long allocations = allocations_during([&] { d += query.distance(p + shift, q + shift); });
+    std::printf("[ measured ] FCL capsule-%s distance query on prebuilt objects: %ld heap allocations\n", names[k], allocations);
+    RecordProperty(std::string("fcl_allocations_") + std::to_string(k), static_cast<int>(allocations));
+  }
   EXPECT_TRUE(std::isfinite(d));
 }
 
