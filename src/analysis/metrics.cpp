@@ -72,6 +72,7 @@ Metrics compute_metrics(const sim::Log& log) {
   for (const auto clipped : log.guard_clipped) m.guard_clipped_steps += clipped ? 1 : 0;
   m.iterations_max = log.iterations.size() > 0 ? log.iterations.maxCoeff() : 0;
   m.orientation = compute_orientation_metrics(log);
+  m.obstacles = compute_obstacle_metrics(log);
   return m;
 }
 

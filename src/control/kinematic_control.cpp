@@ -16,6 +16,8 @@ namespace {
 
 const task::TrackingProblem& validated(const task::TrackingProblem& problem, const KcSettings& settings) {
   problem.validate("");
+  if (problem.obstacles.constrains())  // docs/obstacles.md: KC's pseudo-inverse solution has no place for inequalities
+    throw Error({"", 0, "obstacles"}, "kc cannot keep distances to obstacles (it has no inequality constraints): use qp or sqp");
   settings.validate(problem.task_rows(), "", "kc");
   return problem;
 }

@@ -36,8 +36,8 @@ QpControl::QpControl(const task::TrackingProblem& problem, const QpSettings& set
       kin_(*problem_.robot),
       tip_task_(problem_),
       model_(problem_, settings.alpha_b, settings.alpha_r, settings.derivatives, settings.fd_delta_rad),
-      qp_(n_, k_ + m_, 0),
-      elastic_qp_(n_, 0, 0),
+      qp_(n_, k_ + m_, problem_.obstacles.constrains() ? problem_.obstacles.pairs() : 0),
+      elastic_qp_(n_, 0, problem_.obstacles.constrains() ? problem_.obstacles.pairs() : 0),
       eigen_(n_),
       square_(Square::Zero(n_, n_)),
       scaled_vectors_(Square::Zero(n_, n_)),
@@ -53,7 +53,10 @@ QpControl::QpControl(const task::TrackingProblem& problem, const QpSettings& set
       upper_(Eigen::VectorXd::Zero(n_)),
       g_elastic_(Eigen::VectorXd::Zero(n_)),
       work_eq_(Eigen::VectorXd::Zero(k_ + m_)),
-      no_rhs_(Eigen::VectorXd::Zero(0)) {}
+      no_rhs_(Eigen::VectorXd::Zero(0)),
+      distances_(problem_, problem_.obstacles.constrains()),
+      damper_lower_(Eigen::VectorXd::Zero(distances_.pairs())),
+      damper_upper_(Eigen::VectorXd::Constant(distances_.pairs(), INFINITY)) {}
 
 void QpControl::reset() noexcept {
   cold_start_ = true;
@@ -88,6 +91,10 @@ void QpControl::build(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s
     row += static_cast<int>(A.rows());
   }
   command_box(problem_.robot->limits(), theta, problem_.period_s, lower_, upper_);  // eqs 3.28c-d
+  if (distances_.pairs() > 0) {  // velocity dampers at theta (kin_ is at theta)
+    distances_.compute(kin_, true);
+    distances_.damper_lower_bounds(damper_lower_);
+  }
   if (!model_.weighted()) {
     H_model_.setZero();
     H_.setZero();
@@ -122,13 +129,13 @@ void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
     qp_.settings().warm_start = !cold_start_;
     elastic_qp_.settings().warm_start = !cold_start_;
     cold_start_ = false;
-    const solvers::QpInfo result = qp_.solve(H_, g_, E_, e_, no_rows_, no_rhs_, no_rhs_, lower_, upper_, u);
+    const solvers::QpInfo result = qp_.solve(H_, g_, E_, e_, distances_.rows(), damper_lower_, damper_upper_, lower_, upper_, u);
     info.iterations = result.iterations;
     switch (result.status) {
       case solvers::QpStatus::Solved: info.status = StepStatus::Solved; break;
       case solvers::QpStatus::MaxIterations: info.status = StepStatus::MaxIterations; break;
       case solvers::QpStatus::Infeasible: {
-        // Elastic problem: the equalities move into the objective with weight rho; bounds only.
+        // Elastic problem: the equalities move into the objective with weight rho; bounds and dampers stay hard.
         H_elastic_.noalias() = E_.transpose() * E_;
         H_elastic_ *= elastic_weight;
         H_elastic_ += H_;
@@ -136,7 +143,8 @@ void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
         g_elastic_ = g_;
         g_elastic_.noalias() -= elastic_weight * (E_.transpose() * e_);
         const solvers::QpInfo relaxed =
-            elastic_qp_.solve(H_elastic_, g_elastic_, no_equalities_, no_rhs_, no_rows_, no_rhs_, no_rhs_, lower_, upper_, u);
+            elastic_qp_.solve(H_elastic_, g_elastic_, no_equalities_, no_rhs_, distances_.rows(), damper_lower_, damper_upper_,
+                              lower_, upper_, u);
         info.iterations += relaxed.iterations;
         elastic_ = true;
         if (relaxed.status == solvers::QpStatus::Solved) info.status = StepStatus::Infeasible;

@@ -29,8 +29,14 @@ StepStatus step_status(const solvers::SqpResult& r, double tolerance) {
 
 }  // namespace
 
+static const task::TrackingProblem& without_obstacles(const task::TrackingProblem& problem) {
+  if (problem.obstacles.constrains())
+    throw Error({"", 0, "obstacles"}, "sqp cannot keep distances to obstacles yet (its solver takes equalities and bounds only): use qp");
+  return problem;
+}
+
 SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings)
-    : problem_(std::move(problem)),
+    : problem_(without_obstacles(problem)),
       settings_(settings),
       nlp_(problem_, settings_),
       own_(problem_.dof(), nlp_.equalities(), own_settings(settings_)),

@@ -106,6 +106,7 @@ std::string log_csv_text(const sim::Log& log) {
       col3(log.e_rpy_rad);
       scalar(log.angle_error_rad[k]);
     }
+    col(log.distance_m, static_cast<int>(log.distance_m.rows()));
     out.push_back('\n');
   }
   return out;
@@ -183,6 +184,7 @@ std::vector<std::string> log_csv_header(const sim::Log& log) {
     for (const char* axis : {"roll", "pitch", "yaw"}) h.push_back(std::string(axis) + "_error_rad");
     h.push_back("angle_error_rad");
   }
+  h.insert(h.end(), log.distance_names.begin(), log.distance_names.end());  // "<body>_<obstacle>_distance_m"
   return h;
 }
 

@@ -58,7 +58,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   apply_overrides(doc, overrides);
   const YamlNode root = YamlNode::root(doc);
   if (root.is_null()) root.fail("expected a mapping of scenario keys, got an empty document");
-  root.check_keys({"name", "description", "model", "start", "task", "plant", "methods"});
+  root.check_keys({"name", "description", "model", "start", "task", "obstacles", "plant", "methods"});
 
   Scenario s;
   s.source = path;
@@ -73,10 +73,19 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   s.problem.tip = model.tip;
   s.start_q = detail::read_start(root.child("start"), *model.robot);
   detail::read_task(root.child("task"), folder, s);
+  if (const auto obstacles = root.find("obstacles")) s.problem.obstacles = detail::read_obstacles(*obstacles, *model.robot);
   if (const auto plant = root.find("plant")) s.plant = detail::read_plant(*plant);
   if (const auto methods = root.find("methods")) s.methods = detail::read_methods(*methods, s.problem.task_rows());
 
   validate_problem(s, root);
+  const auto methods = root.find("methods");
+  if (s.problem.obstacles.constrains() && methods && !methods->is_null())  // docs/methods.md: kc and sqp refuse them
+    for (const auto& item : methods->named_items()) {
+      const std::string type = item.child("type").as_string();
+      if (type == "kc" || type == "sqp")
+        item.child("type").fail("expected qp with obstacles: " + type +
+                                (type == "kc" ? " has no inequality constraints" : "'s solver takes equalities and bounds only"));
+    }
   return s;
 }
 

@@ -27,6 +27,8 @@ void read_task(const YamlNode& task, const std::string& folder, Scenario& out);
 // RPY at theta(0)) where relative; checked to keep the desired pitch off +-pi/2 over the run. Null for hold.
 std::shared_ptr<const task::Trajectory> read_orientation(const YamlNode& orientation, const Eigen::Vector3d& start_rpy,
                                                          double duration_s, double period_s);
+// obstacles: min_distance, influence_distance, damper_speed_mps, shapes (sphere | capsule | plane), bodies.
+task::ObstacleSet read_obstacles(const YamlNode& obstacles, const model::Robot& robot);
 PlantSpec read_plant(const YamlNode& plant);
 std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows);
 

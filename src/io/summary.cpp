@@ -74,6 +74,14 @@ json method_json(const SummaryEntry& entry) {
   const analysis::Metrics& m = entry.metrics;
   json out = method_metrics_json(entry, m);
   if (m.orientation.present) out["orientation"] = orientation_json(m.orientation);
+  if (!m.obstacles.names.empty()) {
+    json pairs = json::object();
+    for (std::size_t k = 0; k < m.obstacles.names.size(); ++k) pairs[m.obstacles.names[k]] = m.obstacles.min_distance_m[k];
+    out["obstacles"] = {{"min_distance_m", pairs},
+                        {"min_over_pairs_m", m.obstacles.min_over_pairs_m},
+                        {"required_m", m.obstacles.required_m},
+                        {"rows_below_required", m.obstacles.rows_below_required}};
+  }
   return out;
 }
 

@@ -22,6 +22,7 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
       orientation_(problem),
       rpy_d_(Eigen::Vector3d::Zero()),
       rpy_rate_(Eigen::Vector3d::Zero()),
+      distances_(problem),
       u_prev_(Eigen::VectorXd::Zero(n_)),
       theta_meas_(Eigen::VectorXd::Zero(n_)),
       theta_true_(Eigen::VectorXd::Zero(n_)),
@@ -52,6 +53,10 @@ Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, doubl
     log.e_rpy_rad.setZero(3, log.rows());
     log.angle_error_rad.setZero(log.rows());
   }
+  const task::ObstacleSet& obstacles = problem_->obstacles;
+  log.distance_m.setZero(obstacles.pairs(), log.rows());
+  for (int k = 0; k < obstacles.pairs(); ++k) log.distance_names.push_back(obstacles.pair_name(k));
+  log.min_distance_m = obstacles.min_distance_m;
   log.label = controller_->name();
   log.controller = controller_->name();
   log.plant = plant_->name();
@@ -118,6 +123,10 @@ void ClosedLoop::step(Log& log, int row) noexcept {
     log.rpy_e_rad.col(row) = rpy;
     for (int i = 0; i < 3; ++i) log.e_rpy_rad(i, row) = control::wrap_angle(rpy_d_[i] - rpy[i]);
     log.angle_error_rad[row] = control::rotation_angle_between(rpy_d_, rpy);
+  }
+  if (distances_.pairs() > 0) {  // at true theta
+    distances_.compute(kin_, false);
+    log.distance_m.col(row) = distances_.distances();
   }
   if (exact_measurement && !constrained_.empty()) {  // computed at these angles for vc just above
     log.w_b[row] = constrained_.front().w_b();       // eq 2.68

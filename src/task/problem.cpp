@@ -20,6 +20,7 @@ void TrackingProblem::validate(const std::string& source) const {
   if (orientation_rpy && position_only)
     throw Error({source, 0, "orientation"}, "a desired orientation needs the full-pose task (position_only: false)");
   for (const auto& c : constraints) task::validate(c, position_only, source);
+  obstacles.validate(source);
   if (constraint_rows() >= dof())
     throw Error({source, 0, "constraints"}, "expected fewer constraint rows than joints, got " +
                                                 std::to_string(constraint_rows()) + " for " + std::to_string(dof()));

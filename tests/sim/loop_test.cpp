@@ -397,8 +397,18 @@ TEST(ClosedLoop, StepsAllocateNothing) {
 #ifndef HOLOTRACK_COUNT_MALLOC
   GTEST_SKIP() << "malloc counting needs glibc without sanitizers";
 #endif
-  for (const bool constrained : {false, true}) {
-    const auto problem = thesis_problem(constrained, true);
+  for (const int variant : {0, 1, 2}) {
+    const bool constrained = variant > 0;
+    auto problem = thesis_problem(constrained, true);
+    if (variant == 2) {  // full pose with a desired orientation, and distances to an obstacle logged
+      problem.position_only = false;
+      problem.orientation_rpy = std::make_shared<task::SinusoidTrajectory>(
+          Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d::Zero(), std::array<std::vector<task::SinusoidTerm>, 3>{});
+      problem.obstacles.obstacles.push_back({"ball", geometry::Sphere{Eigen::Vector3d(0.9, -0.1, 0.4), 0.05}});
+      problem.obstacles.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), 0.0}});
+      problem.obstacles.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
+      problem.obstacles.enforce = false;
+    }
     Eigen::VectorXd u(7);
     u << 0.05, -0.03, 0.02, 0.04, -0.05, 0.01, 0.1;
     FixedCommand controller(problem, u);
@@ -407,7 +417,8 @@ TEST(ClosedLoop, StepsAllocateNothing) {
     for (sim::Plant* plant : {static_cast<sim::Plant*>(&ideal), static_cast<sim::Plant*>(&kinematic)}) {
       sim::ClosedLoop loop(problem, controller, *plant);
       sim::Log log = loop.start(table_4_2(), 5.0);
-      EXPECT_EQ(allocations_during_steps(loop, log), 0) << plant->name() << (constrained ? " constrained" : "");
+      EXPECT_EQ(allocations_during_steps(loop, log), 0) << plant->name() << " variant " << variant;
+      if (variant == 2) EXPECT_TRUE(log.has_orientation() && log.distance_m.rows() == 2);
       EXPECT_GT((log.theta_rad.col(log.rows() - 1) - log.theta_rad.col(0)).norm(), 0.1);  // it did move
     }
   }

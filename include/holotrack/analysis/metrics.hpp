@@ -8,6 +8,8 @@
 //   W_b  = int w_b dt, W_r = int w_r dt (eqs 4.13-4.14)
 #include <Eigen/Core>
 #include <array>
+#include <string>
+#include <vector>
 
 #include "holotrack/control/step_status.hpp"
 #include "holotrack/sim/run.hpp"
@@ -43,6 +45,16 @@ struct OrientationMetrics {
 };
 OrientationMetrics compute_orientation_metrics(const sim::Log& log);
 
+// Distance constraints: the smallest signed distance of each (body, obstacle) pair over the run (m).
+struct ObstacleMetrics {
+  std::vector<std::string> names;     // the log's distance columns
+  std::vector<double> min_distance_m;  // per pair
+  double min_over_pairs_m = 0.0;       // min of the above (0 without obstacles)
+  double required_m = 0.0;             // d_s the constraints keep
+  int rows_below_required = 0;         // log rows where some pair is closer than d_s - 1e-4 m
+};
+ObstacleMetrics compute_obstacle_metrics(const sim::Log& log);
+
 struct Metrics {
   int rows = 0;
   double duration_s = 0.0;  // t_N - t_0
@@ -68,6 +80,7 @@ struct Metrics {
   int guard_clipped_steps = 0;
   int iterations_max = 0;
   OrientationMetrics orientation;
+  ObstacleMetrics obstacles;
 
   int count(control::StepStatus status) const { return status_counts[static_cast<std::size_t>(status)]; }
 };

@@ -5,6 +5,8 @@
 //   subject to J_Ae u = p_d'(t) + k_1 e_p                                 (eq 3.28a; 3 rows, or 6 with RPY)
 //              D_c Phi_cb J_b u_1..b = v_d,c(t)   for every constraint c   (eq 3.28b; A of ConstrainedJacobian)
 //              lower <= u <= upper                 (control::command_box: eqs 3.28c-d, 3.28c linearised over T)
+//              d_k' = G_k u >= -xi (d_k - d_s) / (d_i - d_s)   every (body, obstacle) pair with d_k < d_i
+//                                                  (velocity damper, control::DistanceConstraints; kept in the elastic problem)
 //
 // Objective (eq 3.27): the quadratic model of W = alpha_b w_b + alpha_r w_r (control::ManipulabilityModel) along
 // the motion of one period, theta + u T:  W(theta + u T) ~ W + T grad' u + T^2/2 u' H_W u. Eq 3.22 prints
@@ -26,6 +28,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "holotrack/control/controller.hpp"
+#include "holotrack/control/distance_constraints.hpp"
 #include "holotrack/control/manipulability_model.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/control/tip_task.hpp"
@@ -60,6 +63,7 @@ class QpControl final : public Controller {
   const solvers::DenseQp& solver() const { return qp_; }  // multipliers of the last non-elastic solve
   const ManipulabilityModel& model() const { return model_; }
   const QpSettings& settings() const { return settings_; }
+  const DistanceConstraints& distance_constraints() const { return distances_; }  // at the last step's theta
 
  private:
   using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_dof, max_dof>;
@@ -78,6 +82,8 @@ class QpControl final : public Controller {
   Square square_, scaled_vectors_;
   Eigen::MatrixXd H_, H_model_, E_, H_elastic_, no_rows_, no_equalities_;
   Eigen::VectorXd g_, e_, lower_, upper_, g_elastic_, work_eq_, no_rhs_;
+  DistanceConstraints distances_;
+  Eigen::VectorXd damper_lower_, damper_upper_;  // sides of the velocity-damper rows (upper: +inf)
   bool elastic_ = false;
   bool cold_start_ = true;
 };

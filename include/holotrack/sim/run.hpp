@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "holotrack/control/controller.hpp"
+#include "holotrack/control/distance_constraints.hpp"
 #include "holotrack/control/method.hpp"
 #include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/io/scenario.hpp"
@@ -62,6 +63,11 @@ struct Log {
   Eigen::Matrix3Xd rpy_d_rad, rpy_e_rad, e_rpy_rad;
   Eigen::VectorXd angle_error_rad;
   bool has_orientation() const { return angle_error_rad.size() > 0; }
+  // Distance constraints (0 rows without obstacles): signed distance of every (body, obstacle) pair at true theta,
+  // named as its log column (task::ObstacleSet::pair_name), and the d_min the constraints keep.
+  Eigen::MatrixXd distance_m;
+  std::vector<std::string> distance_names;
+  double min_distance_m = 0.0;
 };
 
 // Rows of a run: floor(duration / T + 1e-9) + 1 (t = 0 and t = duration both logged when T divides it).
@@ -94,6 +100,7 @@ class ClosedLoop {
   control::Command command_;
   control::OrientationReference orientation_;  // full pose: phi_d(t), held from the measured start like the controllers'
   Eigen::Vector3d rpy_d_, rpy_rate_;
+  control::DistanceConstraints distances_;  // obstacles: the distances logged at true theta
   Eigen::VectorXd u_prev_, theta_meas_, theta_true_, theta_next_, velocity_, vd_work_;
   Eigen::Vector3d pd_, pd_dot_;
 };

@@ -5,6 +5,7 @@
 
 #include "holotrack/model/robot.hpp"
 #include "holotrack/task/constraint.hpp"
+#include "holotrack/task/obstacles.hpp"
 #include "holotrack/task/trajectory.hpp"
 
 namespace holotrack::task {
@@ -19,6 +20,7 @@ struct TrackingProblem {
   // the Trajectory interface (its three components are angles here). Null: hold the start orientation.
   std::shared_ptr<const Trajectory> orientation_rpy;
   double period_s = 0.05;  // T
+  ObstacleSet obstacles;   // distance constraints (QP, SQP); empty: none
 
   int dof() const { return robot->dof(); }
   int task_rows() const { return position_only ? 3 : 6; }

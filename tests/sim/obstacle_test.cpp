@@ -1,0 +1,85 @@
+// examples/obstacle.yaml end to end: with the QP's velocity dampers no body comes closer to an obstacle than d_s
+// (less a tolerance); without them (obstacles.enforce: false) the same path goes through the ball and the table,
+// so the test can fail. The logged distances are checked against FCL at the logged angles.
+#include <gtest/gtest.h>
+
+#include "holotrack/analysis/metrics.hpp"
+#include "holotrack/error.hpp"
+#include "holotrack/geometry/fcl_distance.hpp"
+#include "holotrack/io/scenario.hpp"
+#include "holotrack/kinematics/forward.hpp"
+#include "holotrack/sim/run.hpp"
+
+namespace holotrack {
+namespace {
+
+const std::string kExample = std::string(HOLOTRACK_SOURCE_DIR) + "/examples/obstacle.yaml";
+
+sim::Log run_qp(const io::Scenario& s) { return sim::run(s, s.methods.front(), sim::default_controller_factory()); }
+
+TEST(ObstacleExample, DampersKeepTheMinimumDistance) {
+  const io::Scenario s = io::load_scenario(kExample);
+  ASSERT_EQ(s.problem.obstacles.pairs(), 4);
+  const sim::Log log = run_qp(s);
+  ASSERT_EQ(log.distance_m.rows(), 4);
+  const analysis::Metrics m = analysis::compute_metrics(log);
+  std::printf("[ measured ] with dampers: min distance %.6g m (d_s = %g m), max |e_p| %.3g m, %d infeasible rows\n",
+              m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m, m.max_abs_error_m,
+              m.count(control::StepStatus::Infeasible));
+  // The damper holds d' >= -xi (d - d_s)/(d_i - d_s) for the velocity at the start of each period; over the period
+  // d changes by that rate plus T^2/2 d'' (d'' ~ |u|^2 |kinematic Hessian| ~ 0.1 m/s^2 here): at most ~1e-4 m
+  // below d_s. Measured: 10.001 mm, i.e. above d_s.
+  EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-4);
+  EXPECT_EQ(m.obstacles.rows_below_required, 0);
+  EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
+  // The obstacles do stand in the way: the tip leaves the path where the path enters the keep-out zone.
+  EXPECT_GT(m.max_abs_error_m, 0.01);
+  EXPECT_LT(m.max_abs_error_m, 0.05);
+}
+
+TEST(ObstacleExample, WithoutTheConstraintThePathCollides) {
+  const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}});
+  const sim::Log log = run_qp(s);
+  const analysis::Metrics m = analysis::compute_metrics(log);
+  std::printf("[ measured ] without: min distance %.6g m, max |e_p| %.3g m\n", m.obstacles.min_over_pairs_m, m.max_abs_error_m);
+  EXPECT_LT(m.obstacles.min_over_pairs_m, 0.0);  // penetration: -32 mm measured
+  EXPECT_GT(m.obstacles.rows_below_required, 0);
+  EXPECT_LT(m.max_abs_error_m, 1e-4);  // and the path itself is tracked
+}
+
+TEST(ObstacleExample, LoggedDistancesAgreeWithFcl) {
+  const io::Scenario s = io::load_scenario(kExample);
+  const sim::Log log = run_qp(s);
+  const auto& set = s.problem.obstacles;
+  kinematics::Workspace ws(*s.problem.robot);
+  int compared = 0;
+  for (int r = 0; r < log.rows(); r += 10) {
+    kinematics::compute_forward(*s.problem.robot, log.theta_rad.col(r), ws);
+    for (int k = 0; k < set.pairs(); ++k) {
+      const auto& body = set.bodies[static_cast<std::size_t>(k) / set.obstacles.size()];
+      const auto& obstacle = set.obstacles[static_cast<std::size_t>(k) % set.obstacles.size()];
+      const double fcl = geometry::fcl_body_distance(kinematics::point_position_m(ws, body.from),
+                                                     kinematics::point_position_m(ws, body.to), body.radius_m, obstacle.shape);
+      EXPECT_NEAR(log.distance_m(k, r), fcl, 1e-6) << log.distance_names[static_cast<std::size_t>(k)] << " row " << r;  // as in tests/geometry
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
+TEST(ObstacleExample, KcAndSqpRefuseEnforcedDistancesWithTheirReason) {
+  for (const std::string type : {"kc", "sqp"}) {
+    try {
+      io::load_scenario(kExample, {{"methods", "[{name: m, type: " + type + "}]"}});
+      ADD_FAILURE() << type;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("expected qp with obstacles"), std::string::npos) << e.what();
+    }
+  }
+  // Monitoring only: every method runs and logs the distances.
+  const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}, {"methods", "[{name: m, type: sqp}]"}});
+  EXPECT_EQ(run_qp(s).distance_m.rows(), 4);
+}
+
+}  // namespace
+}  // namespace holotrack
