@@ -1,5 +1,6 @@
 #include "holotrack/control/sqp_control.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "holotrack/control/command_guard.hpp"
@@ -7,6 +8,10 @@
 
 namespace holotrack::control {
 namespace {
+
+// rho of the elastic step with distance inequalities, (m or rad)^-2: 1 mm of tracking residual costs 0.5, far above
+// the objective's scale (|w| < 1), as QpControl::elastic_weight.
+constexpr double kElasticWeight = 1e6;
 
 solvers::SqpSolverSettings own_settings(const SqpSettings& s) {
   solvers::SqpSolverSettings out;
@@ -29,14 +34,15 @@ StepStatus step_status(const solvers::SqpResult& r, double tolerance) {
 
 }  // namespace
 
-static const task::TrackingProblem& without_obstacles(const task::TrackingProblem& problem) {
-  if (problem.obstacles.constrains())
-    throw Error({"", 0, "obstacles"}, "sqp cannot keep distances to obstacles yet (its solver takes equalities and bounds only): use qp");
+static const task::TrackingProblem& checked_obstacles(const task::TrackingProblem& problem, const SqpSettings& settings) {
+  if (problem.obstacles.constrains() && settings.backend == SqpBackend::Own)
+    throw Error({"", 0, "obstacles"}, "sqp keeps distances to obstacles with backend nlopt_slsqp only (holotrack's own SQP solver "
+                                      "takes equalities and bounds only): set backend: nlopt_slsqp, or use qp");
   return problem;
 }
 
 SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings)
-    : problem_(without_obstacles(problem)),
+    : problem_(checked_obstacles(problem, settings)),
       settings_(settings),
       nlp_(problem_, settings_),
       own_(problem_.dof(), nlp_.equalities(), own_settings(settings_)),
@@ -45,7 +51,12 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
       u_(Eigen::VectorXd::Zero(problem_.dof())) {
   if (settings_.backend == SqpBackend::NloptSlsqp)
     nlopt_ = std::make_unique<solvers::NloptSlsqp>(problem_.dof(), nlp_.equalities(), settings_.tolerance,
-                                                   20 * settings_.max_iterations);
+                                                   20 * settings_.max_iterations, nlp_.inequalities());
+  if (nlopt_ && nlp_.inequalities() > 0) {
+    elastic_ = std::make_unique<ElasticStepProblem>(nlp_, kElasticWeight);
+    nlopt_elastic_ = std::make_unique<solvers::NloptSlsqp>(problem_.dof(), 0, settings_.tolerance, 20 * settings_.max_iterations,
+                                                           nlp_.inequalities());
+  }
 }
 
 std::string SqpController::name() const { return settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt"; }
@@ -68,7 +79,15 @@ void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double 
     for (int i = 0; i < u_.size(); ++i) u_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;
     nlp_.set_step(theta, t_s, u_, lower_, upper_);
     result_ = nlopt_ ? nlopt_->solve(nlp_, lower_, upper_, u_) : own_.solve(nlp_, lower_, upper_, u_);
-    if (nlopt_ && result_.status == solvers::SqpStatus::Infeasible) {
+    if (nlopt_elastic_ && result_.status != solvers::SqpStatus::Converged) {
+      // Distance inequalities: the equalities and h >= 0 cannot all hold. Track as closely as h >= 0 allows
+      // (ElasticStepProblem), from the last command; the status says the equalities were missed.
+      for (int i = 0; i < u_.size(); ++i) u_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;
+      const solvers::SqpResult relaxed = nlopt_elastic_->solve(*elastic_, lower_, upper_, u_);
+      result_.iterations += relaxed.iterations;
+      result_.constraint_violation = std::max(relaxed.constraint_violation, elastic_->last_equality_violation());
+      result_.status = relaxed.status == solvers::SqpStatus::Failed ? relaxed.status : solvers::SqpStatus::Infeasible;
+    } else if (nlopt_ && result_.status == solvers::SqpStatus::Infeasible) {
       // NLopt stopped at an infeasible point: minimise the violation from there (elastic mode).
       const solvers::SqpResult repaired = own_.solve(nlp_, lower_, upper_, u_);
       result_.status = repaired.status == solvers::SqpStatus::Converged ? repaired.status : solvers::SqpStatus::Infeasible;

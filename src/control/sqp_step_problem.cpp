@@ -38,6 +38,7 @@ SqpStepProblem::SqpStepProblem(const task::TrackingProblem& problem, const SqpSe
       pd_next_m_(Eigen::Vector3d::Zero()),
       orientation_(problem),
       analytic_J_(kinematics::Matrix6X::Zero(6, n_)),
+      distances_(problem, problem.obstacles.constrains()),
       period_s_(problem.period_s) {
   constrained_.reserve(problem.constraints.size());
   for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
@@ -133,6 +134,16 @@ double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eige
     row += m;
   }
   return f;
+}
+
+void SqpStepProblem::evaluate_inequalities(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> h,
+                                           Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  // d_k(theta + uT) >= d_s, d/du = T G_k(theta + uT) (control/distance_constraints.hpp).
+  theta_next_ = theta_ + u * period_s_;
+  kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
+  distances_.compute(ws_, true);
+  h = distances_.distances().array() - problem_.obstacles.min_distance_m;
+  jacobian = period_s_ * distances_.rows();
 }
 
 void SqpStepProblem::residuals(const Eigen::Ref<const Eigen::VectorXd>& u, double& tracking_m, double& constraint) {

@@ -82,9 +82,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   if (s.problem.obstacles.constrains() && methods && !methods->is_null())  // docs/methods.md: kc and sqp refuse them
     for (const auto& item : methods->named_items()) {
       const std::string type = item.child("type").as_string();
-      if (type == "kc" || type == "sqp")
-        item.child("type").fail("expected qp with obstacles: " + type +
-                                (type == "kc" ? " has no inequality constraints" : "'s solver takes equalities and bounds only"));
+      const auto backend = item.find("backend");
+      if (type == "kc")
+        item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: kc has no inequality constraints");
+      if (type == "sqp" && !(backend && backend->as_string() == "nlopt_slsqp"))
+        item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: holotrack's own SQP solver "
+                                "takes equalities and bounds only");
     }
   return s;
 }

@@ -2,17 +2,18 @@
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace holotrack::solvers {
 
 struct NloptSlsqp::Cache {
-  Cache(int n, int m) : x(n), grad(n), c(m), jac(m, n) {}
+  Cache(int n, int m, int p) : x(n), grad(n), c(m), h(p), jac(m, n), hjac(p, n) {}
   SmoothProblem* problem = nullptr;
   bool valid = false;
   int evaluations = 0;
-  Eigen::VectorXd x, grad, c;
-  Eigen::MatrixXd jac;
+  Eigen::VectorXd x, grad, c, h;
+  Eigen::MatrixXd jac, hjac;
   double f = 0.0;
 
   void at(const double* point) {
@@ -20,6 +21,7 @@ struct NloptSlsqp::Cache {
     if (valid && p == x) return;
     x = p;
     f = problem->evaluate(x, grad, c, jac);
+    if (h.size() > 0) problem->evaluate_inequalities(x, h, hjac);
     valid = true;
     ++evaluations;
   }
@@ -41,17 +43,28 @@ void equalities(unsigned m, double* result, unsigned n, const double* x, double*
   if (grad) Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, m, n) = cache->jac;
 }
 
+// NLopt's inequalities are fc(x) <= 0: fc = -h.
+void inequalities(unsigned p, double* result, unsigned n, const double* x, double* grad, void* data) {
+  auto* cache = static_cast<NloptSlsqp::Cache*>(data);
+  cache->at(x);
+  Eigen::Map<Eigen::VectorXd>(result, p) = -cache->h;
+  if (grad) Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, p, n) = -cache->hjac;
+}
+
 }  // namespace
 
-NloptSlsqp::NloptSlsqp(int variables, int equalities_count, double tolerance, int max_evaluations)
+NloptSlsqp::NloptSlsqp(int variables, int equalities_count, double tolerance, int max_evaluations, int inequality_count)
     : n_(variables),
       m_(equalities_count),
+      p_(inequality_count),
       tolerance_(tolerance),
       opt_(nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(variables))),
-      cache_(new Cache(variables, equalities_count)),
-      c_tolerances_(Eigen::VectorXd::Constant(equalities_count, tolerance)) {
+      cache_(new Cache(variables, equalities_count, inequality_count)),
+      c_tolerances_(Eigen::VectorXd::Constant(equalities_count, tolerance)),
+      h_tolerances_(Eigen::VectorXd::Constant(inequality_count, tolerance)) {
   nlopt_set_min_objective(opt_, objective, cache_);
   if (m_ > 0) nlopt_add_equality_mconstraint(opt_, static_cast<unsigned>(m_), equalities, cache_, c_tolerances_.data());
+  if (p_ > 0) nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(p_), inequalities, cache_, h_tolerances_.data());
   nlopt_set_xtol_rel(opt_, tolerance);
   // The objective is flat near the optimum (|f| ~ 0.1, changes ~1e-12): a relative f tolerance would
   // stop SLSQP early (KKT residual ~1e-7 measured), so only the x tolerance stops it.
@@ -80,6 +93,7 @@ SqpResult NloptSlsqp::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen
   cache_->at(x.data());  // re-check the returned point itself
   result.objective = cache_->f;
   result.constraint_violation = m_ > 0 ? cache_->c.lpNorm<Eigen::Infinity>() : 0.0;
+  if (p_ > 0) result.constraint_violation = std::max(result.constraint_violation, (-cache_->h).maxCoeff());
   // ROUNDOFF_LIMITED at a feasible point is as good an answer as the tolerance allows.
   const bool success = (last_code_ > 0 && last_code_ != NLOPT_MAXEVAL_REACHED && last_code_ != NLOPT_MAXTIME_REACHED) ||
                        last_code_ == NLOPT_ROUNDOFF_LIMITED;

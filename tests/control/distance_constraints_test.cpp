@@ -5,6 +5,7 @@
 #include <random>
 
 #include "holotrack/control/distance_constraints.hpp"
+#include "holotrack/control/sqp_step_problem.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "support/thesis_problem.hpp"
 
@@ -72,6 +73,38 @@ TEST(DistanceConstraints, DamperSidesFollowTheFormula) {
     if (d < 0.11) EXPECT_DOUBLE_EQ(lower[k], -0.2 * (d - 0.01) / 0.1);
     else EXPECT_EQ(lower[k], -INFINITY);
   }
+}
+
+// The SQP's inequalities h = d(theta + uT) - d_s and their Jacobian T G(theta + uT) against central differences in u.
+TEST(DistanceConstraints, SqpInequalityJacobianMatchesCentralDifferences) {
+  const auto p = problem_with_obstacles();
+  control::SqpSettings settings;
+  control::SqpStepProblem nlp(p, settings);
+  ASSERT_EQ(nlp.inequalities(), 6);
+  std::mt19937 rng(12);
+  Eigen::VectorXd lower(7), upper(7), h(6), hp(6), hm(6);
+  Eigen::MatrixXd jac(6, 7), jp(6, 7), jm(6, 7);
+  const double h_step = 1e-6;
+  int checked = 0;
+  for (int trial = 0; trial < test::scaled_count(50); ++trial) {
+    nlp.set_step(test::random_configuration(rng, *p.robot), 0.1 * trial, Eigen::VectorXd::Zero(7), lower, upper);
+    const Eigen::VectorXd u = Eigen::VectorXd::Random(7);
+    nlp.evaluate_inequalities(u, h, jac);
+    for (int j = 0; j < 7; ++j) {
+      Eigen::VectorXd up = u, um = u;
+      up[j] += h_step;
+      um[j] -= h_step;
+      nlp.evaluate_inequalities(up, hp, jp);
+      nlp.evaluate_inequalities(um, hm, jm);
+      for (int k = 0; k < 6; ++k) {
+        if (std::abs((hp[k] - h[k]) - (h[k] - hm[k])) > 1e-5 * h_step) continue;  // a kink (nearest point switching)
+        // u enters through theta + uT (T = 0.05): entries ~T, roundoff ~eps / h ~ 2e-10
+        EXPECT_NEAR(jac(k, j), (hp[k] - hm[k]) / (2 * h_step), 1e-8) << "pair " << k << " joint " << j;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1500);
 }
 
 }  // namespace

@@ -73,12 +73,28 @@ TEST(ObstacleExample, KcAndSqpRefuseEnforcedDistancesWithTheirReason) {
       io::load_scenario(kExample, {{"methods", "[{name: m, type: " + type + "}]"}});
       ADD_FAILURE() << type;
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("expected qp with obstacles"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("expected qp, or sqp with backend nlopt_slsqp"), std::string::npos) << e.what();
     }
   }
   // Monitoring only: every method runs and logs the distances.
   const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}, {"methods", "[{name: m, type: sqp}]"}});
   EXPECT_EQ(run_qp(s).distance_m.rows(), 4);
+}
+
+// SQP with the nonlinear inequalities d_k(theta + uT) >= d_s (NLopt SLSQP backend): met at the end of each period,
+// which in the ideal plant is the next sample, to the solver's tolerance.
+TEST(ObstacleExample, SqpKeepsTheDistanceAtTheEndOfEachPeriod) {
+  const io::Scenario s = io::load_scenario(
+      kExample, {{"methods", "[{name: sqp, type: sqp, backend: nlopt_slsqp, alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8}]"}});
+  const sim::Log log = run_qp(s);
+  const analysis::Metrics m = analysis::compute_metrics(log);
+  std::printf("[ measured ] sqp (nlopt): min distance %.8g m, max |e_p| %.3g m, statuses solved %d infeasible %d other %d\n",
+              m.obstacles.min_over_pairs_m, m.max_abs_error_m, m.count(control::StepStatus::Solved),
+              m.count(control::StepStatus::Infeasible), log.rows() - m.count(control::StepStatus::Solved) - m.count(control::StepStatus::Infeasible));
+  // NLopt meets h >= 0 to its tolerance (1e-8 m here); 1e-6 m leaves room for steps that end Infeasible at a
+  // point the solver reports as its best.
+  EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
+  EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "holotrack/control/controller.hpp"
 #include "holotrack/control/settings.hpp"
+#include "holotrack/control/elastic_step_problem.hpp"
 #include "holotrack/control/sqp_step_problem.hpp"
 #include "holotrack/solvers/nlopt_slsqp.hpp"
 #include "holotrack/solvers/sqp.hpp"
@@ -37,6 +38,8 @@ class SqpController final : public Controller {
   SqpStepProblem nlp_;
   solvers::SqpSolver own_;
   std::unique_ptr<solvers::NloptSlsqp> nlopt_;
+  std::unique_ptr<ElasticStepProblem> elastic_;           // with distance inequalities (NLopt backend) only
+  std::unique_ptr<solvers::NloptSlsqp> nlopt_elastic_;
   Eigen::VectorXd lower_, upper_, u_;
   solvers::SqpResult result_;
 };

@@ -3,6 +3,7 @@
 //   min  (1 - alpha)(-w_b(theta + uT)) + alpha(-w_r(theta + uT)) [+ w_s |u - u_prev|^2]      (3.83)
 //   s.t. p_d(t + T) - FK(theta + uT) = 0                                                        (3.84a)
 //        wrap(phi_d(t + T) - RPY(theta + uT)) = 0   full pose only (eq 2.8; d/du = -T E^-1 J_omega)
+//        d_k(theta + uT) - d_s >= 0   every (body, obstacle) pair, with obstacles (d/du = T G_k(theta + uT), NLopt only)
 //        D Phi_cb J_b(theta + uT) u_1..b = v_d(t + T)   for every constraint                    (3.84b)
 //        lower <= u <= upper  (velocity limits, one-period joint-limit box, trust box, 3.84c-d)
 // Both indexes are evaluated at the whole theta + uT (w_r depends on theta_2..b through the
@@ -11,6 +12,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "holotrack/control/distance_constraints.hpp"
 #include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/kinematics/workspace.hpp"
@@ -36,6 +38,9 @@ class SqpStepProblem final : public solvers::SmoothProblem {
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad,
                   Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
 
+  int inequalities() const override { return distances_.pairs(); }
+  void evaluate_inequalities(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> h,
+                             Eigen::Ref<Eigen::MatrixXd> jacobian) override;
   // Forgets the held orientation (full pose without problem.orientation_rpy): the next set_step latches it.
   void reset() { orientation_.reset(); }
   // Residuals at u without derivatives: |tracking|_inf (m, and rad for the RPY rows) and |constraint|_inf at the
@@ -57,6 +62,7 @@ class SqpStepProblem final : public solvers::SmoothProblem {
   OrientationReference orientation_;
   Eigen::Vector3d rpy_d_next_rad_ = Eigen::Vector3d::Zero(), rpy_rate_work_ = Eigen::Vector3d::Zero();
   kinematics::Matrix6X analytic_J_;  // blkdiag(I, E^-1) J of the tip at theta + uT (eq 2.29)
+  DistanceConstraints distances_;    // enforced obstacles only
   double period_s_;
 };
 

@@ -14,13 +14,14 @@ namespace holotrack::solvers {
 
 class NloptSlsqp {
  public:
-  NloptSlsqp(int variables, int equalities, double tolerance, int max_evaluations);
+  // inequalities: rows of SmoothProblem::evaluate_inequalities (h >= 0), met to `tolerance` as well.
+  NloptSlsqp(int variables, int equalities, double tolerance, int max_evaluations, int inequalities = 0);
   ~NloptSlsqp();
   NloptSlsqp(const NloptSlsqp&) = delete;
   NloptSlsqp& operator=(const NloptSlsqp&) = delete;
 
-  // Converged when NLopt reports success and |c|_inf <= tolerance at the returned x; Infeasible when
-  // it reports success but the equalities are violated; MaxIterations / Failed otherwise.
+  // Converged when NLopt reports success and max(|c|_inf, max(0, -h)) <= tolerance at the returned x; Infeasible
+  // when it reports success but the constraints are violated; MaxIterations / Failed otherwise.
   SqpResult solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
                   const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept;
   int last_nlopt_code() const { return last_code_; }
@@ -29,11 +30,11 @@ class NloptSlsqp {
   struct Cache;  // the last evaluation, shared by NLopt's objective and constraint callbacks
 
  private:
-  int n_, m_;
+  int n_, m_, p_;
   double tolerance_;
   nlopt_opt_s* opt_;
   Cache* cache_;
-  Eigen::VectorXd c_tolerances_;
+  Eigen::VectorXd c_tolerances_, h_tolerances_;
   int last_code_ = 0;
   int evaluations_ = 0;
 };
