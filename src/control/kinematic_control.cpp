@@ -19,6 +19,8 @@ constexpr double kMaxCorrectionShare = 0.1;
 
 const task::TrackingProblem& validated(const task::TrackingProblem& problem, const KcSettings& settings) {
   problem.validate("");
+  if (problem.obstacles.constrains())  // docs/obstacles.md: KC's pseudo-inverse solution has no place for inequalities
+    throw Error({"", 0, "obstacles"}, "kc cannot keep distances to obstacles (it has no inequality constraints): use qp or sqp");
   settings.validate(problem.task_rows(), "", "kc");
   KinematicControl::check_supported(problem, settings);
   return problem;

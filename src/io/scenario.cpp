@@ -80,7 +80,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   apply_overrides(doc, overrides);
   const YamlNode root = YamlNode::root(doc);
   if (root.is_null()) root.fail("expected a mapping of scenario keys, got an empty document");
-  root.check_keys({"name", "description", "model", "start", "task", "plant", "methods"});
+  root.check_keys({"name", "description", "model", "start", "task", "obstacles", "plant", "methods"});
 
   Scenario s;
   s.source = path;
@@ -95,11 +95,23 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   s.problem.tip = model.tip;
   s.start_q = detail::read_start(root.child("start"), *model.robot);
   detail::read_task(root.child("task"), folder, s);
+  if (const auto obstacles = root.find("obstacles")) s.problem.obstacles = detail::read_obstacles(*obstacles, *model.robot);
   if (const auto plant = root.find("plant")) s.plant = detail::read_plant(*plant, folder, s.urdf_path, s.problem.dof());
   if (const auto methods = root.find("methods")) s.methods = detail::read_methods(*methods, s.problem.task_rows());
 
   validate_problem(s, root);
   check_method_support(s, root);
+  const auto methods = root.find("methods");
+  if (s.problem.obstacles.constrains() && methods && !methods->is_null())  // docs/methods.md: kc and sqp refuse them
+    for (const auto& item : methods->named_items()) {
+      const std::string type = item.child("type").as_string();
+      const auto backend = item.find("backend");
+      if (type == "kc")
+        item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: kc has no inequality constraints");
+      if (type == "sqp" && !(backend && backend->as_string() == "nlopt_slsqp"))
+        item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: holotrack's own SQP solver "
+                                "takes equalities and bounds only");
+    }
   return s;
 }
 

@@ -26,6 +26,12 @@ void read_task(const YamlNode& task, const std::string& folder, Scenario& out);
 // plant: `folder` resolves a relative mjcf path; without one, a mujoco plant uses urdf_path with extension .xml.
 // kv has one gain or `dof`.
 PlantSpec read_plant(const YamlNode& plant, const std::string& folder, const std::string& urdf_path, int dof);
+// task.orientation (full pose): hold | constant | sinusoids | waypoints, placed relative to start_rpy (the tip's
+// RPY at theta(0)) where relative; checked to keep the desired pitch off +-pi/2 over the run. Null for hold.
+std::shared_ptr<const task::Trajectory> read_orientation(const YamlNode& orientation, const Eigen::Vector3d& start_rpy,
+                                                         double duration_s, double period_s);
+// obstacles: min_distance, influence_distance, damper_speed_mps, shapes (sphere | capsule | plane), bodies.
+task::ObstacleSet read_obstacles(const YamlNode& obstacles, const model::Robot& robot);
 std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows);
 
 // Runs `check`; a holotrack::Error it throws without a line is thrown again at `node` (its key kept when it is

@@ -72,8 +72,36 @@ json plant_json(const PlantSpec& plant) {
   return out;
 }
 
+json orientation_json(const analysis::OrientationMetrics& o) {
+  auto rpy = [](const Eigen::Vector3d& v) { return json{{"roll", v.x()}, {"pitch", v.y()}, {"yaw", v.z()}}; };
+  return {{"ise_rad2s", rpy(o.ise)},
+          {"iae_rads", rpy(o.iae)},
+          {"itae_rads2", rpy(o.itae)},
+          {"itse_rad2s2", rpy(o.itse)},
+          {"l2_rad", rpy(o.l2)},
+          {"max_abs_error_axis_rad", rpy(o.max_abs_error_axis_rad)},
+          {"max_angle_error_rad", o.max_angle_error_rad},
+          {"iae_angle_rads", o.iae_angle}};
+}
+
+json method_metrics_json(const SummaryEntry& entry, const analysis::Metrics& m);
+
 json method_json(const SummaryEntry& entry) {
   const analysis::Metrics& m = entry.metrics;
+  json out = method_metrics_json(entry, m);
+  if (m.orientation.present) out["orientation"] = orientation_json(m.orientation);
+  if (!m.obstacles.names.empty()) {
+    json pairs = json::object();
+    for (std::size_t k = 0; k < m.obstacles.names.size(); ++k) pairs[m.obstacles.names[k]] = m.obstacles.min_distance_m[k];
+    out["obstacles"] = {{"min_distance_m", pairs},
+                        {"min_over_pairs_m", m.obstacles.min_over_pairs_m},
+                        {"required_m", m.obstacles.required_m},
+                        {"rows_below_required", m.obstacles.rows_below_required}};
+  }
+  return out;
+}
+
+json method_metrics_json(const SummaryEntry& entry, const analysis::Metrics& m) {
   json status = json::object();
   for (int s = 0; s < control::step_status_count; ++s)
     status[control::to_string(static_cast<control::StepStatus>(s))] = m.status_counts[static_cast<std::size_t>(s)];

@@ -20,6 +20,10 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
       tip_volume_(problem.task_rows(), problem.dof()),
       tip_jacobian_(kinematics::Matrix6X::Zero(6, problem.dof())),
       command_(problem.dof()),
+      orientation_(problem),
+      rpy_d_(Eigen::Vector3d::Zero()),
+      rpy_rate_(Eigen::Vector3d::Zero()),
+      distances_(problem),
       u_prev_(Eigen::VectorXd::Zero(n_)),
       theta_meas_(Eigen::VectorXd::Zero(n_)),
       theta_true_(Eigen::VectorXd::Zero(n_)),
@@ -44,7 +48,18 @@ Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, doubl
   controller_->reset();
   u_prev_.setZero();
   drift_.reset();
+  orientation_.reset();
   Log log(row_count(duration_s, period_s_), n_, m_, rcm_rows_.has_value());
+  if (!problem_->position_only) {
+    log.rpy_d_rad.setZero(3, log.rows());
+    log.rpy_e_rad.setZero(3, log.rows());
+    log.e_rpy_rad.setZero(3, log.rows());
+    log.angle_error_rad.setZero(log.rows());
+  }
+  const task::ObstacleSet& obstacles = problem_->obstacles;
+  log.distance_m.setZero(obstacles.pairs(), log.rows());
+  for (int k = 0; k < obstacles.pairs(); ++k) log.distance_names.push_back(obstacles.pair_name(k));
+  log.min_distance_m = obstacles.min_distance_m;
   log.label = controller_->name();
   log.controller = controller_->name();
   log.plant = plant_->name();
@@ -94,6 +109,8 @@ void ClosedLoop::step(Log& log, int row) noexcept {
   // What the controller sees: the model at measured theta; the constraint velocity its command asks for.
   kinematics::compute_forward(robot, theta_meas_, kin_);
   log.pm_m.col(row) = kinematics::point_position_m(kin_, tip);
+  if (!problem_->position_only)  // phi_d(t); a held orientation is latched from the measured start, as the controllers do
+    orientation_.desired(t, kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip)), rpy_d_, rpy_rate_);
   if (m_ > 0) compute_constraint_velocity(kin_, u, log.vc.col(row));
   const bool exact_measurement = theta_true_ == theta_meas_;
   if (!exact_measurement) kinematics::compute_forward(robot, theta_true_, kin_);
@@ -110,6 +127,17 @@ void ClosedLoop::step(Log& log, int row) noexcept {
   if (rcm_rows_) {
     rcm_rows_->compute(kin_, false);
     log.rcm_error_m[row] = rcm_rows_->segment_distance_m();
+  }
+  if (!problem_->position_only) {
+    const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip));
+    log.rpy_d_rad.col(row) = rpy_d_;
+    log.rpy_e_rad.col(row) = rpy;
+    for (int i = 0; i < 3; ++i) log.e_rpy_rad(i, row) = control::wrap_angle(rpy_d_[i] - rpy[i]);
+    log.angle_error_rad[row] = control::rotation_angle_between(rpy_d_, rpy);
+  }
+  if (distances_.pairs() > 0) {  // at true theta
+    distances_.compute(kin_, false);
+    log.distance_m.col(row) = distances_.distances();
   }
   if (exact_measurement && !constrained_.empty()) {  // computed at these angles for vc just above
     log.w_b[row] = constrained_.front().w_b();       // eq 2.68

@@ -17,6 +17,8 @@ void TrackingProblem::validate(const std::string& source) const {
   if (!trajectory) throw Error({source, 0, "trajectory"}, "no trajectory");
   if (!std::isfinite(period_s) || !(period_s > 0.0))
     throw Error({source, 0, "period_s"}, "expected a sampling period T > 0 s, got " + std::to_string(period_s));
+  if (orientation_rpy && position_only)
+    throw Error({source, 0, "orientation"}, "a desired orientation needs the full-pose task (position_only: false)");
   for (const auto& c : constraints) task::validate(c, position_only, source);
   // Thesis 2.5's m < b over every constraint up to a link: the rows on frames 1..b all act on joints 1..b.
   for (const auto& c : constraints) {
@@ -42,6 +44,7 @@ void TrackingProblem::validate(const std::string& source) const {
   if (constraint_feedback_per_s && !(std::isfinite(*constraint_feedback_per_s) && *constraint_feedback_per_s >= 0.0))
     throw Error({source, 0, "constraint_feedback_per_s"},
                 "expected a constraint feedback gain k_c >= 0 1/s, got " + std::to_string(*constraint_feedback_per_s));
+  obstacles.validate(source);
   for (int i = 0; i < dof(); ++i)
     if (!std::isfinite(robot->limits().velocity_max[i]))
       throw Error({source, 0, "limits.velocity_max[" + std::to_string(i + 1) + "]"},

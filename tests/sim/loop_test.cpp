@@ -397,7 +397,7 @@ TEST(ClosedLoop, StepsAllocateNothing) {
 #ifndef HOLOTRACK_COUNT_MALLOC
   GTEST_SKIP() << "malloc counting needs glibc without sanitizers";
 #endif
-  for (const int variant : {0, 1, 2}) {  // no constraint, the thesis constraint, the thesis constraint and a remote centre
+  for (const int variant : {0, 1, 2, 3}) {  // no constraint, the thesis constraint, + a remote centre, + full pose and distances
     const bool constrained = variant > 0;
     auto problem = thesis_problem(constrained, true);
     if (variant == 2) {  // the log's RCM column
@@ -406,6 +406,15 @@ TEST(ClosedLoop, StepsAllocateNothing) {
       rcm.shaft_end = problem.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
       rcm.trocar_m = Eigen::Vector3d(0.8, -0.2, 0.3);
       problem.remote_centre = rcm;
+    }
+    if (variant == 3) {  // full pose with a desired orientation, and distances to an obstacle logged
+      problem.position_only = false;
+      problem.orientation_rpy = std::make_shared<task::SinusoidTrajectory>(
+          Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d::Zero(), std::array<std::vector<task::SinusoidTerm>, 3>{});
+      problem.obstacles.obstacles.push_back({"ball", geometry::Sphere{Eigen::Vector3d(0.9, -0.1, 0.4), 0.05}});
+      problem.obstacles.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), 0.0}});
+      problem.obstacles.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
+      problem.obstacles.enforce = false;
     }
     Eigen::VectorXd u(7);
     u << 0.05, -0.03, 0.02, 0.04, -0.05, 0.01, 0.1;
@@ -417,6 +426,7 @@ TEST(ClosedLoop, StepsAllocateNothing) {
       sim::Log log = loop.start(table_4_2(), 5.0);
       EXPECT_EQ(allocations_during_steps(loop, log), 0) << plant->name() << " variant " << variant;
       EXPECT_EQ(log.has_remote_centre(), variant == 2);
+      if (variant == 3) EXPECT_TRUE(log.has_orientation() && log.distance_m.rows() == 2);
       EXPECT_GT((log.theta_rad.col(log.rows() - 1) - log.theta_rad.col(0)).norm(), 0.1);  // it did move
     }
   }

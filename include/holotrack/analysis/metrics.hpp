@@ -8,6 +8,8 @@
 //   W_b  = int w_b dt, W_r = int w_r dt (eqs 4.13-4.14)
 #include <Eigen/Core>
 #include <array>
+#include <string>
+#include <vector>
 
 #include "holotrack/control/step_status.hpp"
 #include "holotrack/sim/run.hpp"
@@ -27,6 +29,31 @@ struct ConstraintError {
   double max_abs = 0.0;  // max |v_c - v_d|
   double rms = 0.0;      // sqrt(mean (v_c - v_d)^2), mean over rows x constraint rows (0 without constraints)
 };
+
+// Full pose: the same integrals per RPY axis of the wrapped error e_o = wrap(phi_d - phi) (rad, s), and the
+// rotation angle between the desired and the actual orientation (free of the RPY singularity).
+struct OrientationMetrics {
+  bool present = false;  // the run tracked the full pose
+  Eigen::Vector3d ise = Eigen::Vector3d::Zero();   // rad^2 s
+  Eigen::Vector3d iae = Eigen::Vector3d::Zero();   // rad s
+  Eigen::Vector3d itae = Eigen::Vector3d::Zero();  // rad s^2
+  Eigen::Vector3d itse = Eigen::Vector3d::Zero();  // rad^2 s^2
+  Eigen::Vector3d l2 = Eigen::Vector3d::Zero();    // rad
+  Eigen::Vector3d max_abs_error_axis_rad = Eigen::Vector3d::Zero();
+  double max_angle_error_rad = 0.0;  // max_k angle(R_d, R)
+  double iae_angle = 0.0;            // int angle dt (rad s)
+};
+OrientationMetrics compute_orientation_metrics(const sim::Log& log);
+
+// Distance constraints: the smallest signed distance of each (body, obstacle) pair over the run (m).
+struct ObstacleMetrics {
+  std::vector<std::string> names;     // the log's distance columns
+  std::vector<double> min_distance_m;  // per pair
+  double min_over_pairs_m = 0.0;       // min of the above (0 without obstacles)
+  double required_m = 0.0;             // d_s the constraints keep
+  int rows_below_required = 0;         // log rows where some pair is closer than d_s - 1e-4 m
+};
+ObstacleMetrics compute_obstacle_metrics(const sim::Log& log);
 
 struct Metrics {
   int rows = 0;
@@ -61,6 +88,8 @@ struct Metrics {
   std::array<int, control::step_status_count> status_counts{};  // indexed by StepStatus
   int guard_clipped_steps = 0;
   int iterations_max = 0;
+  OrientationMetrics orientation;
+  ObstacleMetrics obstacles;
 
   int count(control::StepStatus status) const { return status_counts[static_cast<std::size_t>(status)]; }
 };

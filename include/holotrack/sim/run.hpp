@@ -13,7 +13,9 @@
 #include "holotrack/control/constraint_feedback.hpp"
 #include "holotrack/control/controller.hpp"
 #include "holotrack/control/remote_centre_rows.hpp"
+#include "holotrack/control/distance_constraints.hpp"
 #include "holotrack/control/method.hpp"
+#include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
@@ -63,6 +65,16 @@ struct Log {
   Eigen::VectorXd tracking_residual_m, constraint_residual;  // StepInfo
   std::vector<unsigned char> guard_clipped;                  // 0 / 1
   Eigen::VectorXd min_joint_margin_rad;  // min_i min(theta_i - lower_i, upper_i - theta_i), true theta
+  // Full pose only (0 columns when position-only): desired RPY phi_d(t_k) (Z-Y-X, eq 2.8), the tip's RPY at true
+  // theta, their wrapped difference e_o = wrap(phi_d - phi) and the rotation angle between the two orientations.
+  Eigen::Matrix3Xd rpy_d_rad, rpy_e_rad, e_rpy_rad;
+  Eigen::VectorXd angle_error_rad;
+  bool has_orientation() const { return angle_error_rad.size() > 0; }
+  // Distance constraints (0 rows without obstacles): signed distance of every (body, obstacle) pair at true theta,
+  // named as its log column (task::ObstacleSet::pair_name), and the d_min the constraints keep.
+  Eigen::MatrixXd distance_m;
+  std::vector<std::string> distance_names;
+  double min_distance_m = 0.0;
 };
 
 // Rows of a run: floor(duration / T + 1e-9) + 1 (t = 0 and t = duration both logged when T divides it).
@@ -95,6 +107,9 @@ class ClosedLoop {
   manipulability::GramVolume tip_volume_;
   kinematics::Matrix6X tip_jacobian_;
   control::Command command_;
+  control::OrientationReference orientation_;  // full pose: phi_d(t), held from the measured start like the controllers'
+  Eigen::Vector3d rpy_d_, rpy_rate_;
+  control::DistanceConstraints distances_;  // obstacles: the distances logged at true theta
   Eigen::VectorXd u_prev_, theta_meas_, theta_true_, theta_next_, velocity_, vd_work_;
   Eigen::Vector3d pd_, pd_dot_;
 };
