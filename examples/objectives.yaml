@@ -14,6 +14,7 @@ task:
   period_s: 0.05                 # T of KC and SQP (thesis 4.2)
   duration_s: 40
   position_only: true            # S of eq 4.1
+  constraint_feedback_per_s: 0   # the thesis law (the horizon program has no constraint feedback)
   trajectory:
     type: thesis_4_9             # about p(0) = FK(theta(0))
   constraints:

@@ -12,8 +12,18 @@ namespace holotrack::control {
 namespace {
 
 const task::TrackingProblem& checked(const task::TrackingProblem& problem, const SqpSettings& settings) {
+  // docs/methods.md, feature x method: what the N-stage program (and so any non-thesis objective) takes.
   if (!problem.position_only)
-    throw Error({"", 0, "task.position_only"}, "sqp tracks the tip position only (full pose: use kc or qp)");
+    throw Error({"", 0, "task.position_only"},
+                "the receding-horizon SQP and the SQP objectives track the tip position only (full pose: the one-step "
+                "sqp, kc or qp)");
+  if (problem.remote_centre)
+    throw Error({"", 0, "task.remote_centre"},
+                "the receding-horizon SQP and the SQP objectives take no remote centre (use the one-step sqp, kc or qp)");
+  if (!problem.constraints.empty() && problem.constraint_gain_per_s() != 0.0)
+    throw Error({"", 0, "task.constraint_feedback_per_s"},
+                "the receding-horizon SQP and the SQP objectives have no constraint feedback: expected "
+                "constraint_feedback_per_s: 0 (the one-step sqp, kc and qp have it)");
   settings.validate("", "sqp");
   return problem;
 }

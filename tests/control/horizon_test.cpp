@@ -211,5 +211,37 @@ TEST(HorizonSqp, GuardsItsOutputWhateverTheInput) {
   EXPECT_THROW(control::make_controller(problem, m), Error);
 }
 
+TEST(HorizonSqp, RefusesWhatTheProgramDoesNotModel) {
+  // The N-stage program has position rows, holonomic constraints without feedback and nothing else; each of the
+  // features it lacks is refused naming its key, while the one-step SQP takes the same problem.
+  control::MethodSpec m;
+  m.kind = control::MethodKind::Sqp;
+  m.sqp = horizon_settings(5, 0.2);
+  const auto expect_refused = [&](const task::TrackingProblem& p, const std::string& key) {
+    try {
+      control::make_controller(p, m);
+      ADD_FAILURE() << "accepted a problem with " << key;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.where().key, key);
+    }
+    control::MethodSpec one_step = m;
+    one_step.sqp.horizon = 1;
+    EXPECT_NO_THROW(control::make_controller(p, one_step)) << key;
+  };
+  auto feedback = test::thesis_4_5_problem();
+  feedback.constraint_feedback_per_s = 4.0;
+  expect_refused(feedback, "task.constraint_feedback_per_s");
+  auto pose = test::thesis_4_5_problem();
+  pose.position_only = false;
+  expect_refused(pose, "task.position_only");
+  auto rcm = test::thesis_4_5_problem(0.05, false);
+  task::RemoteCentre centre;
+  centre.shaft_start = rcm.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
+  centre.shaft_end = rcm.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
+  centre.trocar_m = Eigen::Vector3d(0.8, -0.2, 0.3);
+  rcm.remote_centre = centre;
+  expect_refused(rcm, "task.remote_centre");
+}
+
 }  // namespace
 }  // namespace holotrack

@@ -44,15 +44,18 @@ class SqpStepProblem final : public solvers::SmoothProblem {
 
   int variables() const override { return n_; }
   int equalities() const override { return rows_track_ + rows_constraints_ + rows_rcm_; }
-  void reset() { drift_.reset(); }  // a new run: the drift reference restarts
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad,
                   Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) override;
 
   int inequalities() const override { return distances_.pairs(); }
   void evaluate_inequalities(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> h,
                              Eigen::Ref<Eigen::MatrixXd> jacobian) override;
-  // Forgets the held orientation (full pose without problem.orientation_rpy): the next set_step latches it.
-  void reset() { orientation_.reset(); }
+  // A new run: the drift reference restarts, and the held orientation (full pose without
+  // problem.orientation_rpy) is forgotten, so the next set_step latches it.
+  void reset() {
+    drift_.reset();
+    orientation_.reset();
+  }
   // Residuals at u without derivatives: |tracking|_inf (m, and rad for the RPY rows) and |constraint|_inf at the
   // end of the period.
   void residuals(const Eigen::Ref<const Eigen::VectorXd>& u, double& tracking_m, double& constraint);
