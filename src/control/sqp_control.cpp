@@ -77,7 +77,19 @@ void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double 
     command.u = u_;
   }
   info.guard_clipped = guard_command(problem_.robot->limits(), theta, problem_.period_s, command.u);
-  if (theta.allFinite()) nlp_.residuals(command.u, info.tracking_residual_m, info.constraint_residual);
+  if (theta.allFinite()) {
+    const int rows = nlp_.tracking_rows();
+    if (!nlopt_ && info.status != StepStatus::Fallback && own_.constraint_values_valid() &&
+        (command.u.array() == u_.array()).all()) {
+      // The guard left the solver's result as it was: its equality values at u are the residuals (the same
+      // FK and A the problem evaluated there), no second evaluation needed.
+      const Eigen::VectorXd& c = own_.constraint_values();
+      info.tracking_residual_m = c.head(rows).lpNorm<Eigen::Infinity>();
+      info.constraint_residual = c.size() > rows ? c.tail(c.size() - rows).lpNorm<Eigen::Infinity>() : 0.0;
+    } else {
+      nlp_.residuals(command.u, info.tracking_residual_m, info.constraint_residual);
+    }
+  }
   info.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
 }
 

@@ -111,8 +111,9 @@ bool DenseQp::input_is_valid(const Problem& p, Eigen::Index x_size) const {
                      m_eq <= m_eq_max_ && (m_eq == 0 || p.Ae.cols() == n) && p.be.size() == m_eq &&
                      m_in <= m_in_max_ && (m_in == 0 || p.Ai.cols() == n) && p.cl.size() == m_in &&
                      p.cu.size() == m_in && p.xl.size() == p.xu.size() && (p.xl.size() == 0 || p.xl.size() == n);
-  return sizes && p.H.allFinite() && p.g.allFinite() && p.Ae.allFinite() && p.be.allFinite() &&
-         p.Ai.allFinite() && valid_limits(p.cl, p.cu) && valid_limits(p.xl, p.xu);
+  if (!sizes || !valid_limits(p.cl, p.cu) || !valid_limits(p.xl, p.xu)) return false;
+  return !settings_.check_finite ||
+         (p.H.allFinite() && p.g.allFinite() && p.Ae.allFinite() && p.be.allFinite() && p.Ai.allFinite());
 }
 
 // G-I step 0: H = L L' and J = L^-T (Q = I, no active constraint).
@@ -169,8 +170,10 @@ void DenseQp::compute_d(const Problem& p, int id) {
   const auto J = J_.topLeftCorner(n_, n_);
   auto d = d_.head(n_);
   switch (c.kind) {
-    case Constraint::Equality: d.noalias() = J.transpose() * p.Ae.row(c.index).transpose(); break;
-    case Constraint::Row: d.noalias() = sign * J.transpose() * p.Ai.row(c.index).transpose(); break;
+    // Column dot products (lazyProduct): for the small n of a control step the general gemv kernel's set-up
+    // costs more than the products themselves; J's columns are contiguous either way.
+    case Constraint::Equality: d.noalias() = J.transpose().lazyProduct(p.Ae.row(c.index).transpose()); break;
+    case Constraint::Row: d.noalias() = sign * J.transpose().lazyProduct(p.Ai.row(c.index).transpose()); break;
     case Constraint::Bound: d = sign * J.row(c.index).transpose(); break;
   }
 }
@@ -236,7 +239,7 @@ void DenseQp::solve_on_active_set(const Problem& p) {
   const auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
   auto Jg = work_.head(n);
   auto y = z_.head(n);  // z_ is free outside the dual iterations
-  Jg.noalias() = J.transpose() * p.g;
+  Jg.noalias() = J.transpose().lazyProduct(p.g);  // column dot products, as in compute_d
   for (int j = 0; j < q; ++j) y[j] = rhs(p, active_[j]);
   R.transpose().solveInPlace(y.head(q));
   y.tail(n - q) = -Jg.tail(n - q);
@@ -367,6 +370,7 @@ QpInfo DenseQp::finish(const Problem& p, QpStatus status, int iterations, Eigen:
   info.status = status;
   info.iterations = iterations;
   info.active_count = q_;
+  if (!settings_.compute_residuals) return info;
   auto residual = work_.head(n);
   residual.noalias() = p.H * x;
   info.objective = x.dot(0.5 * residual + p.g);
@@ -417,7 +421,7 @@ QpInfo DenseQp::solve_with_inverse_factor(const Eigen::Ref<const Eigen::MatrixXd
   const Problem p{H, g, Ae, be, Ai, cl, cu, xl, xu};
   QpInfo info;
   if (settings_.validate() != nullptr || !input_is_valid(p, x.size()) || inverse_factor.rows() != H.rows() ||
-      inverse_factor.cols() != H.rows() || !inverse_factor.allFinite()) {
+      inverse_factor.cols() != H.rows() || (settings_.check_finite && !inverse_factor.allFinite())) {
     info.status = QpStatus::InvalidInput;
     return info;
   }

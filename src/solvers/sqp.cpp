@@ -35,12 +35,19 @@ SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings)
       grad_(n_), grad_trial_(n_), c_(m_), c_trial_(m_), x_trial_(n_), d_(n_), d_lower_(n_), d_upper_(n_),
       g_elastic_(n_), neg_c_(m_), lambda_(Eigen::VectorXd::Zero(m_)), lambda_bounds_(Eigen::VectorXd::Zero(n_)),
       best_x_(n_), jd_(m_), grad_lag_(n_), grad_lag_trial_(n_), y_(n_), Bs_(n_), empty_vec_(0),
+      best_c_(Eigen::VectorXd::Zero(m_)), c_result_(Eigen::VectorXd::Zero(m_)),
       penalties_(Eigen::VectorXd::Zero(m_)),
       identity_(Eigen::MatrixXd::Identity(n_, n_)),
       soc_zero_(Eigen::VectorXd::Zero(n_)), soc_step_(n_), soc_bounds_lower_(n_), soc_bounds_upper_(n_),
       F_(Eigen::MatrixXd::Identity(n_, n_)), llt_work_(Eigen::MatrixXd::Zero(n_, n_)),
       Fy_(Eigen::VectorXd::Zero(n_)), FBs_(Eigen::VectorXd::Zero(n_)), w_(Eigen::VectorXd::Zero(n_)),
-      history_{Eigen::VectorXd::Zero(n_), Eigen::VectorXd::Zero(n_), Eigen::VectorXd::Zero(n_)} {}
+      history_{Eigen::VectorXd::Zero(n_), Eigen::VectorXd::Zero(n_), Eigen::VectorXd::Zero(n_)} {
+  // The main QP sees only data this solver has checked (finite evaluations, B and F finite): skip its O(n^2)
+  // finiteness scan. The correction's QP keeps it (its data is a trial point's).
+  qp_.settings().check_finite = false;
+  qp_.settings().compute_residuals = false;  // the iteration reads only the status, the step and the multipliers
+  soc_qp_.settings().compute_residuals = false;
+}
 
 bool SqpSolver::refactor() noexcept {
   // Directions with no curvature (a joint that moves neither the objective nor the equalities) leave
@@ -88,15 +95,16 @@ void SqpSolver::predict_start(const Eigen::Ref<const Eigen::VectorXd>& lower, co
   x = x.cwiseMax(lower).cwiseMin(upper);
 }
 
-void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_raw) {
+void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_raw, bool Bs_ready) {
   // Powell's damped BFGS keeps B positive definite (Nocedal & Wright, Procedure 18.2).
   if (hessian_fresh_) {  // scale B_0 = (y'y / s'y) I before the first update (Nocedal & Wright eq 6.20)
     const double sy0 = s.dot(y_raw), yy = y_raw.squaredNorm();
     if (sy0 > 1e-300 && yy > 1e-300) B_ = Eigen::MatrixXd::Identity(n_, n_) * (yy / sy0);
     hessian_fresh_ = false;
     factor_valid_ = false;
+    Bs_ready = false;
   }
-  Bs_.noalias() = B_ * s;
+  if (!Bs_ready) Bs_.noalias() = B_ * s;
   const double sBs = s.dot(Bs_);
   // A step too short to carry curvature information (line-search failure) would only add roundoff.
   if (!(sBs > 1e-14 * B_.diagonal().maxCoeff() * s.squaredNorm()) || s.lpNorm<Eigen::Infinity>() < 1e-13) return;
@@ -117,11 +125,15 @@ void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_r
     // next refactorisation.
     w_ = Bs_ + delta_ * s;  // H s
     const double sHs = sBs + delta_ * s.squaredNorm(), root_sy = std::sqrt(sy);
-    Fy_.noalias() = F_.transpose() * y_;
-    FBs_.noalias() = F_.transpose() * w_;
+    Fy_.noalias() = F_.transpose().lazyProduct(y_);  // column dot products: no gemv set-up for small n
+    FBs_.noalias() = F_.transpose().lazyProduct(w_);
     w_ = (Fy_ / root_sy - FBs_ / std::sqrt(sHs)) / root_sy;
-    F_.noalias() -= s * w_.transpose();
-    ++updates_since_factor_;
+    if (w_.allFinite()) {
+      F_.noalias() -= s * w_.transpose();
+      ++updates_since_factor_;
+    } else {
+      factor_valid_ = false;  // refactorised before the next QP (which trusts F to be finite)
+    }
   }
   for (int j = 0; j < n_; ++j)  // rank-two update, column by column so that no temporary is formed
     B_.col(j) += (y_[j] * inv_sy) * y_ - (Bs_[j] * inv_sBs) * Bs_;
@@ -151,6 +163,7 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
   const auto start = clock::now();
   const double tol = settings_.tolerance, rho = settings_.elastic_weight;
   SqpResult result;
+  c_result_valid_ = false;
   qp_.settings().warm_start = settings_.qp_warm_start;
   predict_start(lower, upper, x);
   x = x.cwiseMax(lower).cwiseMin(upper);
@@ -162,22 +175,26 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
   }
   penalties_.setZero();
   best_x_ = x;
+  best_c_ = c_;
   double best_violation = c_.lpNorm<Eigen::Infinity>(), best_f = f;
-  auto keep_best = [&](const Eigen::Ref<const Eigen::VectorXd>& point, double violation, double value) {
+  auto keep_best = [&](const Eigen::Ref<const Eigen::VectorXd>& point, const Eigen::VectorXd& c_point, double violation,
+                       double value) {
     // Feasible beats infeasible; among feasible the lower objective, else the lower violation. Every evaluated
     // point competes, trial points the line search rejected included: when the iterations or the time run out,
     // the command returned is the best point seen, not only the best accepted one.
     if (!std::isfinite(value) || !std::isfinite(violation)) return;
     const bool better = (std::max(violation, tol) < std::max(best_violation, tol)) ||
                         (std::max(violation, tol) == std::max(best_violation, tol) && value < best_f);
-    if (better) best_x_ = point, best_violation = violation, best_f = value;
+    if (better) best_x_ = point, best_c_ = c_point, best_violation = violation, best_f = value;
   };
   auto finish = [&](SqpStatus status) {
     if (status != SqpStatus::Converged) x = best_x_;
     result.status = status;
     if (status == SqpStatus::Failed) {
       contiguous_ = 0;
-    } else {  // remember the result for the next call's extrapolated start
+    } else {
+      c_result_ = status == SqpStatus::Converged ? c_ : best_c_;
+      c_result_valid_ = true;  // remember the result for the next call's extrapolated start
       history_[2].swap(history_[1]);
       history_[1].swap(history_[0]);
       history_[0] = x;
@@ -252,11 +269,12 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
       return std::isfinite(merit1) && merit1 <= merit0 + 1e-4 * step_length * std::min(slope, 0.0) + roundoff;
     };
     double step = 1.0, f_trial = f;
+    bool corrected = false;  // d replaced by the corrected step
     for (int ls = 0; ls < 30; ++ls) {
       x_trial_ = x + step * d_;
       f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
       ++result.evaluations;
-      keep_best(x_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
+      keep_best(x_trial_, c_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
       const double merit1 = f_trial + penalties_.dot(c_trial_.cwiseAbs());
       if (acceptable(merit1, step)) break;
       if (ls == 0 && !elastic && m_ > 0 && std::isfinite(merit1) && second_order_correction(problem, lower, upper, x)) {
@@ -265,9 +283,10 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
         f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
         ++result.evaluations;
         ++result.corrections;
-        keep_best(x_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
+        keep_best(x_trial_, c_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
         if (acceptable(f_trial + penalties_.dot(c_trial_.cwiseAbs()), 1.0)) {
           d_ = x_trial_ - x;
+          corrected = true;
           break;
         }
       }
@@ -275,7 +294,9 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
       double next = (std::isfinite(merit1) && denom > 0.0) ? -slope * step * step / denom : 0.5 * step;
       step = std::clamp(next, 0.1 * step, 0.5 * step);
     }
-    if (!std::isfinite(f_trial) || !c_trial_.allFinite() || !jac_trial_.allFinite()) return finish(SqpStatus::Failed);
+    // Every accepted point is checked here (and the start above), so the QP subproblems need not check again.
+    if (!std::isfinite(f_trial) || !grad_trial_.allFinite() || !c_trial_.allFinite() || !jac_trial_.allFinite())
+      return finish(SqpStatus::Failed);
 
     // BFGS on the Lagrangian's gradient change (same multipliers on both sides).
     grad_lag_ = grad_;
@@ -284,7 +305,9 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     grad_lag_trial_.noalias() -= jac_trial_.transpose() * lambda_;
     d_ *= step;
     grad_lag_trial_ -= grad_lag_;
-    bfgs_update(d_, grad_lag_trial_);
+    // B d is known from the stationarity measure unless the correction replaced d: B (step d) = step (B d).
+    if (!corrected) Bs_ *= step;
+    bfgs_update(d_, grad_lag_trial_, !corrected);
 
     x = x_trial_;
     f = f_trial;

@@ -47,6 +47,13 @@ struct DenseQpSettings {
   // solve from 1.4-35 to 0.02-0.6 but the time only by 5-25 %: the factorisation of H and the
   // Givens sweep per re-added constraint are paid either way.
   bool warm_start = true;
+  // Check H, g, Ae, be, Ai (and solve_with_inverse_factor's F) for NaN/inf before solving: O(n^2) per solve,
+  // a noticeable share of a small QP. A caller that guarantees finite data (solvers::SqpSolver checks what its
+  // problem returns) may turn it off; sizes, settings and the limits (NaN, lower > upper) are always checked.
+  bool check_finite = true;
+  // Fill QpInfo's objective, primal_residual and dual_residual (three products with the problem's matrices).
+  // Off: they are left 0; the solution, status, iterations, active set and multipliers are unaffected.
+  bool compute_residuals = true;
 
   // nullptr when valid, otherwise a static description of the first problem found.
   const char* validate() const noexcept;

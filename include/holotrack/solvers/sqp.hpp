@@ -60,11 +60,16 @@ class SqpSolver {
   const Eigen::VectorXd& multipliers() const { return lambda_; }
   const Eigen::VectorXd& bound_multipliers() const { return lambda_bounds_; }
   const Eigen::MatrixXd& hessian() const { return B_; }
+  // c(x) at the x returned by the last solve, as the problem evaluated it (any status but Failed): a caller that
+  // needs the equality residuals of the result can read them here instead of evaluating the problem again.
+  const Eigen::VectorXd& constraint_values() const { return c_result_; }
+  bool constraint_values_valid() const { return c_result_valid_; }
 
  private:
   bool second_order_correction(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
                                const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& x);
-  void bfgs_update(const Eigen::VectorXd& step, const Eigen::VectorXd& grad_lagrangian_change);
+  // Bs_ready: Bs_ already holds B * step (saves a product).
+  void bfgs_update(const Eigen::VectorXd& step, const Eigen::VectorXd& grad_lagrangian_change, bool Bs_ready = false);
 
   bool refactor() noexcept;  // F_ from a Cholesky factorisation of B + delta I; false when not positive definite
   void predict_start(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
@@ -76,6 +81,8 @@ class SqpSolver {
   Eigen::MatrixXd B_, H_qp_, H_elastic_, jac_, jac_trial_, empty_rows_;
   Eigen::VectorXd grad_, grad_trial_, c_, c_trial_, x_trial_, d_, d_lower_, d_upper_, g_elastic_, neg_c_;
   Eigen::VectorXd lambda_, lambda_bounds_, best_x_, jd_, grad_lag_, grad_lag_trial_, y_, Bs_, empty_vec_;
+  Eigen::VectorXd best_c_, c_result_;  // c at best_x_; c at the returned x
+  bool c_result_valid_ = false;
   Eigen::VectorXd penalties_;   // nu_i of the l1 merit f + sum nu_i |c_i|
   bool hessian_fresh_ = true;   // B is still B_0: scale it on the first update
   Eigen::MatrixXd identity_;
