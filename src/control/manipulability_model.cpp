@@ -12,7 +12,6 @@ TipVolume::TipVolume(const model::Robot& robot, const model::PointOnLink& tip, i
       rows_(rows),
       n_(robot.dof()),
       J_(kinematics::Matrix6X::Zero(6, n_)),
-      dJ_(kinematics::Matrix6X::Zero(6, n_ * n_)),
       volume_(rows, n_),
       gradient_(Eigen::VectorXd::Zero(n_)) {}
 
@@ -20,8 +19,10 @@ double TipVolume::compute(const kinematics::Workspace& kin, bool with_gradient) 
   kinematics::point_jacobian(*robot_, kin, tip_, J_);
   const double w = volume_.compute(J_.topRows(rows_), with_gradient);  // eq 2.49 on S J_e
   if (!with_gradient) return w;
-  kinematics::point_jacobian_derivatives(*robot_, kin, tip_, dJ_);
-  for (int j = 0; j < n_; ++j) gradient_[j] = volume_.derivative(w, dJ_.middleCols(j * n_, n_).topRows(rows_));
+  // dw/dq_j = w <X, dJ/dq_j> (gram_volume.hpp) over the first rows_ rows: one O(n) contraction of the tip's
+  // kinematic Hessian, which is never formed (kinematics/hessian.hpp).
+  kinematics::contract_jacobian_derivatives(*robot_, J_, volume_.dual(), gradient_);
+  gradient_ *= w;
   return w;
 }
 

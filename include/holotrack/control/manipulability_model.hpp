@@ -36,7 +36,7 @@ class TipVolume {
   const model::Robot* robot_;
   model::PointOnLink tip_;
   int rows_, n_;
-  kinematics::Matrix6X J_, dJ_;
+  kinematics::Matrix6X J_;
   manipulability::GramVolume volume_;
   Eigen::VectorXd gradient_;
 };
