@@ -92,8 +92,7 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
   if (const auto v = b.find("backend"))
     s.backend = v->as_enum<control::SqpBackend>({{"own", control::SqpBackend::Own}, {"nlopt_slsqp", control::SqpBackend::NloptSlsqp}});
   if (const auto v = b.find("hessian"))
-    s.hessian = v->as_enum<control::SqpHessian>(
-        {{"bfgs", control::SqpHessian::Bfgs}, {"exact_objective", control::SqpHessian::ExactObjective}});
+    s.hessian = v->as_enum<control::SqpHessian>({{"bfgs", control::SqpHessian::Bfgs}});
 }
 
 // The settings' own validate() names "methods.<label>.<field>" without a line: find the field in the block, or

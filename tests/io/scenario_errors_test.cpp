@@ -149,6 +149,9 @@ TEST(ScenarioErrors, Methods) {
   // Without names the labels default to the types, which then collide.
   expect_error({"duplicate default names", replace(b, kSqpBlock, "  - {type: sqp}\n  - {type: sqp, alpha: 0.2}\n"), "methods[3]",
                 "alpha: 0.2}", {"unique method names", "give each block a name"}});
+  // The own SQP has one Hessian model (damped BFGS, docs/methods.md): any other value names the one accepted.
+  expect_error({"sqp hessian", replace(b, kSqpBlock, kSqpBlock + "    hessian: exact_objective\n"), "methods.sqp.hessian",
+                "hessian: exact_objective", {"expected one of bfgs", "got 'exact_objective'"}});
 }
 
 TEST(ScenarioErrors, Waypoints) {

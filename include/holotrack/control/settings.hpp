@@ -10,7 +10,7 @@ enum class VelocityLimitMode { Clamp, Scale };       // KC: clip each joint (the
 enum class WbPushMode { JointSpace, TaskNullSpace };  // KC: eq 3.13 as printed, or through the task null space
 enum class QpDerivatives { FiniteDifference, Exact }; // QP: eqs 3.25-3.26 with delta, or analytic
 enum class SqpBackend { Own, NloptSlsqp };
-enum class SqpHessian { Bfgs, ExactObjective };     // own SQP: damped BFGS of the Lagrangian, or exact
+enum class SqpHessian { Bfgs };  // own SQP's Hessian of the Lagrangian: damped BFGS (docs/methods.md says why)
 
 // Kinematic control (thesis 3.1, Algorithm 2).
 struct KcSettings {
