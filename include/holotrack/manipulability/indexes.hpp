@@ -10,6 +10,7 @@
 #include <span>
 
 #include "holotrack/kinematics/workspace.hpp"
+#include "holotrack/manipulability/gram_volume.hpp"
 #include "holotrack/model/robot.hpp"
 
 namespace holotrack::manipulability {
@@ -33,12 +34,8 @@ class ManipulabilityWorkspace {
   int rows() const { return rows_; }
   int dof() const { return dof_; }
 
-  // Householder QR of J^T (n x k), LAPACK dgeqr2 layout: R on and above the diagonal of the top k
-  // rows, the reflectors' vectors v_i below it (v_i(i) = 1 implicit), H_i = I - tau_i v_i v_i^T.
-  Eigen::MatrixXd qr;
-  Eigen::VectorXd tau;                        // k
-  Eigen::MatrixXd adjugate;                   // adj(R), k x k, upper triangular
-  Eigen::MatrixXd gradient_weights_t;         // G^T, n x k: G = w (J J^T)^-1 J = sign(det R) adj(R) Q^T
+  // The QR of J^T, w and G = w (J J^T)^-1 J = sign(det R) adj(R) Q^T (GramVolume::compute_weighted).
+  GramVolume volume;
   kinematics::Matrix6X jacobian;              // 6 x n, for point_manipulability
   kinematics::Matrix6X jacobian_derivatives;  // 6 x n*n, block j = dJ/dq_j
 
