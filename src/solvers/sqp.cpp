@@ -125,8 +125,13 @@ void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_r
     // next refactorisation.
     w_ = Bs_ + delta_ * s;  // H s
     const double sHs = sBs + delta_ * s.squaredNorm(), root_sy = std::sqrt(sy);
-    Fy_.noalias() = F_.transpose().lazyProduct(y_);  // column dot products: no gemv set-up for small n
-    FBs_.noalias() = F_.transpose().lazyProduct(w_);
+    if (n_ <= 16) {  // column dot products: no gemv set-up for small n (as DenseQp::compute_d)
+      Fy_.noalias() = F_.transpose().lazyProduct(y_);
+      FBs_.noalias() = F_.transpose().lazyProduct(w_);
+    } else {
+      Fy_.noalias() = F_.transpose() * y_;
+      FBs_.noalias() = F_.transpose() * w_;
+    }
     w_ = (Fy_ / root_sy - FBs_ / std::sqrt(sHs)) / root_sy;
     if (w_.allFinite()) {
       F_.noalias() -= s * w_.transpose();
