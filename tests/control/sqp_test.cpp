@@ -117,6 +117,12 @@ TEST(SqpController, StepsOfAClosedLoopMeetEqualitiesBoundsAndKkt) {
     ++solved;
     EXPECT_LT(cmd.info.tracking_residual_m, 1e-8);
     EXPECT_LT(cmd.info.constraint_residual, 1e-8);
+    // The step reports the solver's own equality values at u when the guard left u unchanged: they must be
+    // what a fresh evaluation of FK and A at the returned command gives.
+    double tracking_m = -1.0, constraint = -1.0;
+    sqp.step_problem().residuals(cmd.u, tracking_m, constraint);
+    EXPECT_EQ(cmd.info.tracking_residual_m, tracking_m);
+    EXPECT_EQ(cmd.info.constraint_residual, constraint);
     EXPECT_TRUE(((cmd.u - sqp.last_lower()).array() >= -1e-12).all());
     EXPECT_TRUE(((sqp.last_upper() - cmd.u).array() >= -1e-12).all());
     expect_kkt(sqp, cmd.u);

@@ -589,6 +589,39 @@ TEST(DenseQpCases, InvalidInput) {
             QpStatus::InvalidInput);
 }
 
+// check_finite = false and compute_residuals = false change nothing but the work done: on valid problems the
+// solution, status, active sets and multipliers are bit-identical to the default's, and the skipped QpInfo
+// fields are 0; invalid limits and sizes are still refused with the scan off (the NaN scan of the matrices is
+// what the caller took over).
+TEST(DenseQpCases, SkippedChecksAndResidualsLeaveTheSolutionUnchanged) {
+  Random random(17);
+  hs::DenseQpSettings lean;
+  lean.check_finite = false;
+  lean.compute_residuals = false;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Qp qp = random.problem(random.integer(1, 9), random.integer(0, 3), random.integer(0, 4), random.chance(0.8));
+    if (qp.Ae.rows() > qp.n()) continue;
+    const Result full = run(qp), skipped = run(qp, lean);
+    EXPECT_EQ(full.info.status, skipped.info.status);
+    EXPECT_EQ(full.info.iterations, skipped.info.iterations);
+    EXPECT_EQ(full.x, skipped.x);
+    EXPECT_EQ(full.lambda_eq, skipped.lambda_eq);
+    EXPECT_EQ(full.lambda_in, skipped.lambda_in);
+    EXPECT_EQ(full.lambda_b, skipped.lambda_b);
+    EXPECT_EQ(full.rows, skipped.rows);
+    EXPECT_EQ(full.bounds, skipped.bounds);
+    EXPECT_EQ(skipped.info.dual_residual, 0.0);
+    EXPECT_EQ(skipped.info.primal_residual, 0.0);
+    if (full.info.status == QpStatus::Solved) EXPECT_LT(full.info.dual_residual, 1e-8);
+  }
+  const Qp good = random.problem(4, 1, 2, true);
+  std::vector<Qp> bad(3, good);
+  bad[0].cl[0] = std::numeric_limits<double>::quiet_NaN();
+  bad[1].xl[2] = bad[1].xu[2] + 1.0;
+  bad[2].g.resize(3);
+  for (const Qp& qp : bad) EXPECT_EQ(run(qp, lean).info.status, QpStatus::InvalidInput);
+}
+
 TEST(DenseQpCases, SettingsValidation) {
   EXPECT_EQ(hs::DenseQpSettings{}.validate(), nullptr);
   hs::DenseQpSettings s;

@@ -73,6 +73,12 @@ TEST(SqpSolver, ExtrapolatedWarmCallsMatchFreshSolvesInFewerIterations) {
     // The same isolated KKT point: the step tolerance 1e-10 over curvatures of order 1 leaves ~1e-9 between them.
     EXPECT_LT((x_warm - x_fresh).lpNorm<Eigen::Infinity>(), 1e-8) << "k = " << k;
     EXPECT_LT(kkt_residual(p, x_warm), 1e-8) << "k = " << k;
+    // The equality values the solver hands back are the problem's at the returned x, bit for bit.
+    ASSERT_TRUE(warm.constraint_values_valid());
+    Eigen::VectorXd g(5), c(2);
+    Eigen::MatrixXd J(2, 5);
+    p.evaluate(x_warm, g, c, J);
+    EXPECT_EQ(warm.constraint_values(), c) << "k = " << k;
   }
   std::cout << "[ measured ] iterations per call: " << double(iterations_warm) / (steps - 3) << " extrapolated, "
             << double(iterations_plain) / (steps - 3) << " from the last result\n";
@@ -104,6 +110,13 @@ TEST(SqpSolver, ABudgetLimitedCallReturnsTheBestPointItEvaluated) {
       }
       EXPECT_EQ(x, p.evaluated[best]) << "max_iterations " << max_iterations << ", k = " << k;
       EXPECT_EQ(r.constraint_violation, p.violations[best]);
+      // ... and the equality values handed back are that point's.
+      ASSERT_TRUE(solver.constraint_values_valid());
+      EXPECT_EQ(solver.constraint_values().lpNorm<Eigen::Infinity>(), p.violations[best]);
+      Eigen::VectorXd g(5), c(2);
+      Eigen::MatrixXd J(2, 5);
+      p.evaluate(x, g, c, J);
+      EXPECT_EQ(solver.constraint_values(), c);
     }
   }
   EXPECT_GT(checked, 30);
