@@ -1,5 +1,7 @@
 #include "holotrack/control/manipulability_model.hpp"
 
+#include <algorithm>
+
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/hessian.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
@@ -42,8 +44,11 @@ ManipulabilityModel::ManipulabilityModel(const task::TrackingProblem& problem, d
       minus_(Eigen::VectorXd::Zero(n_)),
       hessian_(Eigen::MatrixXd::Zero(n_, n_)) {
   constrained_.reserve(problem.constraints.size());
-  for (const auto& c : problem.constraints)
+  for (const auto& c : problem.constraints) {
     constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
+    inboard_joints_ = std::max(inboard_joints_, c.frame());  // joints 1..b of the outermost constrained link
+  }
+  inboard_theta_ = Eigen::VectorXd::Zero(n_);
 }
 
 const kinematics::Matrix6X& ManipulabilityModel::tip_jacobian() const {
@@ -61,8 +66,21 @@ double ManipulabilityModel::evaluate(const Eigen::Ref<const Eigen::VectorXd>& th
     if (with_gradient) exact_gradient_ = alpha_r_ * tip_volume_.gradient();
     return w;
   }
+  // The finite differences move one or two joints at a time: when joints 1..b are those of the last full
+  // computation (at least at the level asked for), only the parts after F_b are recomputed, with identical
+  // results (ConstrainedJacobian::compute_outboard).
+  const bool outboard_only = inboard_valid_ && (inboard_gradients_ || !with_gradient) &&
+                             theta.head(inboard_joints_) == inboard_theta_.head(inboard_joints_);
+  if (!outboard_only) {
+    inboard_theta_ = theta;
+    inboard_gradients_ = with_gradient;
+    inboard_valid_ = true;
+  }
+  const auto level = with_gradient ? manipulability::ConstrainedJacobian::Level::Gradients
+                                   : manipulability::ConstrainedJacobian::Level::Indexes;
   for (auto& cj : constrained_) {
-    cj.compute(kin, with_gradient);
+    if (outboard_only) cj.compute_outboard(kin, level);
+    else cj.compute(kin, level);
     w += alpha_b_ * cj.w_b() + alpha_r_ * cj.w_r();  // eq 3.27's weighted indexes
     if (with_gradient) exact_gradient_ += alpha_b_ * cj.grad_w_b() + alpha_r_ * cj.grad_w_r();
   }
@@ -71,6 +89,7 @@ double ManipulabilityModel::evaluate(const Eigen::Ref<const Eigen::VectorXd>& th
 
 void ManipulabilityModel::compute(const Eigen::Ref<const Eigen::VectorXd>& theta, kinematics::Workspace& kin) {
   evaluations_ = 0;
+  inboard_valid_ = false;  // the constrained Jacobians may have been computed elsewhere since (constrained() is shared)
   gradient_.setZero();
   hessian_.setZero();
   if (!weighted()) {

@@ -92,11 +92,32 @@ void ConstrainedJacobian::compute(const kinematics::Workspace& kin, Level level)
   }
 }
 
+void ConstrainedJacobian::compute_outboard(const kinematics::Workspace& kin, Level level) {
+  // Everything of F_c and F_b (J_c, A, its QR and Z, J_b, w_b and its gradient, A^+) depends on joints 1..b only.
+  kinematics::point_jacobian(*robot_, kin, tip_, Je_);
+  const bool with_gradients = level >= Level::Gradients;
+  const auto Je_sel = Je_.topRows(k_);
+  Jr_.leftCols(b_ - m_).noalias() = Je_sel.leftCols(b_) * Z_;  // eq 2.48, J_e1 Z
+  Jr_.rightCols(n_ - b_) = Je_sel.rightCols(n_ - b_);           // J_e2
+  w_r_ = vol_r_.compute(Jr_, with_gradients);                     // eq 2.69
+  if (with_gradients) compute_gradient_w_r(kin);
+}
+
 void ConstrainedJacobian::compute_gradients(const kinematics::Workspace& kin) {
   const model::Robot& robot = *robot_;
   // dw_b/dq_j = w_b <X_b, dJ_b/dq_j> (gram_volume.hpp): one contraction of F_b's kinematic Hessian.
   kinematics::contract_jacobian_derivatives(robot, Jb_, vol_b_.dual(), contraction_);
   grad_w_b_ = w_b_ * contraction_;
+  for (int r = 0; r < m_; ++r) {  // A^+, column by column
+    unit_m_.setZero();
+    unit_m_[r] = 1.0;
+    apply_pseudoinverse(unit_m_, pinv_.col(r));
+  }
+  compute_gradient_w_r(kin);
+}
+
+void ConstrainedJacobian::compute_gradient_w_r(const kinematics::Workspace& kin) {
+  const model::Robot& robot = *robot_;
 
   // dw_r/dq_j = w_r <X, dJ_r>, dJ_r = [dJe1 Z + Je1 dZ, dJe2], with the smooth basis moving as
   // dZ = dP Z = -A^+ dA Z (the part along null(A) drops out of w_r). Folded into inner products:
@@ -108,11 +129,6 @@ void ConstrainedJacobian::compute_gradients(const kinematics::Workspace& kin) {
   const auto Je1 = Je_.topRows(k_).leftCols(b_);
   Xe_.leftCols(b_).noalias() = X1 * Z_.transpose();  // Y
   Xe_.rightCols(n_ - b_) = vol_r_.dual().rightCols(n_ - b_);
-  for (int r = 0; r < m_; ++r) {
-    unit_m_.setZero();
-    unit_m_[r] = 1.0;
-    apply_pseudoinverse(unit_m_, pinv_.col(r));
-  }
   JeP_.noalias() = Je1 * pinv_;                 // k x m
   M_.noalias() = JeP_.transpose() * Xe_.leftCols(b_);  // M = (Je1 A^+)^T Y
   Xc_.noalias() = W_.transpose() * M_;

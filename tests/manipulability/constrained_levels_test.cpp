@@ -66,6 +66,43 @@ TEST(ConstrainedJacobianLevels, EveryLevelAgreesWithTheFullComputation) {
   }
 }
 
+// compute_outboard after a full computation at a configuration with the same joints 1..b: bit for bit what a
+// fresh full computation at the new configuration gives (J_c, A, Z, J_b, w_b depend on joints 1..b only).
+TEST(ConstrainedJacobianLevels, OutboardRecomputationAgreesWithTheFullComputation) {
+  std::mt19937 rng(43);
+  int compared = 0;
+  for (int trial = 0; trial < test::scaled_count(200); ++trial) {
+    const Case k = random_case(rng);
+    const int n = k.robot.dof(), b = k.constraint.frame();
+    if (b == n) continue;  // no joint after F_b
+    const Eigen::VectorXd q = test::random_configuration(rng, k.robot);
+    Eigen::VectorXd q2 = test::random_configuration(rng, k.robot);
+    q2.head(b) = q.head(b);
+    const model::PointOnLink tip = test::tip_point(k.robot);
+    for (const Level level : {Level::Indexes, Level::Gradients}) {
+      kinematics::Workspace ws(k.robot);
+      manipulability::ConstrainedJacobian fresh(k.robot, tip, k.constraint, k.position_only);
+      manipulability::ConstrainedJacobian reused(k.robot, tip, k.constraint, k.position_only);
+      kinematics::compute_forward(k.robot, q, ws);
+      reused.compute(ws, level);
+      kinematics::compute_forward(k.robot, q2, ws);
+      reused.compute_outboard(ws, level);
+      fresh.compute(ws, level);
+      EXPECT_EQ(reused.tip_jacobian(), fresh.tip_jacobian());
+      EXPECT_EQ(reused.constraint_rows(), fresh.constraint_rows());
+      EXPECT_EQ(reused.constrained_jacobian(), fresh.constrained_jacobian());
+      EXPECT_EQ(reused.w_b(), fresh.w_b());
+      EXPECT_EQ(reused.w_r(), fresh.w_r());
+      if (level == Level::Gradients) {
+        EXPECT_EQ(reused.grad_w_b(), fresh.grad_w_b());
+        EXPECT_EQ(reused.grad_w_r(), fresh.grad_w_r());
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+}
+
 TEST(ConstrainedJacobianLevels, RowsDerivativeTimesMatchesCentralDifferencesAndTheStoredDerivatives) {
   std::mt19937 rng(42);
   double worst_fd = 0.0;

@@ -75,6 +75,10 @@ class ManipulabilityModel {
   double value_ = 0.0;
   int evaluations_ = 0;
   Eigen::VectorXd gradient_, exact_gradient_, theta_work_, plus_, minus_;
+  // Joints 1..inboard_joints_ (the outermost constrained link's b) of the last full ConstrainedJacobian::compute.
+  Eigen::VectorXd inboard_theta_;
+  int inboard_joints_ = 0;
+  bool inboard_valid_ = false, inboard_gradients_ = false;
   Eigen::MatrixXd hessian_;
 };
 

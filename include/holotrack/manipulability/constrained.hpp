@@ -35,6 +35,12 @@ class ConstrainedJacobian {
     compute(kin, with_gradients ? Level::Gradients : Level::Indexes);
   }
   void compute(const kinematics::Workspace& kin, Level level);
+  // After compute() at a configuration with the same joints 1..b (J_c, A, Z, J_b, w_b and its gradient, A^+ are
+  // functions of those joints only), recomputes what depends on the joints after b: J_e, J_r, w_r and, at
+  // Level::Gradients, dw_r/dq. The results are those of compute(kin, level) bit for bit, at less cost (finite
+  // differences of outboard joints, control::ManipulabilityModel). level is Indexes or Gradients, and at most the
+  // level of that compute(). No allocation, no throw.
+  void compute_outboard(const kinematics::Workspace& kin, Level level);
 
   int dof() const { return n_; }
   int b() const { return b_; }
@@ -63,6 +69,7 @@ class ConstrainedJacobian {
 
  private:
   void compute_gradients(const kinematics::Workspace& kin);
+  void compute_gradient_w_r(const kinematics::Workspace& kin);  // needs A^+ (pinv_) from compute_gradients
 
   const model::Robot* robot_;
   int n_, b_, m_, k_;
