@@ -94,8 +94,7 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
   if (const auto v = b.find("backend"))
     s.backend = v->as_enum<control::SqpBackend>({{"own", control::SqpBackend::Own}, {"nlopt_slsqp", control::SqpBackend::NloptSlsqp}});
   if (const auto v = b.find("hessian"))
-    s.hessian = v->as_enum<control::SqpHessian>(
-        {{"bfgs", control::SqpHessian::Bfgs}, {"exact_objective", control::SqpHessian::ExactObjective}});
+    s.hessian = v->as_enum<control::SqpHessian>({{"bfgs", control::SqpHessian::Bfgs}});
   if (const auto n = b.find("horizon")) s.horizon = static_cast<int>(n->as_integer(1, 50));  // receding horizon N
   number(b, "horizon_metric", s.horizon_metric);
   if (const auto o = b.find("objective")) {  // weighted sum of objective terms; an unnamed term has weight 0
