@@ -11,9 +11,6 @@ namespace holotrack::solvers {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Up to this many variables, J' v is faster as n column dot products than through Eigen's gemv kernel
-// (bench/sqp_bench.cpp at n = 7; scaling_bench at n = 56 prefers the kernel).
-constexpr int kSmallN = 16;
 
 // Givens rotation G = [c s; -s c] with G [a; b] = [h; 0], h >= 0.
 struct Givens {
@@ -173,16 +170,8 @@ void DenseQp::compute_d(const Problem& p, int id) {
   const auto J = J_.topLeftCorner(n_, n_);
   auto d = d_.head(n_);
   switch (c.kind) {
-    // d = J' a. For the small n of a control step the general gemv kernel's set-up costs more than the products
-    // themselves: column dot products instead (lazyProduct; J's columns are contiguous).
-    case Constraint::Equality:
-      if (n_ <= kSmallN) d.noalias() = J.transpose().lazyProduct(p.Ae.row(c.index).transpose());
-      else d.noalias() = J.transpose() * p.Ae.row(c.index).transpose();
-      break;
-    case Constraint::Row:
-      if (n_ <= kSmallN) d.noalias() = sign * J.transpose().lazyProduct(p.Ai.row(c.index).transpose());
-      else d.noalias() = sign * J.transpose() * p.Ai.row(c.index).transpose();
-      break;
+    case Constraint::Equality: d.noalias() = J.transpose() * p.Ae.row(c.index).transpose(); break;
+    case Constraint::Row: d.noalias() = sign * J.transpose() * p.Ai.row(c.index).transpose(); break;
     case Constraint::Bound: d = sign * J.row(c.index).transpose(); break;
   }
 }
@@ -248,8 +237,7 @@ void DenseQp::solve_on_active_set(const Problem& p) {
   const auto R = R_.topLeftCorner(q, q).triangularView<Eigen::Upper>();
   auto Jg = work_.head(n);
   auto y = z_.head(n);  // z_ is free outside the dual iterations
-  if (n <= kSmallN) Jg.noalias() = J.transpose().lazyProduct(p.g);  // column dot products, as in compute_d
-  else Jg.noalias() = J.transpose() * p.g;
+  Jg.noalias() = J.transpose() * p.g;
   for (int j = 0; j < q; ++j) y[j] = rhs(p, active_[j]);
   R.transpose().solveInPlace(y.head(q));
   y.tail(n - q) = -Jg.tail(n - q);

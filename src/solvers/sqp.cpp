@@ -125,13 +125,8 @@ void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_r
     // next refactorisation.
     w_ = Bs_ + delta_ * s;  // H s
     const double sHs = sBs + delta_ * s.squaredNorm(), root_sy = std::sqrt(sy);
-    if (n_ <= 16) {  // column dot products: no gemv set-up for small n (as DenseQp::compute_d)
-      Fy_.noalias() = F_.transpose().lazyProduct(y_);
-      FBs_.noalias() = F_.transpose().lazyProduct(w_);
-    } else {
-      Fy_.noalias() = F_.transpose() * y_;
-      FBs_.noalias() = F_.transpose() * w_;
-    }
+    Fy_.noalias() = F_.transpose() * y_;
+    FBs_.noalias() = F_.transpose() * w_;
     w_ = (Fy_ / root_sy - FBs_ / std::sqrt(sHs)) / root_sy;
     if (w_.allFinite()) {
       F_.noalias() -= s * w_.transpose();
@@ -196,7 +191,7 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     if (status != SqpStatus::Converged) x = best_x_;
     result.status = status;
     if (status == SqpStatus::Failed) {
-      contiguous_ = 0;
+      reset_hessian();  // nothing learnt in a failed solve is trusted by the next one (B, F, the start's history)
     } else {
       c_result_ = status == SqpStatus::Converged ? c_ : best_c_;
       c_result_valid_ = true;  // remember the result for the next call's extrapolated start
@@ -241,6 +236,12 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
       qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
                      d_upper_, d_);
       result.qp_iterations += qp.iterations;
+      if (qp.status == QpStatus::NonConvex && !hessian_fresh_) {
+        // rho J'J swamped a B grown ill-conditioned: restart the quasi-Newton model and try again.
+        reset_hessian();
+        --it;
+        continue;
+      }
       if (qp.status != QpStatus::Solved) return finish(SqpStatus::Failed);
       elastic = true;
       jd_.noalias() = jac_ * d_;
