@@ -91,5 +91,24 @@ TEST(Methods, EveryExampleRunsSafely) {
   }
 }
 
+// Thesis 4.4 (Table 4.7, ideal plant, the whole 40 s): the SQP solves its program at every period, whatever the
+// weight — the thesis reports both blocks tracking. A solver that stalls at its iteration cap or fails on this
+// well-posed study (a regression once seen at alpha = 0: 261 capped steps and 4 fallbacks) shows up here. One step
+// in a hundred is allowed to end Inaccurate or at the cap (the objective is flat along joint 7, so the last digits
+// of the stopping test are rounding); none may fall back.
+TEST(Methods, ScleronomicSimulationSqpSolvesEveryPeriod) {
+  const io::Scenario s = io::load_scenario(std::string(HOLOTRACK_SOURCE_DIR) + "/examples/thesis/scleronomic_simulation.yaml");
+  for (const auto& method : s.methods) {
+    if (method.kind != control::MethodKind::Sqp) continue;
+    const auto log = run_method(s, method);
+    if (!log) continue;
+    const analysis::Metrics m = analysis::compute_metrics(*log);
+    EXPECT_EQ(m.count(control::StepStatus::Fallback), 0) << method.label;
+    EXPECT_EQ(m.count(control::StepStatus::Infeasible), 0) << method.label;
+    EXPECT_GE(m.count(control::StepStatus::Solved), log->rows() - log->rows() / 100) << method.label;
+    EXPECT_LT(m.max_abs_error_m, 1e-3) << method.label;  // met at every sample: the SQP's deadbeat law, Table 4.7
+  }
+}
+
 }  // namespace
 }  // namespace holotrack
