@@ -6,7 +6,13 @@ sweep.csv/pareto.csv that `holotrack sweep` writes (SWEEPS/<name>/), and the tra
 4.7, 4.8 and 4.11 (scripts/thesis_tables.json); prints the tables docs/results.md quotes.
 
     python3 scripts/results_tables.py --runs out/results --sweeps out/results-sweeps > tables.md
+    python3 scripts/results_tables.py --runs out/results --sweeps out/results-sweeps --update docs/results.md
+
+With --update, the text between the lines `<!-- tables:begin -->` and `<!-- tables:end -->` of that file is
+replaced (written to a temporary file, then renamed).
 """
+import io
+import os
 import argparse
 import csv
 import json
@@ -78,9 +84,10 @@ def sweep_line(directory):
         feasible = [r for r in runs if r["feasible"] == "1"]
         front = [r for r in pareto if r["label"] == label]
         weight = next(k for k in ("alpha", "k_b", "alpha_b") if runs[0][k] != "")
+        distinct = len({(f"{float(r['W_b']):.4g}", f"{float(r['W_r']):.4g}") for r in front})
         shown = ", ".join(f"{weight}={float(r[weight]):g}" + (f"/k_r={float(r['k_r']):g}" if weight == "k_b" else "")
                           for r in front[:8])
-        out.append(f"| {directory.name} | {label} | {len(runs)} | {len(feasible)} | {len(front)} | {shown}"
+        out.append(f"| {directory.name} | {label} | {len(runs)} | {len(feasible)} | {len(front)} ({distinct}) | {shown}"
                    f"{' ...' if len(front) > 8 else ''} |")
     return out
 
@@ -90,7 +97,32 @@ def main():
     parser.add_argument("--runs", type=pathlib.Path, required=True, help="folder holding <scenario>/summary.json")
     parser.add_argument("--sweeps", type=pathlib.Path, help="folder holding <sweep>/sweep.csv and pareto.csv")
     parser.add_argument("--thesis", type=pathlib.Path, default=HERE / "thesis_tables.json")
+    parser.add_argument("--update", type=pathlib.Path, help="markdown file whose tables section is replaced")
     args = parser.parse_args()
+    if args.update:
+        out = io.StringIO()
+        stdout, sys.stdout = sys.stdout, out
+        try:
+            status = print_tables(args)
+        finally:
+            sys.stdout = stdout
+        if status:
+            return status
+        text = args.update.read_text()
+        begin, end = "<!-- tables:begin -->\n", "<!-- tables:end -->"
+        if begin not in text or end not in text:
+            print(f"{args.update}: expected the lines {begin.strip()} and {end}", file=sys.stderr)
+            return 1
+        head, rest = text.split(begin, 1)
+        tail = rest.split(end, 1)[1]
+        tmp = args.update.with_suffix(args.update.suffix + ".tmp")
+        tmp.write_text(head + begin + out.getvalue() + end + tail)
+        os.replace(tmp, args.update)
+        return 0
+    return print_tables(args)
+
+
+def print_tables(args):
     thesis = json.load(open(args.thesis))["tables"]
     for scenario in SCENARIOS:
         path = args.runs / scenario / "summary.json"
@@ -108,7 +140,8 @@ def main():
         if missing:
             print("Thesis columns without a holotrack block: " + ", ".join(missing) + "\n")
     if args.sweeps:
-        print("| sweep | block | runs | feasible | Pareto set | Pareto points |\n|---|---|---|---|---|---|")
+        print("| sweep | block | runs | feasible | Pareto set (distinct W_b, W_r to 4 digits) | Pareto points |\n"
+              "|---|---|---|---|---|---|")
         for directory in sorted(p for p in args.sweeps.iterdir() if (p / "sweep.csv").exists()):
             print("\n".join(sweep_line(directory)))
     return 0
