@@ -236,6 +236,13 @@ void KinematicControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, doub
       work_m_.noalias() -= cj_->constraint_rows() * command.u.head(b_);
       info.constraint_residual = work_m_.norm();
     }
+    // The law's equalities (J u = u_p, eq 2.33; A u = v_d, eq 3.8) missed before the guard: the velocity
+    // limits clipped the exact solution or the chain cannot meet them (too few joints, a singularity).
+    // Reported as Infeasible; a step the guard changed is reported by guard_clipped already.
+    constexpr double relative_tolerance = 1e-9;
+    const bool missed = info.tracking_residual_m > relative_tolerance * (1.0 + u_p_.norm()) ||
+                        (constrained_ && info.constraint_residual > relative_tolerance * (1.0 + vd_.norm()));
+    if (info.status == StepStatus::Solved && !info.guard_clipped && missed) info.status = StepStatus::Infeasible;
   }
   info.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   command.info = info;

@@ -701,7 +701,12 @@ TEST(KinematicControl, NanAnglesSingularArmAndTinyPeriodGiveFiniteBoundedCommand
     for (int k = 0; k < 5; ++k) {
       kc.step(straight, 0.1 * k, cmd.u, cmd);
       EXPECT_TRUE(inside_limits(p, straight, cmd.u)) << cmd.u.transpose();
-      EXPECT_EQ(cmd.info.status, control::StepStatus::Solved);
+      // The damped pseudo-inverse cannot meet J u = u_p at the singularity in every direction: such a step
+      // is reported Infeasible, or by guard_clipped when the guard changed u; one reported Solved and unclipped
+      // meets it.
+      EXPECT_TRUE(cmd.info.status == control::StepStatus::Solved || cmd.info.status == control::StepStatus::Infeasible);
+      if (cmd.info.status == control::StepStatus::Solved && !cmd.info.guard_clipped)
+        EXPECT_LT(cmd.info.tracking_residual_m, 1e-8);
     }
     // T -> 0 (T = 0 itself is rejected by validate): the box is the velocity limits; no NaN.
     p.period_s = 1e-12;
