@@ -3,6 +3,7 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 
 
 int main(int argc, char** argv) {
@@ -14,5 +15,6 @@ int main(int argc, char** argv) {
   holotrack::cli::add_run_command(app);
   holotrack::cli::add_sweep_command(app);
 
+  holotrack::cli::install_interrupt_handlers();
   return holotrack::cli::run(app, argc, argv);
 }

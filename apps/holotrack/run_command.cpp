@@ -12,6 +12,7 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "holotrack/analysis/metrics.hpp"
 #include "holotrack/analysis/sweep.hpp"
 #include "holotrack/error.hpp"
@@ -137,14 +138,16 @@ void run_command(const RunOptions& o) {
     check_directory_name(s, method.label);
     sim::Log log = [&] {
       TerminalProgress progress(method.label);
-      return sim::run(s, method, factory, [&](int done, int total) { progress(done, total); });
+      return sim::run(s, method, factory, [&](int done, int total) { progress(done, total); }, interrupt_flag());
     }();
     const std::string log_file = method.label + "/log.csv";
     io::write_log_csv(log, (std::filesystem::path(dir) / log_file).string());
-    entries.push_back({method, log.period_s, log.controller, log_file, analysis::compute_metrics(log)});
+    entries.push_back({method, log.period_s, log.controller, log_file, analysis::compute_metrics(log), log.partial});
+    if (interrupted()) break;
   }
-  io::write_summary((std::filesystem::path(dir) / "summary.json").string(), s, entries);
+  io::write_summary((std::filesystem::path(dir) / "summary.json").string(), s, entries, interrupted());
   print_table(s, entries, dir);
+  exit_if_interrupted();
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
+#include "sweep_resume.hpp"
 #include "holotrack/analysis/sweep.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/io/csv_log.hpp"
@@ -33,6 +35,7 @@ struct SweepOptions {
   double feasible_error_mm = 5.0;
   double feasible_vc = -1.0;  // < 0: no bound
   std::string out;
+  bool resume = false;
 };
 
 std::vector<double> grid_or(const std::string& text, const char* option, double own) {
@@ -129,13 +132,14 @@ void sweep_command(const SweepOptions& o) {
     std::fprintf(stderr, "\rsweep: %d/%d runs (%.1f s)", done, total, elapsed);
     std::fflush(stderr);
   };
-  const auto results = analysis::run_sweep(s, jobs, threads, rule, sim::default_controller_factory(), progress);
+  const std::filesystem::path dir =
+      o.out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(o.out);
+  const SweepOutcome outcome = run_resumable_sweep(s, jobs, threads, rule, progress, {o.scenario, overrides, dir, o.resume});
+  const auto& results = outcome.results;
   if (shown) std::cerr << "\r\033[K" << std::flush;
 
   const auto front = analysis::pareto_by_label(results);
   const auto overall = analysis::pareto_overall(results);
-  const std::filesystem::path dir =
-      o.out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(o.out);
   io::write_sweep_csv(results, (dir / "sweep.csv").string());
   io::write_pareto_csv(results, front, overall, (dir / "pareto.csv").string());
 
@@ -166,6 +170,11 @@ void sweep_command(const SweepOptions& o) {
     }
   }
   std::printf("wrote %s and %s\n", (dir / "sweep.csv").string().c_str(), (dir / "pareto.csv").string().c_str());
+  if (outcome.resumed > 0) std::printf("(%zu runs read back from the journal)\n", outcome.resumed);
+  if (outcome.partial)
+    std::printf("partial: %zu of %zu runs; holotrack sweep --resume with the same arguments continues\n",
+                results.size(), outcome.total);
+  exit_if_interrupted();
 }
 
 }  // namespace
@@ -204,6 +213,8 @@ void add_sweep_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->type_name("V");
   sweep->add_option("--out", o->out, "output directory (default out/<scenario name>)")->type_name("DIR");
+  sweep->add_flag("--resume", o->resume,
+                  "continue an interrupted sweep from DIR/sweep.journal: finished runs are not recomputed");
   sweep->callback([o] { sweep_command(*o); });
 }
 

@@ -54,14 +54,15 @@ std::vector<control::MethodSpec> qp_weight_grid(const control::MethodSpec& qp_bl
 
 std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const control::MethodSpec> jobs, int threads,
                                    const FeasibilityRule& rule, const sim::ControllerFactory& factory,
-                                   const SweepProgress& progress) {
+                                   const SweepProgress& progress, const std::atomic<bool>* stop,
+                                   const SweepDone& on_done) {
   const int total = static_cast<int>(jobs.size());
   std::vector<SweepResult> results(jobs.size());
   std::vector<std::exception_ptr> errors(jobs.size());
   std::atomic<int> next{0}, done{0};
   std::atomic<bool> failed{false};
   auto worker = [&] {
-    while (!failed.load()) {
+    while (!failed.load() && !(stop && stop->load(std::memory_order_relaxed))) {
       const int j = next.fetch_add(1);
       if (j >= total) return;
       const auto index = static_cast<std::size_t>(j);
@@ -71,6 +72,7 @@ std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const
         result.method = jobs[index];
         result.metrics = compute_metrics(log);
         result.feasible = is_feasible(result.metrics, jobs[index].kind, rule);
+        if (on_done) on_done(index, result);
       } catch (...) {
         errors[index] = std::current_exception();
         failed.store(true);

@@ -66,6 +66,7 @@ json method_json(const SummaryEntry& entry) {
           {"controller", entry.controller},
           {"period_s", entry.period_s},
           {"log", entry.log_file},
+          {"partial", entry.partial},
           {"rows", m.rows},
           {"settings", settings_json(entry.method)},
           {"ise", axes(m.ise)},
@@ -103,7 +104,7 @@ const char* holotrack_version() {
 #endif
 }
 
-std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry> entries) {
+std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry> entries, bool partial) {
   const model::Robot& robot = *scenario.problem.robot;
   json joints = json::array();
   for (const auto& joint : robot.joints()) joints.push_back(joint.name);
@@ -111,6 +112,7 @@ std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry>
   for (const auto& entry : entries) methods.push_back(method_json(entry));
   const json doc{
       {"holotrack_version", holotrack_version()},
+      {"partial", partial},
       {"scenario", {{"name", scenario.name}, {"description", scenario.description}, {"source", scenario.source}}},
       {"robot", {{"name", robot.name()}, {"dof", robot.dof()}, {"joints", joints}}},
       {"period_s", scenario.problem.period_s},
@@ -121,8 +123,9 @@ std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry>
   return doc.dump(2) + "\n";
 }
 
-void write_summary(const std::string& path, const Scenario& scenario, std::span<const SummaryEntry> entries) {
-  write_file_atomically(path, summary_json(scenario, entries));
+void write_summary(const std::string& path, const Scenario& scenario, std::span<const SummaryEntry> entries,
+                   bool partial) {
+  write_file_atomically(path, summary_json(scenario, entries, partial));
 }
 
 }  // namespace holotrack::io

@@ -151,13 +151,18 @@ void ClosedLoop::step(Log& log, int row) noexcept {
 }
 
 Log run(const task::TrackingProblem& problem, control::Controller& controller, Plant& plant,
-        const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, const Progress& progress) {
+        const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, const Progress& progress,
+        const std::atomic<bool>* stop) {
   ClosedLoop loop(problem, controller, plant);
   Log log = loop.start(theta0_rad, duration_s);
   const int rows = log.rows();
   for (int row = 0; row < rows; ++row) {
     loop.step(log, row);
     if (progress) progress(row + 1, rows);
+    if (stop && stop->load(std::memory_order_relaxed) && row + 1 < rows) {
+      keep_rows(log, row + 1);
+      break;
+    }
   }
   return log;
 }

@@ -23,11 +23,11 @@ std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot&
 }
 
 Log run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,
-        const Progress& progress) {
+        const Progress& progress, const std::atomic<bool>* stop) {
   const task::TrackingProblem problem = scenario.problem_for(method);
   const auto controller = factory(problem, method);
   const auto plant = make_plant(scenario.plant, *problem.robot, problem.period_s);
-  Log log = run(problem, *controller, *plant, scenario.start_q, scenario.duration_s, progress);
+  Log log = run(problem, *controller, *plant, scenario.start_q, scenario.duration_s, progress, stop);
   log.label = method.label;
   return log;
 }

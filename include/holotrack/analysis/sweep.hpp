@@ -9,6 +9,7 @@
 // error without the plant's accuracy offset d, common to every run of a seed; |e| itself with an ideal plant) and
 // max |v_c - v_d| <= max_abs_vc_error (at the level the method enforces: the algorithm level for KC and QP,
 // the end of the period for SQP).
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <span>
@@ -53,13 +54,18 @@ struct SweepResult {
 // (jobs done, jobs total), called from the worker that finished a job; calls may be concurrent.
 using SweepProgress = std::function<void(int, int)>;
 
+// (job index, its result), called from the worker that finished the job, before progress; calls may be concurrent.
+using SweepDone = std::function<void(std::size_t, const SweepResult&)>;
+
 // Runs every job (sim::run of the scenario with that method) on `threads` worker threads (std::thread, an
 // atomic job index); each job builds its own controller and plant. Results are in job order and do not depend
 // on `threads` (only solve times do). The first exception of a job (in job order) is rethrown after all workers
-// stop.
+// stop. When `stop` becomes true, no further job starts (the ones running finish): the jobs that never ran keep
+// a default SweepResult, and only the jobs reported to `done` have results.
 std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const control::MethodSpec> jobs, int threads,
                                    const FeasibilityRule& rule, const sim::ControllerFactory& factory,
-                                   const SweepProgress& progress = {});
+                                   const SweepProgress& progress = {}, const std::atomic<bool>* stop = nullptr,
+                                   const SweepDone& done = {});
 
 // For each block label, the indices (into results) of its feasible non-dominated runs in (W_b, W_r); and over
 // all labels together. Ascending.

@@ -16,11 +16,15 @@ struct SummaryEntry {
   std::string controller;  // Controller::name()
   std::string log_file;    // relative to the summary's directory, e.g. "sqp/log.csv"
   analysis::Metrics metrics;
+  bool partial = false;    // the run was stopped before its last row (sim::Log::partial)
 };
 
-std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry> entries);
+// `partial`: the command was interrupted (SIGINT/SIGTERM) and the summary holds what was done: methods not run
+// are absent, a method stopped mid-run has "partial": true and the rows it did.
+std::string summary_json(const Scenario& scenario, std::span<const SummaryEntry> entries, bool partial = false);
 // Atomic (write_file_atomically).
-void write_summary(const std::string& path, const Scenario& scenario, std::span<const SummaryEntry> entries);
+void write_summary(const std::string& path, const Scenario& scenario, std::span<const SummaryEntry> entries,
+                   bool partial = false);
 
 // The version written into the outputs.
 const char* holotrack_version();

@@ -4,6 +4,7 @@
 // Row k holds the state measured at t_k, the command computed from it, and what that command did over
 // [t_k, t_k + T]; the plant is advanced after the last row too, so every row is complete.
 #include <Eigen/Core>
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -56,7 +57,12 @@ struct Log {
   Eigen::VectorXd tracking_residual_m, constraint_residual;  // StepInfo
   std::vector<unsigned char> guard_clipped;                  // 0 / 1
   Eigen::VectorXd min_joint_margin_rad;  // min_i min(theta_i - lower_i, upper_i - theta_i), true theta
+  bool partial = false;                  // stopped before its last row (keep_rows); every kept row is complete
 };
+
+// Keeps the first `rows` rows of every column (0 < rows <= log.rows()) and marks the log partial
+// (src/sim/partial_log.cpp). Allocates: called once, after a stop request.
+void keep_rows(Log& log, int rows);
 
 // Rows of a run: floor(duration / T + 1e-9) + 1 (t = 0 and t = duration both logged when T divides it).
 int row_count(double duration_s, double period_s);
@@ -93,9 +99,11 @@ class ClosedLoop {
 // Progress of a run: (rows done, rows total). Called once per row; keep it cheap.
 using Progress = std::function<void(int, int)>;
 
-// Runs the loop from theta0 for duration_s.
+// Runs the loop from theta0 for duration_s. When `stop` is given and becomes true, the loop ends after the
+// step in progress (it is read between steps, never inside one) and returns the rows done, marked partial.
 Log run(const task::TrackingProblem& problem, control::Controller& controller, Plant& plant,
-        const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, const Progress& progress = {});
+        const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, const Progress& progress = {},
+        const std::atomic<bool>* stop = nullptr);
 
 // Builds a controller for a method; the default is control::make_controller (default_controller_factory()).
 using ControllerFactory =
@@ -115,6 +123,6 @@ std::vector<std::size_t> select_methods(const io::Scenario& scenario, const std:
 // QP ran at 0.012 s), a controller from the factory, make_plant, run from scenario.start_q for
 // scenario.duration_s. The log's label is the method's.
 Log run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,
-        const Progress& progress = {});
+        const Progress& progress = {}, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace holotrack::sim

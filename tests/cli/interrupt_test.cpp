@@ -1,0 +1,178 @@
+// SIGINT/SIGTERM during `holotrack run` and `holotrack sweep` (docs/reliability.md), end to end: the CLI as a
+// child process, the signal sent once its handlers are installed (read from /proc/<pid>/status), then the files:
+// a valid partial log.csv and summary.json marked partial, exit code 128 + signal; an interrupted sweep resumed
+// with --resume gives sweep.csv and pareto.csv byte-identical to an uninterrupted sweep, without recomputing the
+// runs it had finished.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The child's mask of caught signals (SigCgt in /proc/<pid>/status) includes SIGINT and SIGTERM.
+bool handlers_installed(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (SIGINT - 1) & 1) && (mask >> (SIGTERM - 1) & 1);
+    }
+  return false;
+}
+
+class Interrupt : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("holotrack_interrupt_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // Thesis 4.5 on the ideal arm with the SQP (one method), long enough that a signal finds it running.
+    std::ofstream(dir_ / "long.yaml") << "name: long\n"
+                                         "model:\n"
+                                         "  urdf: " HOLOTRACK_SOURCE_DIR
+                                         "/models/baxter/baxter_right_arm_thesis.urdf\n"
+                                         "  base_link: base\n"
+                                         "  tip_link: thesis_end_effector\n"
+                                         "start:\n"
+                                         "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
+                                         "task:\n"
+                                         "  period_s: 0.05\n"
+                                         "  duration_s: 4000\n"
+                                         "  trajectory:\n"
+                                         "    type: thesis_4_9\n"
+                                         "  constraints:\n"
+                                         "    - name: elbow_plane\n"
+                                         "      link: right_lower_elbow\n"
+                                         "      offset_m: [0.05, 0, 0]\n"
+                                         "      rows: [[1, 0, 0, 0, 0, 0]]\n"
+                                         "plant:\n"
+                                         "  type: ideal\n"
+                                         "methods:\n"
+                                         "  - name: sqp\n"
+                                         "    type: sqp\n"
+                                         "  - name: kc\n"
+                                         "    type: kc\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs the CLI in dir_; when signal > 0, sends it once the handlers are installed and `delay` has passed.
+  int cli(const std::vector<std::string>& args, int signal = 0, std::chrono::milliseconds delay = {}) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (::chdir(dir_.c_str()) != 0) ::_exit(126);
+      std::freopen((dir_ / "stdout.txt").c_str(), "w", stdout);
+      std::freopen((dir_ / "stderr.txt").c_str(), "w", stderr);
+      std::vector<char*> argv{const_cast<char*>(HOLOTRACK_CLI_PATH)};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(HOLOTRACK_CLI_PATH, argv.data());
+      ::_exit(127);
+    }
+    if (signal > 0) {
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+      while (!handlers_installed(pid) && std::chrono::steady_clock::now() < give_up)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::this_thread::sleep_for(delay);
+      ::kill(pid, signal);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Interrupt, RunStopsBetweenStepsAndWritesAValidPartialLogAndSummary) {
+  for (const int signal : {SIGTERM, SIGINT}) {
+    fs::remove_all(dir_ / "out");
+    const int code = cli({"run", "long.yaml", "--out", "out"}, signal, std::chrono::milliseconds(300));
+    ASSERT_EQ(code, 128 + signal) << slurp(dir_ / "stderr.txt");  // 143 for SIGTERM, 130 for SIGINT
+    EXPECT_NE(slurp(dir_ / "stderr.txt").find("interrupted by"), std::string::npos);
+    const auto summary = nlohmann::json::parse(slurp(dir_ / "out" / "summary.json"));
+    EXPECT_EQ(summary["partial"], true);
+    ASSERT_EQ(summary["methods"].size(), 1u) << "the second method must not start after the signal";
+    const auto& method = summary["methods"][0];
+    EXPECT_EQ(method["label"], "sqp");
+    EXPECT_EQ(method["partial"], true);
+    const int rows = method["rows"];
+    EXPECT_GE(rows, 1);
+    EXPECT_LT(rows, 80001);  // 4000 s / 0.05 s + 1 rows when complete
+    // log.csv: the header and exactly the rows the summary counts, each with every field, ending in a newline.
+    const std::string log = slurp(dir_ / "out" / "sqp" / "log.csv");
+    ASSERT_FALSE(log.empty());
+    EXPECT_EQ(log.back(), '\n');
+    std::istringstream in(log);
+    std::string line;
+    std::getline(in, line);
+    const auto fields = std::count(line.begin(), line.end(), ',');
+    int count = 0;
+    while (std::getline(in, line)) {
+      ++count;
+      ASSERT_EQ(std::count(line.begin(), line.end(), ','), fields) << "row " << count;
+    }
+    EXPECT_EQ(count, rows);
+    EXPECT_FALSE(fs::exists(dir_ / "out" / "summary.json.tmp"));
+  }
+}
+
+TEST_F(Interrupt, SweepResumesWithoutRecomputingAndMatchesAnUninterruptedSweep) {
+  const std::vector<std::string> sweep{"sweep", "long.yaml", "--method", "sqp", "--alpha", "0:0.01:1",
+                                       "--set", "task.duration_s=20", "--jobs", "2"};
+  auto with_out = [&](const std::string& out, bool resume) {
+    auto args = sweep;
+    args.insert(args.end(), {"--out", out});
+    if (resume) args.push_back("--resume");
+    return args;
+  };
+  ASSERT_EQ(cli(with_out("whole", false)), 0) << slurp(dir_ / "stderr.txt");
+  EXPECT_FALSE(fs::exists(dir_ / "whole" / "sweep.journal"));  // a complete sweep leaves no journal
+
+  const int code = cli(with_out("cut", false), SIGINT, std::chrono::milliseconds(100));
+  ASSERT_EQ(code, 130) << slurp(dir_ / "stderr.txt");
+  const auto status = nlohmann::json::parse(slurp(dir_ / "cut" / "sweep_status.json"));
+  EXPECT_EQ(status["partial"], true);
+  const int done = status["runs_done"];
+  EXPECT_LT(done, 101);
+  ASSERT_TRUE(fs::exists(dir_ / "cut" / "sweep.journal"));
+
+  ASSERT_EQ(cli(with_out("cut", true)), 0) << slurp(dir_ / "stderr.txt");
+  const auto resumed = nlohmann::json::parse(slurp(dir_ / "cut" / "sweep_status.json"));
+  EXPECT_EQ(resumed["partial"], false);
+  EXPECT_EQ(resumed["runs_total"], 101);
+  EXPECT_EQ(resumed["runs_resumed"], done);  // the finished runs were read back, not recomputed
+  EXPECT_EQ(slurp(dir_ / "cut" / "sweep.csv"), slurp(dir_ / "whole" / "sweep.csv"));
+  EXPECT_EQ(slurp(dir_ / "cut" / "pareto.csv"), slurp(dir_ / "whole" / "pareto.csv"));
+
+  // A journal of another sweep is refused, naming the file.
+  ASSERT_EQ(cli(with_out("cut2", false), SIGINT, std::chrono::milliseconds(200)), 130);
+  auto other = with_out("cut2", true);
+  other[5] = "0:0.1:1";
+  EXPECT_EQ(cli(other), 2);
+  EXPECT_NE(slurp(dir_ / "stderr.txt").find("sweep.journal"), std::string::npos) << slurp(dir_ / "stderr.txt");
+}
+
+}  // namespace
