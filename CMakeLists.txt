@@ -13,6 +13,11 @@ option(HOLOTRACK_BUILD_TESTS "Build the test suite" ON)
 option(HOLOTRACK_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(HOLOTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HOLOTRACK_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(HOLOTRACK_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; implies the sanitizers)" OFF)
+
+# Sanitizers apply to every target of the tree (library, CLI, tests and their support libraries):
+# a translation unit built without them next to ones built with them breaks ASan's allocator pairing.
+include(${PROJECT_SOURCE_DIR}/cmake/Sanitizers.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -24,10 +29,6 @@ find_package(Qhull REQUIRED)
 
 add_library(holotrack_warnings INTERFACE)
 target_compile_options(holotrack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wswitch -Wshadow -Wnon-virtual-dtor)
-if(HOLOTRACK_SANITIZE)
-  target_compile_options(holotrack_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  target_link_options(holotrack_warnings INTERFACE -fsanitize=address,undefined)
-endif()
 if(HOLOTRACK_NATIVE)
   target_compile_options(holotrack_warnings INTERFACE -march=native)
 endif()
@@ -55,6 +56,9 @@ if(HOLOTRACK_BUILD_TESTS)
 endif()
 if(HOLOTRACK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(HOLOTRACK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 install(TARGETS holotrack holotrack_cli)
