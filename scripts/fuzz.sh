@@ -10,7 +10,8 @@ seconds="${1:-60}"
 shift || true
 targets=("$@")
 [ "${#targets[@]}" -gt 0 ] || targets=(urdf scenario)
-cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHOLOTRACK_BUILD_FUZZERS=ON \
+cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DHOLOTRACK_BUILD_FUZZERS=ON \
   -DHOLOTRACK_BUILD_TESTS=OFF -DHOLOTRACK_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build build-fuzz -j2 $(printf -- '--target fuzz_%s ' "${targets[@]}")
 for target in "${targets[@]}"; do

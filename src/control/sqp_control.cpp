@@ -46,6 +46,7 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
   if (settings_.backend == SqpBackend::NloptSlsqp)
     nlopt_ = std::make_unique<solvers::NloptSlsqp>(problem_.dof(), nlp_.equalities(), settings_.tolerance,
                                                    20 * settings_.max_iterations);
+  if (nlopt_) nlopt_->set_time_budget_us(settings_.time_budget_us);  // the watchdog of both backends
 }
 
 std::string SqpController::name() const { return settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt"; }

@@ -59,6 +59,8 @@ NloptSlsqp::NloptSlsqp(int variables, int equalities_count, double tolerance, in
   nlopt_set_maxeval(opt_, max_evaluations);
 }
 
+void NloptSlsqp::set_time_budget_us(double budget_us) { nlopt_set_maxtime(opt_, budget_us > 0.0 ? 1e-6 * budget_us : 0.0); }
+
 NloptSlsqp::~NloptSlsqp() {
   nlopt_destroy(opt_);
   delete cache_;

@@ -23,6 +23,8 @@ class NloptSlsqp {
   // it reports success but the equalities are violated; MaxIterations / Failed otherwise.
   SqpResult solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
                   const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept;
+  // Wall-clock budget per solve (NLopt's maxtime; 0: none); reaching it gives SqpStatus::TimeLimit.
+  void set_time_budget_us(double budget_us);
   int last_nlopt_code() const { return last_code_; }
   int last_evaluations() const { return evaluations_; }
 
