@@ -51,7 +51,9 @@ std::string scalar_of(const YAML::Node& map, const char* key) {
 }  // namespace
 
 void apply_overrides(YamlDocument& doc, const std::vector<std::pair<std::string, std::string>>& overrides) {
-  for (const auto& [key, value] : overrides) {
+  for (const auto& entry : overrides) {
+    const std::string& key = entry.first;  // not a structured binding: clang 14 cannot capture one in a lambda
+    const std::string& value = entry.second;
     const std::string text = key + "=" + value;
     auto fail = [&](const std::string& message) {
       throw Error({doc.source, 0, key}, "override '" + text + "': " + message);

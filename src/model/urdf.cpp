@@ -36,11 +36,47 @@ ElementLines index_elements(const std::string& xml, const std::string& source) {
   ElementLines lines;
   const TiXmlElement* robot = doc.RootElement();
   if (!robot) return lines;
+  // child link -> (parent link, joint name, line): a loop or a link with two parents is refused here, before
+  // urdfdom links the tree with shared pointers (it would build a reference cycle and leak it).
+  struct Edge {
+    std::string parent, joint;
+    int line;
+  };
+  std::map<std::string, Edge> parent_of;
+  auto link_of = [](const TiXmlElement* joint, const char* tag) -> const char* {
+    const TiXmlElement* e = joint->FirstChildElement(tag);
+    return e ? e->Attribute("link") : nullptr;
+  };
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
     if (e->ValueStr() == "link") lines.links.emplace(name, e->Row());
-    if (e->ValueStr() == "joint") lines.joints.emplace(name, e->Row());
+    if (e->ValueStr() != "joint") continue;
+    lines.joints.emplace(name, e->Row());
+    const char* parent = link_of(e, "parent");
+    const char* child = link_of(e, "child");
+    if (!parent || !child) continue;  // urdfdom reports the missing element
+    const std::string key = std::string("joint ") + name;
+    if (std::string(parent) == child)
+      throw Error({source, e->Row(), key}, std::string("expected a child link other than the parent, got '") + child +
+                                               "' for both (a loop)");
+    const auto [it, inserted] = parent_of.emplace(child, Edge{parent, name, e->Row()});
+    if (!inserted)
+      throw Error({source, e->Row(), key}, std::string("link '") + child + "' is already the child of joint '" +
+                                               it->second.joint + "' (line " + std::to_string(it->second.line) +
+                                               "); expected a tree, where every link has at most one parent");
+  }
+  // With one parent per link, a loop is a walk up the parents that comes back.
+  for (const auto& [start, edge] : parent_of) {
+    std::string link = edge.parent;
+    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      if (link == start)
+        throw Error({source, edge.line, "joint " + edge.joint},
+                    "the joints form a loop through link '" + start + "'; expected a tree");
+      const auto up = parent_of.find(link);
+      if (up == parent_of.end()) break;
+      link = up->second.parent;
+    }
   }
   return lines;
 }
