@@ -1,0 +1,21 @@
+<?xml version="1.0"?>
+<robot name="three">
+  <link name="base"/>
+  <link name="l1"/>
+  <link name="l2"/>
+  <link name="tip"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-1.5" upper="1.5" velocity="1.0" effort="10"/>
+  </joint>
+  <joint name="j2" type="prismatic">
+    <parent link="l2"/><child link="l2"/>
+    <origin- xyz="0.2 0 0" rpy="0 1.5708 0"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.3" velocity="0.2" effort="10"/>
+  </joint>
+  <joint name="fixed_tool" type="fixed">
+    <parent link="l2"/><child link="tip"/>
+    <origin xyz="0 0 0.05" rpy="0.1 0.2 0.3"/>
+  </joint>
+</robot>
