@@ -98,7 +98,9 @@ void check_at(const model::Robot& robot, const model::PointOnLink& point, Jacobi
 }
 
 void report(const FdStats& s) {
-  EXPECT_LE(s.near_singular, std::max(1, s.configurations / 50)) << "too many near-singular draws";
+  // 2 % of the draws; at least 5 so that a reduced sample (HOLOTRACK_TEST_SCALE < 1, the sanitizer step) is not
+  // failed by the noise of a small count.
+  EXPECT_LE(s.near_singular, std::max(5, s.configurations / 50)) << "too many near-singular draws";
   ::testing::Test::RecordProperty("worst_relative_error", std::to_string(s.worst));
   ::testing::Test::RecordProperty("near_singular", s.near_singular);
 }
@@ -137,7 +139,7 @@ TEST(ManipulabilityGradient, RandomChains3To50JointsMatchFiniteDifferences) {
       if (HasFatalFailure()) return;
     }
   }
-  EXPECT_GE(configurations, 1000);
+  EXPECT_GE(configurations, test::scaled_count(1000));
   report(stats);
   std::printf("random chains fd: worst %.2e over %d configurations (%d near-singular)\n", stats.worst,
               stats.configurations, stats.near_singular);

@@ -26,17 +26,24 @@ long allocations_while_evaluating(const task::Trajectory& w) {
 #ifdef HOLOTRACK_COUNT_MALLOC
   return holotrack::test::allocation_count() - before;
 #else
-  GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
-  return 0;
+  return 0;  // the tests skip first (SKIP_WITHOUT_MALLOC_COUNTING)
 #endif
 }
 
+#ifdef HOLOTRACK_COUNT_MALLOC
+#define SKIP_WITHOUT_MALLOC_COUNTING()
+#else
+#define SKIP_WITHOUT_MALLOC_COUNTING() GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer"
+#endif
+
 TEST(TrajectoryAllocation, SinusoidEvaluateDoesNotAllocate) {
+  SKIP_WITHOUT_MALLOC_COUNTING();
   const auto w = task::SinusoidTrajectory::thesis_4_15(Eigen::Vector3d(1.0, -0.4, 0.6));
   EXPECT_EQ(allocations_while_evaluating(w), 0);
 }
 
 TEST(TrajectoryAllocation, WaypointEvaluateDoesNotAllocate) {
+  SKIP_WITHOUT_MALLOC_COUNTING();
   std::vector<task::Waypoint> points;
   for (int k = 0; k < 12; ++k) points.push_back({3.0 * k, Eigen::Vector3d(0.01 * k, -0.02 * (k % 3), 0.005 * k * k)});
   const task::WaypointTrajectory w(points, Eigen::Vector3d(1.0, -0.1, 0.3));
