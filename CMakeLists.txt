@@ -13,6 +13,11 @@ option(HOLOTRACK_BUILD_TESTS "Build the test suite" ON)
 option(HOLOTRACK_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(HOLOTRACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HOLOTRACK_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(HOLOTRACK_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; implies the sanitizers)" OFF)
+
+# Sanitizers apply to every target of the tree (library, CLI, tests and their support libraries):
+# a translation unit built without them next to ones built with them breaks ASan's allocator pairing.
+include(${PROJECT_SOURCE_DIR}/cmake/Sanitizers.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
@@ -26,10 +31,6 @@ find_package(fcl REQUIRED)  # Debian libfcl-dev: distances between shapes (src/g
 
 add_library(holotrack_warnings INTERFACE)
 target_compile_options(holotrack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wswitch -Wshadow -Wnon-virtual-dtor)
-if(HOLOTRACK_SANITIZE)
-  target_compile_options(holotrack_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  target_link_options(holotrack_warnings INTERFACE -fsanitize=address,undefined)
-endif()
 if(HOLOTRACK_NATIVE)
   target_compile_options(holotrack_warnings INTERFACE -march=native)
 endif()
@@ -67,6 +68,9 @@ add_subdirectory(ros)
 option(HOLOTRACK_BUILD_PYTHON "Build the Python module (python/)" ON)
 if(HOLOTRACK_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(HOLOTRACK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 install(TARGETS holotrack holotrack_cli)

@@ -57,6 +57,8 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
     nlopt_elastic_ = std::make_unique<solvers::NloptSlsqp>(problem_.dof(), 0, settings_.tolerance, 20 * settings_.max_iterations,
                                                            nlp_.inequalities());
   }
+  if (nlopt_) nlopt_->set_time_budget_us(settings_.time_budget_us);  // the watchdog of both backends
+  if (nlopt_elastic_) nlopt_elastic_->set_time_budget_us(settings_.time_budget_us);
 }
 
 std::string SqpController::name() const { return settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt"; }
