@@ -139,8 +139,9 @@ void check_run(std::uint64_t seed, const test::RandomScenario& rs, const control
     double scale = 1.0;
     const double tip = tip_equality_residual(method, p, ws, theta, u, log.t_s[k], scale);
     EXPECT_LE(tip, kEqualityTolerance * scale) << row << ": tip equality missed by " << tip << " but reported solved";
-    if (log.constraint_rows() > 0) {
-      // KC and QP: A(theta) u = v_d(t) (eqs 3.8, 3.28b); SQP: A(theta + u T) u = v_d(t + T) (eq 3.84b).
+    if (log.constraint_rows() > 0 && p.constraint_gain_per_s() == 0.0) {
+      // KC and QP: A(theta) u = v_d(t) (eqs 3.8, 3.28b); SQP: A(theta + u T) u = v_d(t + T) (eq 3.84b). With the
+      // feedback on, the target moves with the drift, which this oracle does not model: safety is checked only.
       const bool sqp = method.kind == control::MethodKind::Sqp;
       Eigen::VectorXd vd(log.constraint_rows());
       p.constraints.front().vd.evaluate(log.t_s[k] + (sqp ? T : 0.0), vd);

@@ -82,6 +82,10 @@ inline RandomScenario random_scenario(std::uint64_t seed) {
     }
     d << " constraint b=" << b << " m=" << m << (c.vd.is_scleronomic() ? " scleronomic" : " rheonomic");
     out.problem.constraints.push_back(c);
+    // Half the scenarios with the constraint feedback at its default gain (docs/methods.md), half with the
+    // thesis' law (k_c = 0), against which the equalities are checked.
+    if (unit(rng) < 0.5) out.problem.constraint_feedback_per_s = 0.0;
+    d << (out.problem.constraint_gain_per_s() == 0.0 ? " k_c=0" : " feedback");
   } else {
     d << " no constraint";
   }
