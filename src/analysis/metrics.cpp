@@ -24,6 +24,22 @@ double trapezoid(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<co
   return sum;
 }
 
+AxisIntegrals axis_integrals(const Eigen::VectorXd& t, const Eigen::Matrix3Xd& errors) {
+  AxisIntegrals out;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::VectorXd e = errors.row(axis).transpose();
+    const Eigen::VectorXd e2 = e.array().square();
+    const Eigen::VectorXd abs_e = e.array().abs();
+    out.ise[axis] = trapezoid(t, e2);                                     // eq 4.2
+    out.iae[axis] = trapezoid(t, abs_e);                                  // eq 4.3
+    out.itae[axis] = trapezoid(t, (t.array() * abs_e.array()).matrix());  // eq 4.4
+    out.itse[axis] = trapezoid(t, (t.array() * e2.array()).matrix());     // eq 4.5 (with t)
+    out.l2[axis] = std::sqrt(e2.sum());                                   // eq 4.6
+    out.max_abs[axis] = abs_e.size() > 0 ? abs_e.maxCoeff() : 0.0;
+  }
+  return out;
+}
+
 SolveTimeStats solve_time_stats(const Eigen::Ref<const Eigen::VectorXd>& solve_us) {
   SolveTimeStats out;
   const auto n = static_cast<std::size_t>(solve_us.size());
@@ -44,17 +60,9 @@ Metrics compute_metrics(const sim::Log& log) {
   if (rows == 0) return m;
   const Eigen::VectorXd& t = log.t_s;
   m.duration_s = t[rows - 1] - t[0];
-  for (int axis = 0; axis < 3; ++axis) {
-    const Eigen::VectorXd e = log.e_m.row(axis).transpose();
-    const Eigen::VectorXd e2 = e.array().square();
-    const Eigen::VectorXd abs_e = e.array().abs();
-    m.ise[axis] = trapezoid(t, e2);                                     // eq 4.2
-    m.iae[axis] = trapezoid(t, abs_e);                                  // eq 4.3
-    m.itae[axis] = trapezoid(t, (t.array() * abs_e.array()).matrix());  // eq 4.4
-    m.itse[axis] = trapezoid(t, (t.array() * e2.array()).matrix());     // eq 4.5 (with t)
-    m.l2[axis] = std::sqrt(e2.sum());                                   // eq 4.6
-    m.max_abs_error_axis_m[axis] = abs_e.maxCoeff();
-  }
+  const AxisIntegrals position = axis_integrals(t, log.e_m);  // eqs 4.2-4.6
+  m.ise = position.ise, m.iae = position.iae, m.itae = position.itae, m.itse = position.itse, m.l2 = position.l2;
+  m.max_abs_error_axis_m = position.max_abs;
   m.max_abs_error_m = m.max_abs_error_axis_m.maxCoeff();
   m.max_error_norm_m = log.e_m.colwise().norm().maxCoeff();
   m.max_abs_error_without_offset_m = (log.e_m + log.d_m).cwiseAbs().maxCoeff();

@@ -52,8 +52,7 @@ KinematicPlant::KinematicPlant(const model::JointLimits& limits, const Kinematic
   theta_ = Eigen::VectorXd::Zero(n);
   theta_dot_ = Eigen::VectorXd::Zero(n);
   measured_ = Eigen::VectorXd::Zero(n);
-  const int whole_periods = static_cast<int>(std::floor(settings_.latency_s / period_s + 1e-9));
-  history_ = Eigen::MatrixXd::Zero(n, whole_periods + 2);
+  commands_ = CommandDelay(static_cast<int>(n), settings_.latency_s, period_s);
 
   std::mt19937_64 rng(mix(settings_.seed, 2));
   for (auto& axis : disturbance_) {
@@ -75,8 +74,7 @@ void KinematicPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad) 
   if (!theta0_rad.allFinite()) throw Error({"", 0, "start"}, "expected finite joint angles, got NaN or infinity");
   theta_ = theta0_rad;
   theta_dot_.setZero();
-  history_.setZero();
-  head_ = 0;
+  commands_.reset();
   clock_.reset();
   noise_rng_.seed(mix(settings_.seed, 1));
   has_spare_ = false;
@@ -85,24 +83,10 @@ void KinematicPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad) 
 
 void KinematicPlant::apply(const Eigen::Ref<const Eigen::VectorXd>& u_radps, double period_s) noexcept {
   if (!(period_s > 0.0) || !std::isfinite(period_s)) return;
-  const int slots = static_cast<int>(history_.cols());
-  head_ = (head_ + 1) % slots;
-  for (Eigen::Index i = 0; i < u_radps.size(); ++i)
-    history_(i, head_) = std::isfinite(u_radps[i]) ? u_radps[i] : 0.0;  // a drive ignores a NaN command
-
-  // L = k T + r T: the first r T of this period runs the command issued k + 1 periods ago, the rest the one
-  // issued k periods ago.
-  const double periods = settings_.latency_s / period_s;
-  int k = static_cast<int>(std::floor(periods + 1e-9));
-  double r = periods - k;
-  if (r < 1e-9) r = 0.0;
-  if (k > slots - 2) {  // a shorter period than the FIFO was sized for: the delay is capped
-    k = slots - 2;
-    r = 0.0;
-  }
-  const int older = ((head_ - k - 1) % slots + slots) % slots;
-  const int newer = ((head_ - k) % slots + slots) % slots;
-  const double switch_s = r * period_s;
+  commands_.push(u_radps);
+  const CommandDelay::Split delay = commands_.split(period_s);
+  const int older = delay.older, newer = delay.newer;
+  const double switch_s = delay.older_fraction * period_s;
 
   const int substeps = settings_.substeps;
   for (int s = 0; s < substeps; ++s) {
@@ -126,7 +110,7 @@ void KinematicPlant::integrate(int history_column, double duration_s) noexcept {
   const double decay = std::exp(-rate * duration_s);
   const double gain = -std::expm1(-rate * duration_s) / rate;
   for (Eigen::Index i = 0; i < theta_.size(); ++i) {
-    const double c = history_(i, history_column);
+    const double c = commands_.command(i, history_column);
     const double dv = theta_dot_[i] - c;
     theta_[i] += c * duration_s + dv * gain;
     theta_dot_[i] = c + dv * decay;

@@ -120,8 +120,7 @@ MujocoPlant::MujocoPlant(const model::Robot& robot, const MujocoPlantSettings& s
   theta_dot_ = Eigen::VectorXd::Zero(n);
   measured_ = Eigen::VectorXd::Zero(n);
   torque_ = Eigen::VectorXd::Zero(n);
-  const int whole_periods = static_cast<int>(std::floor(settings_.latency_s / period_s + 1e-9));
-  history_ = Eigen::MatrixXd::Zero(n, whole_periods + 2);
+  commands_ = CommandDelay(static_cast<int>(n), settings_.latency_s, period_s);
 }
 
 MujocoPlant::~MujocoPlant() {
@@ -160,8 +159,7 @@ void MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad) {
     model_->actuator_biasprm[a * mjNBIAS + 1] = 0.0;
     model_->actuator_biasprm[a * mjNBIAS + 2] = -kv_[i];
   }
-  history_.setZero();
-  head_ = 0;
+  commands_.reset();
   torque_.setZero();
   clock_.reset();
   noise_rng_.seed(settings_.seed * 0x9E3779B97F4A7C15ULL + 1);
@@ -172,23 +170,11 @@ void MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad) {
 
 void MujocoPlant::apply(const Eigen::Ref<const Eigen::VectorXd>& u_radps, double period_s) noexcept {
   if (!(period_s > 0.0) || !std::isfinite(period_s)) return;
-  const int slots = static_cast<int>(history_.cols());
-  head_ = (head_ + 1) % slots;
-  for (Eigen::Index i = 0; i < u_radps.size(); ++i)
-    history_(i, head_) = std::isfinite(u_radps[i]) ? u_radps[i] : 0.0;  // a drive ignores a NaN command
-
-  const double periods = settings_.latency_s / period_s;
-  int k = static_cast<int>(std::floor(periods + 1e-9));
-  double r = periods - k;
-  if (r < 1e-9) r = 0.0;
-  if (k > slots - 2) {  // a shorter period than the FIFO was sized for: the delay is capped
-    k = slots - 2;
-    r = 0.0;
-  }
-  const int older = ((head_ - k - 1) % slots + slots) % slots;
-  const int newer = ((head_ - k) % slots + slots) % slots;
+  commands_.push(u_radps);
+  const CommandDelay::Split delay = commands_.split(period_s);
+  const int older = delay.older, newer = delay.newer;
   const int steps = substeps(period_s);
-  const int switch_step = static_cast<int>(std::lround(r * steps));
+  const int switch_step = static_cast<int>(std::lround(delay.older_fraction * steps));
   model_->opt.timestep = period_s / steps;
   for (int s = 0; s < steps; ++s) substep(s < switch_step ? older : newer);
   clock_.advance(period_s);
@@ -201,7 +187,7 @@ void MujocoPlant::substep(int history_column) noexcept {
   for (int i = 0; i < dof(); ++i) {
     const auto j = static_cast<std::size_t>(i);
     const int a = actuator_[j], v = dof_[j];
-    const double u = std::clamp(history_(i, history_column), -limits_.velocity_max[i], limits_.velocity_max[i]);
+    const double u = std::clamp(commands_.command(i, history_column), -limits_.velocity_max[i], limits_.velocity_max[i]);
     // Feed-forward of the drive: D u (the model's damping at the commanded speed) and, with compensation, g + c.
     double feedforward = damping_[i] * u;
     if (settings_.gravity_compensation) feedforward += data_->qfrc_bias[v];

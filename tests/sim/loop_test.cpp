@@ -426,7 +426,9 @@ TEST(ClosedLoop, StepsAllocateNothing) {
       sim::Log log = loop.start(table_4_2(), 5.0);
       EXPECT_EQ(allocations_during_steps(loop, log), 0) << plant->name() << " variant " << variant;
       EXPECT_EQ(log.has_remote_centre(), variant == 2);
-      if (variant == 3) EXPECT_TRUE(log.has_orientation() && log.distance_m.rows() == 2);
+      if (variant == 3) {
+        EXPECT_TRUE(log.has_orientation() && log.distance_m.rows() == 2);
+      }
       EXPECT_GT((log.theta_rad.col(log.rows() - 1) - log.theta_rad.col(0)).norm(), 0.1);  // it did move
     }
   }

@@ -98,6 +98,12 @@ Metrics compute_metrics(const sim::Log& log);
 
 // int f dt by the trapezoidal rule over samples (t_k, f_k); 0 for fewer than 2 samples.
 double trapezoid(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& f);
+
+// Eqs 4.2-4.6 and the maximum of |e| for each row (axis) of an error signal sampled at t, in the signal's unit.
+struct AxisIntegrals {
+  Eigen::Vector3d ise, iae, itae, itse, l2, max_abs;
+};
+AxisIntegrals axis_integrals(const Eigen::VectorXd& t, const Eigen::Matrix3Xd& errors);
 SolveTimeStats solve_time_stats(const Eigen::Ref<const Eigen::VectorXd>& solve_us);
 
 }  // namespace holotrack::analysis

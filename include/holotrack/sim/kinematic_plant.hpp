@@ -20,6 +20,7 @@
 #include <string>
 
 #include "holotrack/model/robot.hpp"
+#include "holotrack/sim/command_delay.hpp"
 #include "holotrack/sim/plant.hpp"
 
 namespace holotrack::sim {
@@ -66,8 +67,7 @@ class KinematicPlant final : public Plant {
   model::JointLimits limits_;
   KinematicPlantSettings settings_;
   Eigen::VectorXd theta_, theta_dot_, measured_;
-  Eigen::MatrixXd history_;  // commands issued, one column per period, a ring of history_.cols()
-  int head_ = 0;             // column of the newest command
+  CommandDelay commands_;  // the commands issued and the latency
   PeriodClock clock_;
   std::mt19937_64 noise_rng_;
   bool has_spare_ = false;

@@ -87,8 +87,7 @@ class MujocoPlant final : public Plant {
   mjData_* data_ = nullptr;
   std::vector<int> qpos_, dof_, actuator_;  // per robot joint
   Eigen::VectorXd kv_, damping_, effort_, theta_, theta_dot_, measured_, torque_;
-  Eigen::MatrixXd history_;  // commands issued, one column per period, a ring
-  int head_ = 0;
+  CommandDelay commands_;  // the commands issued and the latency
   PeriodClock clock_;
   KinematicPlant offsets_;  // the tip accuracy offset d(t) of the same seed (its own state is unused)
   std::mt19937_64 noise_rng_;
