@@ -55,7 +55,8 @@ FclDistance::FclDistance(const Shape& obstacle, double body_radius_m, double bod
     geometry = std::make_shared<fcl::Boxd>(20.0, 20.0, kPlaneBoxDepth_m);
   }
   objects_ = std::unique_ptr<Objects>(new Objects{obstacle, fcl::CollisionObjectd(capsule_geometry(body_radius_m, body_length_m)),
-                                                  fcl::CollisionObjectd(geometry, pose), {}, {}});
+                                                  fcl::CollisionObjectd(geometry, pose), fcl::DistanceRequestd(),
+                                                  fcl::DistanceResultd()});
   objects_->request.enable_nearest_points = true;
   objects_->request.enable_signed_distance = true;
   objects_->request.gjk_solver_type = fcl::GST_INDEP;  // FCL's own GJK: 1e-6 m agreement where libccd's path is 2e-4 m off

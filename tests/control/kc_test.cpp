@@ -705,8 +705,9 @@ TEST(KinematicControl, NanAnglesSingularArmAndTinyPeriodGiveFiniteBoundedCommand
       // is reported Infeasible, or by guard_clipped when the guard changed u; one reported Solved and unclipped
       // meets it.
       EXPECT_TRUE(cmd.info.status == control::StepStatus::Solved || cmd.info.status == control::StepStatus::Infeasible);
-      if (cmd.info.status == control::StepStatus::Solved && !cmd.info.guard_clipped)
+      if (cmd.info.status == control::StepStatus::Solved && !cmd.info.guard_clipped) {
         EXPECT_LT(cmd.info.tracking_residual_m, 1e-8);
+      }
     }
     // T -> 0 (T = 0 itself is rejected by validate): the box is the velocity limits; no NaN.
     p.period_s = 1e-12;

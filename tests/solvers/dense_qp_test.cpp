@@ -612,7 +612,9 @@ TEST(DenseQpCases, SkippedChecksAndResidualsLeaveTheSolutionUnchanged) {
     EXPECT_EQ(full.bounds, skipped.bounds);
     EXPECT_EQ(skipped.info.dual_residual, 0.0);
     EXPECT_EQ(skipped.info.primal_residual, 0.0);
-    if (full.info.status == QpStatus::Solved) EXPECT_LT(full.info.dual_residual, 1e-8);
+    if (full.info.status == QpStatus::Solved) {
+      EXPECT_LT(full.info.dual_residual, 1e-8);
+    }
   }
   const Qp good = random.problem(4, 1, 2, true);
   std::vector<Qp> bad(3, good);
