@@ -18,7 +18,7 @@
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/manipulability/constrained.hpp"
 #include "support/models.hpp"
-#include "sqp_fixture.hpp"
+#include "support/thesis_problem.hpp"
 
 namespace {
 bool g_counting = false;  // the tests are single-threaded

@@ -12,7 +12,6 @@
 #include <numbers>
 #include <random>
 
-#include "control/sqp_fixture.hpp"
 #include "holotrack/control/command_guard.hpp"
 #include "holotrack/control/joint_limit_potential.hpp"
 #include "holotrack/control/kinematic_control.hpp"
@@ -23,6 +22,7 @@
 #include "holotrack/kinematics/jacobian.hpp"
 #include "holotrack/manipulability/constrained.hpp"
 #include "support/models.hpp"
+#include "support/thesis_problem.hpp"
 
 namespace holotrack {
 namespace {

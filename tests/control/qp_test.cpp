@@ -14,7 +14,6 @@
 #include <numbers>
 #include <random>
 
-#include "control/sqp_fixture.hpp"
 #include "holotrack/control/command_guard.hpp"
 #include "holotrack/control/manipulability_model.hpp"
 #include "holotrack/control/method.hpp"
@@ -24,6 +23,7 @@
 #include "holotrack/kinematics/jacobian.hpp"
 #include "holotrack/manipulability/constrained.hpp"
 #include "support/models.hpp"
+#include "support/thesis_problem.hpp"
 
 namespace holotrack {
 namespace {
