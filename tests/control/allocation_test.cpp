@@ -1,15 +1,10 @@
 // A control step allocates nothing once the controller is built and has run one warm-up step.
-// Eigen allocates with malloc (not operator new) and the library is compiled without
-// EIGEN_RUNTIME_NO_MALLOC, so this file counts both: a replaced global operator new/delete, and
-// malloc/calloc/realloc/aligned_alloc/posix_memalign/memalign defined for the test executable and
-// forwarded to glibc. Counting is switched on only around the steps under test.
+// Allocations are counted by tests/support/allocation_counter (malloc and its aligned variants; operator
+// new goes through them), read around the steps under test.
 // To cover another method, add its MethodSpec to method_cases() below.
 #include <gtest/gtest.h>
 
-#include <cerrno>
-#include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -17,104 +12,35 @@
 #include "holotrack/control/method.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/manipulability/constrained.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/models.hpp"
 #include "support/thesis_problem.hpp"
-
-namespace {
-bool g_counting = false;  // the tests are single-threaded
-long g_allocations = 0;
-inline void count_allocation() {
-  if (g_counting) ++g_allocations;
-}
-}  // namespace
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define HOLOTRACK_COUNT_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void* malloc(std::size_t size) noexcept {
-  count_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** pointer, std::size_t alignment, std::size_t size) noexcept {
-  count_allocation();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *pointer = p;
-  return 0;
-}
-}
-#endif
-
-// Replaced global operator new/delete (counted whether or not malloc is). GCC cannot tell that these are
-// the replacements and warns about free() on memory from new.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  count_allocation();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  count_allocation();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace holotrack {
 namespace {
 
-// Calls f and returns how many allocations it made.
-template <typename F>
-long allocations_during(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations;
-}
+using test::allocations_during;
 
 TEST(AllocationCounter, SeesEigenAndNewAllocations) {
+#ifndef HOLOTRACK_COUNT_MALLOC
+  GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
+#endif
   // The counter itself must work, or a zero below proves nothing.
   EXPECT_GE(allocations_during([] {
-              auto* p = new double[8];
+              double* volatile p = new double[8];  // volatile: the pair is not elided
               delete[] p;
             }),
             1);
-#ifdef HOLOTRACK_COUNT_MALLOC
   Eigen::VectorXd v;
   EXPECT_GE(allocations_during([&] { v.resize(1000); }), 1);
-#endif
 }
 
 // The building block of every constrained step with manipulability gradients, checked on its own so that a
 // failure below can be told apart from one in the controllers.
 TEST(Allocation, ConstrainedJacobianAllocatesNothing) {
+#ifndef HOLOTRACK_COUNT_MALLOC
+  GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
+#endif
   const auto problem = test::thesis_4_5_problem(0.05, true);
   manipulability::ConstrainedJacobian cj(*problem.robot, problem.tip, problem.constraints.front(), true);
   kinematics::Workspace ws(*problem.robot);
@@ -314,6 +240,9 @@ std::vector<Case> cases() {
 }
 
 TEST(Allocation, ControlStepsAllocateNothingAfterTheFirstStep) {
+#ifndef HOLOTRACK_COUNT_MALLOC
+  GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer";
+#endif
   const int steps = test::scaled_count(20);
   for (const auto& c : cases()) {
     SCOPED_TRACE(c.label);

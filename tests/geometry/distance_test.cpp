@@ -14,14 +14,8 @@
 namespace holotrack {
 namespace {
 
-template <class F>
-long allocations_during(F&& f) {
-  const long before = test::allocation_count();
-  f();
-  return test::allocation_count() - before;
-}
-
 using geometry::body_distance;
+using test::allocations_during;
 using geometry::Capsule;
 using geometry::Plane;
 using geometry::Sphere;

@@ -1,13 +1,8 @@
 // The gradient path allocates nothing once its workspaces are sized ("setup allocates, the step
-// never does"). Counted at the malloc level, because Eigen allocates with std::malloc, not new.
-//
-// malloc/calloc/realloc are replaced for this test executable (holotrack_manipulability_tests) by
-// weak definitions that count while `counting` is on and forward to glibc's __libc_* entry points.
-// Weak, so a second replacement elsewhere in the executable cannot break the link; the first test
-// then fails, saying the counter is not the one in use. Not under AddressSanitizer, which owns malloc.
+// never does"). Counted at the malloc level (tests/support/allocation_counter), because Eigen allocates
+// with std::malloc, not new.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <random>
 
@@ -15,66 +10,32 @@
 #include "holotrack/kinematics/hessian.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
 #include "holotrack/manipulability/indexes.hpp"
+#include "support/allocation_counter.hpp"
 #include "support/models.hpp"
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define HOLOTRACK_COUNT_MALLOC 0
-#else
-#define HOLOTRACK_COUNT_MALLOC 1
-#endif
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-#if HOLOTRACK_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-__attribute__((weak)) void* malloc(std::size_t size) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-__attribute__((weak)) void* calloc(std::size_t count, std::size_t size) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-__attribute__((weak)) void* realloc(void* ptr, std::size_t size) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(ptr, size);
-}
-}
-#endif
 
 namespace holotrack {
 namespace {
 
 using manipulability::JacobianRows;
 
-// Allocations made by f().
-template <typename F>
-long allocations_in(F&& f) {
-  const long before = g_allocations.load();
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load() - before;
-}
+using test::allocations_during;
 
 TEST(ManipulabilityAllocation, CounterSeesHeapAllocations) {
-  if (!HOLOTRACK_COUNT_MALLOC) GTEST_SKIP() << "malloc belongs to the sanitizer";
+#ifndef HOLOTRACK_COUNT_MALLOC
+  GTEST_SKIP() << "malloc belongs to the sanitizer";
+#endif
   void* (*volatile allocate)(std::size_t) = &std::malloc;  // volatile: not elided
   void* p = nullptr;
-  EXPECT_EQ(allocations_in([&] { p = allocate(64); }), 1)
-      << "malloc is not the counting one: another replacement in this executable? share one in tests/support";
+  EXPECT_EQ(allocations_during([&] { p = allocate(64); }), 1)
+      << "malloc is not the counting one: another replacement in this executable?";
   std::free(p);
-  EXPECT_GE(allocations_in([] { Eigen::VectorXd v(100); v.setZero(); }), 1);
+  EXPECT_GE(allocations_during([] { Eigen::VectorXd v(100); v.setZero(); }), 1);
 }
 
 TEST(ManipulabilityAllocation, GradientPathDoesNotAllocateOnceSized) {
-  if (!HOLOTRACK_COUNT_MALLOC) GTEST_SKIP() << "malloc belongs to the sanitizer";
+#ifndef HOLOTRACK_COUNT_MALLOC
+  GTEST_SKIP() << "malloc belongs to the sanitizer";
+#endif
   std::mt19937 rng(31);
   const auto baxter = test::baxter_thesis();
   const auto big = test::random_chain(rng, 50);
@@ -90,7 +51,7 @@ TEST(ManipulabilityAllocation, GradientPathDoesNotAllocateOnceSized) {
       for (int c = 0; c < 20; ++c) qs.push_back(test::random_configuration(rng, *robot));
       qs.push_back(Eigen::VectorXd::Zero(n));  // stretched: singular or nearly
       double sum = 0.0;
-      const long count = allocations_in([&] {
+      const long count = allocations_during([&] {
         for (const auto& q : qs) {
           sum += manipulability::point_manipulability(*robot, q, kin, tip, rows, grad, ws);
           sum += manipulability::point_manipulability(*robot, q, kin, tip, rows, none, ws);
@@ -106,7 +67,9 @@ TEST(ManipulabilityAllocation, GradientPathDoesNotAllocateOnceSized) {
 }
 
 TEST(ManipulabilityAllocation, ExplicitKinematicsThenGradientDoesNotAllocate) {
-  if (!HOLOTRACK_COUNT_MALLOC) GTEST_SKIP() << "malloc belongs to the sanitizer";
+#ifndef HOLOTRACK_COUNT_MALLOC
+  GTEST_SKIP() << "malloc belongs to the sanitizer";
+#endif
   // The controller's way: its own J and dJ buffers, row blocks passed as Eigen::Ref.
   const auto robot = test::baxter_thesis();
   const auto tip = test::tip_point(robot);
@@ -116,7 +79,7 @@ TEST(ManipulabilityAllocation, ExplicitKinematicsThenGradientDoesNotAllocate) {
   manipulability::ManipulabilityWorkspace ws(3, n);
   Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.3), grad(n);
   double w = 0.0;
-  EXPECT_EQ(allocations_in([&] {
+  EXPECT_EQ(allocations_during([&] {
               kinematics::compute_forward(robot, q, kin);
               kinematics::point_jacobian(robot, kin, tip, J);
               kinematics::point_jacobian_derivatives(robot, kin, tip, dJ);
@@ -127,8 +90,8 @@ TEST(ManipulabilityAllocation, ExplicitKinematicsThenGradientDoesNotAllocate) {
   // A wider matrix than the workspace was sized for resizes it: allocations, once.
   Eigen::MatrixXd K = Eigen::MatrixXd::Random(4, 9), dK = Eigen::MatrixXd::Random(4, 81);
   Eigen::VectorXd g9(9);
-  EXPECT_GT(allocations_in([&] { manipulability::yoshikawa_with_gradient(K, dK, g9, ws); }), 0);
-  EXPECT_EQ(allocations_in([&] { manipulability::yoshikawa_with_gradient(K, dK, g9, ws); }), 0);
+  EXPECT_GT(allocations_during([&] { manipulability::yoshikawa_with_gradient(K, dK, g9, ws); }), 0);
+  EXPECT_EQ(allocations_during([&] { manipulability::yoshikawa_with_gradient(K, dK, g9, ws); }), 0);
 }
 
 }  // namespace
