@@ -4,26 +4,20 @@
 // that the seed matters), and `holotrack sweep` gives byte-identical sweep.csv and pareto.csv with --jobs 1, 2, 3.
 // A different seed changes log.csv (the comparison can see a difference).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/cli_process.hpp"
+#include "support/thesis_scenario.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+namespace test = holotrack::test;
 
 // The CSV text with every cell of the column `name` emptied.
 std::string without_column(const std::string& csv, const std::string& name) {
@@ -49,51 +43,26 @@ std::string without_column(const std::string& csv, const std::string& name) {
 class Determinism : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("holotrack_determinism_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(dir_ / "noisy.yaml") << "name: noisy\n"
-                                          "model:\n"
-                                          "  urdf: " HOLOTRACK_SOURCE_DIR
-                                          "/models/baxter/baxter_right_arm_thesis.urdf\n"
-                                          "  base_link: base\n"
-                                          "  tip_link: thesis_end_effector\n"
-                                          "start:\n"
-                                          "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
-                                          "task:\n"
-                                          "  period_s: 0.05\n"
-                                          "  duration_s: 4\n"
-                                          "  trajectory:\n"
-                                          "    type: thesis_4_9\n"
-                                          "  constraints:\n"
-                                          "    - name: elbow_plane\n"
-                                          "      link: right_lower_elbow\n"
-                                          "      offset_m: [0.05, 0, 0]\n"
-                                          "      rows: [[1, 0, 0, 0, 0, 0]]\n"
-                                          "plant:\n"
-                                          "  type: kinematic\n"
-                                          "  bandwidth_hz: 10\n"
-                                          "  substeps: 4\n"
-                                          "  latency_s: 0.01\n"
-                                          "  encoder_resolution_rad: 3.835e-4\n"
-                                          "  angle_noise_rad: 1e-3\n"
-                                          "  position_disturbance_m: 0.005\n"
-                                          "  seed: 7\n"
-                                          "methods:\n"
-                                          "  - {name: kc, type: kc, k_b: 5, k_r: 10}\n"
-                                          "  - {name: qp, type: qp, alpha_b: 0.5, alpha_r: 0.5}\n"
-                                          "  - {name: sqp, type: sqp, alpha: 0.5}\n";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  int cli(const std::string& args) {
-    const std::string command = "cd '" + dir_.string() + "' && '" HOLOTRACK_CLI_PATH "' " + args + " > /dev/null 2>&1";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ofstream(dir_ / "noisy.yaml") << test::thesis_4_5_scenario_head("noisy", "4", false) +
+                                              "plant:\n"
+                                              "  type: kinematic\n"
+                                              "  bandwidth_hz: 10\n"
+                                              "  substeps: 4\n"
+                                              "  latency_s: 0.01\n"
+                                              "  encoder_resolution_rad: 3.835e-4\n"
+                                              "  angle_noise_rad: 1e-3\n"
+                                              "  position_disturbance_m: 0.005\n"
+                                              "  seed: 7\n"
+                                              "methods:\n"
+                                              "  - {name: kc, type: kc, k_b: 5, k_r: 10}\n"
+                                              "  - {name: qp, type: qp, alpha_b: 0.5, alpha_r: 0.5}\n"
+                                              "  - {name: sqp, type: sqp, alpha: 0.5}\n";
   }
 
-  fs::path dir_;
+  int cli(const std::string& args) { return test::run_cli(dir_, args).code; }
+
+  const test::TempDirectory temp_{"holotrack_determinism_test"};
+  const fs::path dir_ = temp_.root();
 };
 
 TEST_F(Determinism, RepeatedRunsGiveByteIdenticalLogs) {
@@ -101,10 +70,10 @@ TEST_F(Determinism, RepeatedRunsGiveByteIdenticalLogs) {
   ASSERT_EQ(cli("run noisy.yaml --out b"), 0);
   ASSERT_EQ(cli("run noisy.yaml --out c --set plant.seed=8"), 0);
   for (const char* method : {"kc", "qp", "sqp"}) {
-    const std::string a = without_column(slurp(dir_ / "a" / method / "log.csv"), "solve_us");
+    const std::string a = without_column(test::read_file(dir_ / "a" / method / "log.csv"), "solve_us");
     ASSERT_GT(a.size(), 1000u) << method;
-    EXPECT_EQ(a, without_column(slurp(dir_ / "b" / method / "log.csv"), "solve_us")) << method;
-    EXPECT_NE(a, without_column(slurp(dir_ / "c" / method / "log.csv"), "solve_us"))
+    EXPECT_EQ(a, without_column(test::read_file(dir_ / "b" / method / "log.csv"), "solve_us")) << method;
+    EXPECT_NE(a, without_column(test::read_file(dir_ / "c" / method / "log.csv"), "solve_us"))
         << method << ": the seed must reach the log";
   }
 }
@@ -115,10 +84,12 @@ TEST_F(Determinism, SweepOutputsDoNotDependOnTheJobCount) {
   for (const char* jobs : {"2", "3"}) {
     const std::string out = std::string("j") + jobs;
     ASSERT_EQ(cli(sweep + "--jobs " + jobs + " --out " + out), 0);
-    EXPECT_EQ(slurp(dir_ / "j1" / "sweep.csv"), slurp(dir_ / out / "sweep.csv")) << "--jobs " << jobs;
-    EXPECT_EQ(slurp(dir_ / "j1" / "pareto.csv"), slurp(dir_ / out / "pareto.csv")) << "--jobs " << jobs;
+    EXPECT_EQ(test::read_file(dir_ / "j1" / "sweep.csv"), test::read_file(dir_ / out / "sweep.csv"))
+        << "--jobs " << jobs;
+    EXPECT_EQ(test::read_file(dir_ / "j1" / "pareto.csv"), test::read_file(dir_ / out / "pareto.csv"))
+        << "--jobs " << jobs;
   }
-  EXPECT_FALSE(slurp(dir_ / "j1" / "sweep.csv").empty());
+  EXPECT_FALSE(test::read_file(dir_ / "j1" / "sweep.csv").empty());
 }
 
 }  // namespace

@@ -19,16 +19,13 @@
 #include <thread>
 #include <vector>
 
+#include "support/cli_process.hpp"
+#include "support/thesis_scenario.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+namespace test = holotrack::test;
 
 // The child's mask of caught signals (SigCgt in /proc/<pid>/status) includes SIGINT and SIGTERM.
 bool handlers_installed(pid_t pid) {
@@ -45,38 +42,16 @@ bool handlers_installed(pid_t pid) {
 class Interrupt : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("holotrack_interrupt_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     // Thesis 4.5 on the ideal arm with the SQP (one method), long enough that a signal finds it running.
-    std::ofstream(dir_ / "long.yaml") << "name: long\n"
-                                         "model:\n"
-                                         "  urdf: " HOLOTRACK_SOURCE_DIR
-                                         "/models/baxter/baxter_right_arm_thesis.urdf\n"
-                                         "  base_link: base\n"
-                                         "  tip_link: thesis_end_effector\n"
-                                         "start:\n"
-                                         "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
-                                         "task:\n"
-                                         "  period_s: 0.05\n"
-                                         "  duration_s: 4000\n"
-                                         "  trajectory:\n"
-                                         "    type: thesis_4_9\n"
-                                         "  constraints:\n"
-                                         "    - name: elbow_plane\n"
-                                         "      link: right_lower_elbow\n"
-                                         "      offset_m: [0.05, 0, 0]\n"
-                                         "      rows: [[1, 0, 0, 0, 0, 0]]\n"
-                                         "plant:\n"
-                                         "  type: ideal\n"
-                                         "methods:\n"
-                                         "  - name: sqp\n"
-                                         "    type: sqp\n"
-                                         "  - name: kc\n"
-                                         "    type: kc\n";
+    std::ofstream(dir_ / "long.yaml") << test::thesis_4_5_scenario_head("long", "4000", false) +
+                                             "plant:\n"
+                                             "  type: ideal\n"
+                                             "methods:\n"
+                                             "  - name: sqp\n"
+                                             "    type: sqp\n"
+                                             "  - name: kc\n"
+                                             "    type: kc\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Runs the CLI in dir_; when signal > 0, sends it once the handlers are installed and `delay` has passed.
   int cli(const std::vector<std::string>& args, int signal = 0, std::chrono::milliseconds delay = {}) {
@@ -103,16 +78,17 @@ class Interrupt : public ::testing::Test {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
   }
 
-  fs::path dir_;
+  const test::TempDirectory temp_{"holotrack_interrupt_test"};
+  const fs::path dir_ = temp_.root();
 };
 
 TEST_F(Interrupt, RunStopsBetweenStepsAndWritesAValidPartialLogAndSummary) {
   for (const int signal : {SIGTERM, SIGINT}) {
     fs::remove_all(dir_ / "out");
     const int code = cli({"run", "long.yaml", "--out", "out"}, signal, std::chrono::milliseconds(300));
-    ASSERT_EQ(code, 128 + signal) << slurp(dir_ / "stderr.txt");  // 143 for SIGTERM, 130 for SIGINT
-    EXPECT_NE(slurp(dir_ / "stderr.txt").find("interrupted by"), std::string::npos);
-    const auto summary = nlohmann::json::parse(slurp(dir_ / "out" / "summary.json"));
+    ASSERT_EQ(code, 128 + signal) << test::read_file(dir_ / "stderr.txt");  // 143 for SIGTERM, 130 for SIGINT
+    EXPECT_NE(test::read_file(dir_ / "stderr.txt").find("interrupted by"), std::string::npos);
+    const auto summary = nlohmann::json::parse(test::read_file(dir_ / "out" / "summary.json"));
     EXPECT_EQ(summary["partial"], true);
     ASSERT_EQ(summary["methods"].size(), 1u) << "the second method must not start after the signal";
     const auto& method = summary["methods"][0];
@@ -122,7 +98,7 @@ TEST_F(Interrupt, RunStopsBetweenStepsAndWritesAValidPartialLogAndSummary) {
     EXPECT_GE(rows, 1);
     EXPECT_LT(rows, 80001);  // 4000 s / 0.05 s + 1 rows when complete
     // log.csv: the header and exactly the rows the summary counts, each with every field, ending in a newline.
-    const std::string log = slurp(dir_ / "out" / "sqp" / "log.csv");
+    const std::string log = test::read_file(dir_ / "out" / "sqp" / "log.csv");
     ASSERT_FALSE(log.empty());
     EXPECT_EQ(log.back(), '\n');
     std::istringstream in(log);
@@ -148,31 +124,32 @@ TEST_F(Interrupt, SweepResumesWithoutRecomputingAndMatchesAnUninterruptedSweep) 
     if (resume) args.push_back("--resume");
     return args;
   };
-  ASSERT_EQ(cli(with_out("whole", false)), 0) << slurp(dir_ / "stderr.txt");
+  ASSERT_EQ(cli(with_out("whole", false)), 0) << test::read_file(dir_ / "stderr.txt");
   EXPECT_FALSE(fs::exists(dir_ / "whole" / "sweep.journal"));  // a complete sweep leaves no journal
 
   const int code = cli(with_out("cut", false), SIGINT, std::chrono::milliseconds(100));
-  ASSERT_EQ(code, 130) << slurp(dir_ / "stderr.txt");
-  const auto status = nlohmann::json::parse(slurp(dir_ / "cut" / "sweep_status.json"));
+  ASSERT_EQ(code, 130) << test::read_file(dir_ / "stderr.txt");
+  const auto status = nlohmann::json::parse(test::read_file(dir_ / "cut" / "sweep_status.json"));
   EXPECT_EQ(status["partial"], true);
   const int done = status["runs_done"];
   EXPECT_LT(done, 101);
   ASSERT_TRUE(fs::exists(dir_ / "cut" / "sweep.journal"));
 
-  ASSERT_EQ(cli(with_out("cut", true)), 0) << slurp(dir_ / "stderr.txt");
-  const auto resumed = nlohmann::json::parse(slurp(dir_ / "cut" / "sweep_status.json"));
+  ASSERT_EQ(cli(with_out("cut", true)), 0) << test::read_file(dir_ / "stderr.txt");
+  const auto resumed = nlohmann::json::parse(test::read_file(dir_ / "cut" / "sweep_status.json"));
   EXPECT_EQ(resumed["partial"], false);
   EXPECT_EQ(resumed["runs_total"], 101);
   EXPECT_EQ(resumed["runs_resumed"], done);  // the finished runs were read back, not recomputed
-  EXPECT_EQ(slurp(dir_ / "cut" / "sweep.csv"), slurp(dir_ / "whole" / "sweep.csv"));
-  EXPECT_EQ(slurp(dir_ / "cut" / "pareto.csv"), slurp(dir_ / "whole" / "pareto.csv"));
+  EXPECT_EQ(test::read_file(dir_ / "cut" / "sweep.csv"), test::read_file(dir_ / "whole" / "sweep.csv"));
+  EXPECT_EQ(test::read_file(dir_ / "cut" / "pareto.csv"), test::read_file(dir_ / "whole" / "pareto.csv"));
 
   // A journal of another sweep is refused, naming the file.
   ASSERT_EQ(cli(with_out("cut2", false), SIGINT, std::chrono::milliseconds(200)), 130);
   auto other = with_out("cut2", true);
   other[5] = "0:0.1:1";
   EXPECT_EQ(cli(other), 2);
-  EXPECT_NE(slurp(dir_ / "stderr.txt").find("sweep.journal"), std::string::npos) << slurp(dir_ / "stderr.txt");
+  EXPECT_NE(test::read_file(dir_ / "stderr.txt").find("sweep.journal"), std::string::npos)
+      << test::read_file(dir_ / "stderr.txt");
 }
 
 }  // namespace

@@ -1,8 +1,6 @@
 // `holotrack run` as a subprocess on a short scenario: the files it writes, their schema, summary.json against an
 // independent recomputation from log.csv, the flags, and the exit codes.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,85 +11,25 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli_process.hpp"
+#include "support/thesis_scenario.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+namespace test = holotrack::test;
 
 class RunCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("holotrack_run_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     if (cli("run --help").code != 0) GTEST_SKIP() << "the CLI does not register `run` yet";
-    write_scenario();
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result cli(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = std::string("cd '") + dir_.string() + "' && '" + HOLOTRACK_CLI_PATH + "' " + args +
-                                " > '" + out.string() + "' 2> '" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    std::ofstream(dir_ / "short.yaml") << test::short_imperfect_scenario("short");
   }
 
-  // Thesis 4.5 shortened to 2 s on an imperfect arm; the QP at its own period (thesis 4.2 ran it at 0.012 s).
-  void write_scenario() {
-    std::ofstream(dir_ / "short.yaml") << "name: short\n"
-                                          "model:\n"
-                                          "  urdf: " HOLOTRACK_SOURCE_DIR
-                                          "/models/baxter/baxter_right_arm_thesis.urdf\n"
-                                          "  base_link: base\n"
-                                          "  tip_link: thesis_end_effector\n"
-                                          "start:\n"
-                                          "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
-                                          "task:\n"
-                                          "  period_s: 0.05\n"
-                                          "  duration_s: 2\n"
-                                          "  position_only: true\n"
-                                          "  trajectory:\n"
-                                          "    type: thesis_4_9\n"
-                                          "  constraints:\n"
-                                          "    - name: elbow_plane\n"
-                                          "      link: right_lower_elbow\n"
-                                          "      offset_m: [0.05, 0, 0]\n"
-                                          "      rows: [[1, 0, 0, 0, 0, 0]]\n"
-                                          "plant:\n"
-                                          "  type: kinematic\n"
-                                          "  bandwidth_hz: 10\n"
-                                          "  substeps: 4\n"
-                                          "  latency_s: 0.05\n"
-                                          "  encoder_resolution_rad: 3.835e-4\n"
-                                          "  position_disturbance_m: 0.005\n"
-                                          "  seed: 3\n"
-                                          "methods:\n"
-                                          "  - name: kc\n"
-                                          "    type: kc\n"
-                                          "    k_b: 5\n"
-                                          "    k_r: 10\n"
-                                          "  - name: qp\n"
-                                          "    type: qp\n"
-                                          "    period_s: 0.025\n"
-                                          "  - name: sqp\n"
-                                          "    type: sqp\n"
-                                          "    alpha: 0.5\n";
-  }
+  test::ProcessResult cli(const std::string& args) { return test::run_cli(dir_, args); }
 
-  fs::path dir_;
+  const test::TempDirectory temp_{"holotrack_run_test"};
+  const fs::path dir_ = temp_.root();
 };
 
 struct Csv {
@@ -135,10 +73,10 @@ double trapezoid(const std::vector<double>& t, const std::vector<double>& f) {
 }
 
 TEST_F(RunCommand, WritesLogsAndASummaryThatTheLogsReproduce) {
-  const Result r = cli("run short.yaml --out results");
+  const test::ProcessResult r = cli("run short.yaml --out results");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* label : {"kc", "qp", "sqp"}) EXPECT_NE(r.out.find(label), std::string::npos) << r.out;
-  const nlohmann::json summary = nlohmann::json::parse(slurp(dir_ / "results" / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir_ / "results" / "summary.json"));
   EXPECT_EQ(summary["scenario"]["name"], "short");
   EXPECT_EQ(summary["plant"]["kind"], "kinematic");
   EXPECT_EQ(summary["duration_s"], 2.0);
@@ -211,11 +149,11 @@ TEST_F(RunCommand, WritesLogsAndASummaryThatTheLogsReproduce) {
 }
 
 TEST_F(RunCommand, FlagsSelectMethodsAndOverrideSettings) {
-  const Result r = cli("run short.yaml --method sqp --alpha 0.3 --epsilon 0.25 --plant ideal --out sel");
+  const test::ProcessResult r = cli("run short.yaml --method sqp --alpha 0.3 --epsilon 0.25 --plant ideal --out sel");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "sel" / "sqp" / "log.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "sel" / "kc"));
-  const nlohmann::json summary = nlohmann::json::parse(slurp(dir_ / "sel" / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir_ / "sel" / "summary.json"));
   ASSERT_EQ(summary["methods"].size(), 1u);
   EXPECT_EQ(summary["methods"][0]["settings"]["alpha"], 0.3);
   EXPECT_EQ(summary["methods"][0]["settings"]["epsilon_radps"], 0.25);
@@ -225,7 +163,7 @@ TEST_F(RunCommand, FlagsSelectMethodsAndOverrideSettings) {
   EXPECT_EQ(log.column("theta_3"), log.column("theta_meas_3"));
   for (const double d : log.column("d_y")) EXPECT_EQ(d, 0.0);
   // --set reaches the loader; the default output directory is out/<name>.
-  const Result s = cli("run short.yaml --method kc --set task.duration_s=1");
+  const test::ProcessResult s = cli("run short.yaml --method kc --set task.duration_s=1");
   ASSERT_EQ(s.code, 0) << s.err;
   EXPECT_EQ(read_csv(dir_ / "out" / "short" / "kc" / "log.csv").rows.size(), 21u);
 }
@@ -234,7 +172,7 @@ TEST_F(RunCommand, UserErrorsExitWithTwoAndOneLine) {
   for (const std::string args : {"run short.yaml --method nope", "run missing.yaml", "run short.yaml --alpha 2",
                                  "run short.yaml --method kc --alpha 0.5", "run short.yaml --plant gazebo",
                                  "run short.yaml --set task.period_s=-1"}) {
-    const Result r = cli(args);
+    const test::ProcessResult r = cli(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_EQ(r.err.rfind("holotrack: ", 0), 0u) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;

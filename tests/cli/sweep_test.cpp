@@ -1,8 +1,6 @@
 // `holotrack sweep` as a subprocess: sweep.csv's rows, pareto.csv against a brute-force dominance check over
 // sweep.csv, results independent of --jobs, and the exit codes.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -10,16 +8,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/cli_process.hpp"
+#include "support/thesis_scenario.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+namespace test = holotrack::test;
 
 struct Table {
   std::vector<std::string> header;
@@ -49,57 +44,30 @@ Table parse(const std::string& text) {
 class SweepCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("holotrack_sweep_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     if (cli("sweep --help") != 0) GTEST_SKIP() << "the CLI does not register `sweep` yet";
     // Thesis 4.5 shortened to 1.5 s, on an arm with the Baxter's +-5 mm accuracy offset.
-    std::ofstream(dir_ / "short.yaml") << "name: short\n"
-                                          "model:\n"
-                                          "  urdf: " HOLOTRACK_SOURCE_DIR
-                                          "/models/baxter/baxter_right_arm_thesis.urdf\n"
-                                          "  base_link: base\n"
-                                          "  tip_link: thesis_end_effector\n"
-                                          "start:\n"
-                                          "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
-                                          "task:\n"
-                                          "  period_s: 0.05\n"
-                                          "  duration_s: 1.5\n"
-                                          "  trajectory:\n"
-                                          "    type: thesis_4_9\n"
-                                          "  constraints:\n"
-                                          "    - name: elbow_plane\n"
-                                          "      link: right_lower_elbow\n"
-                                          "      offset_m: [0.05, 0, 0]\n"
-                                          "      rows: [[1, 0, 0, 0, 0, 0]]\n"
-                                          "plant:\n"
-                                          "  type: kinematic\n"
-                                          "  position_disturbance_m: 0.005\n"
-                                          "methods:\n"
-                                          "  - name: kc\n"
-                                          "    type: kc\n"
-                                          "  - name: sqp\n"
-                                          "    type: sqp\n";
+    std::ofstream(dir_ / "short.yaml") << test::thesis_4_5_scenario_head("short", "1.5", false) +
+                                              "plant:\n"
+                                              "  type: kinematic\n"
+                                              "  position_disturbance_m: 0.005\n"
+                                              "methods:\n"
+                                              "  - name: kc\n"
+                                              "    type: kc\n"
+                                              "  - name: sqp\n"
+                                              "    type: sqp\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
-  int cli(const std::string& args) {
-    const std::string command = std::string("cd '") + dir_.string() + "' && '" + HOLOTRACK_CLI_PATH + "' " + args +
-                                " > '" + (dir_ / "stdout.txt").string() + "' 2> '" + (dir_ / "stderr.txt").string() +
-                                "'";
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string err() const { return slurp(dir_ / "stderr.txt"); }
+  int cli(const std::string& args) { return test::run_cli(dir_, args).code; }
+  std::string err() const { return test::read_file(dir_ / "stderr.txt"); }
 
-  fs::path dir_;
+  const test::TempDirectory temp_{"holotrack_sweep_test"};
+  const fs::path dir_ = temp_.root();
 };
 
 TEST_F(SweepCommand, ParetoCsvIsTheNonDominatedFeasibleSetOfSweepCsv) {
   ASSERT_EQ(cli("sweep short.yaml --alpha 0:0.25:1 --kb 0,100 --kr 0,10 --jobs 2 --out two"), 0) << err();
-  const Table sweep = parse(slurp(dir_ / "two" / "sweep.csv"));
-  const Table pareto = parse(slurp(dir_ / "two" / "pareto.csv"));
+  const Table sweep = parse(test::read_file(dir_ / "two" / "sweep.csv"));
+  const Table pareto = parse(test::read_file(dir_ / "two" / "pareto.csv"));
   ASSERT_EQ(sweep.rows.size(), 5u + 4u);  // 5 alphas for the sqp block, 2 x 2 gains for the kc block
   for (const char* name : {"label", "kind", "alpha", "k_b", "k_r", "W_b", "W_r", "ise_x", "iae_y", "itae_z", "itse_x",
                            "l2_y", "max_abs_error_m", "max_abs_vc_error", "feasible", "n_solved", "n_infeasible"})
@@ -134,17 +102,17 @@ TEST_F(SweepCommand, ParetoCsvIsTheNonDominatedFeasibleSetOfSweepCsv) {
 
   // One thread gives the same files byte for byte (no timing in them).
   ASSERT_EQ(cli("sweep short.yaml --alpha 0:0.25:1 --kb 0,100 --kr 0,10 --jobs 1 --out one"), 0) << err();
-  EXPECT_EQ(slurp(dir_ / "one" / "sweep.csv"), slurp(dir_ / "two" / "sweep.csv"));
-  EXPECT_EQ(slurp(dir_ / "one" / "pareto.csv"), slurp(dir_ / "two" / "pareto.csv"));
+  EXPECT_EQ(test::read_file(dir_ / "one" / "sweep.csv"), test::read_file(dir_ / "two" / "sweep.csv"));
+  EXPECT_EQ(test::read_file(dir_ / "one" / "pareto.csv"), test::read_file(dir_ / "two" / "pareto.csv"));
 }
 
 TEST_F(SweepCommand, FeasibilityBoundDecidesWhichRunsCount) {
   // A bound no run meets leaves every row infeasible and the Pareto file with its header only.
   ASSERT_EQ(cli("sweep short.yaml --method kc --kb 0,100 --feasible-error-mm 1e-9 --out strict"), 0) << err();
-  const Table sweep = parse(slurp(dir_ / "strict" / "sweep.csv"));
+  const Table sweep = parse(test::read_file(dir_ / "strict" / "sweep.csv"));
   ASSERT_EQ(sweep.rows.size(), 2u);
   for (const auto& r : sweep.rows) EXPECT_EQ(r[sweep.col("feasible")], "0");
-  EXPECT_TRUE(parse(slurp(dir_ / "strict" / "pareto.csv")).rows.empty());
+  EXPECT_TRUE(parse(test::read_file(dir_ / "strict" / "pareto.csv")).rows.empty());
 }
 
 TEST_F(SweepCommand, UserErrorsExitWithTwo) {
