@@ -3,8 +3,6 @@
 // equal pareto.csv as parsed here, `holotrack report DIR` reproduces the page from the files, the figure code
 // tolerates absent and extra log columns, and a machine without matplotlib still gets its run.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -12,25 +10,18 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
+
+#include "support/cli_process.hpp"
+#include "support/thesis_scenario.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+namespace test = holotrack::test;
 
 std::string environment_or(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
@@ -39,18 +30,6 @@ std::string environment_or(const char* name, const std::string& fallback) {
 
 std::string python() { return environment_or("HOLOTRACK_PYTHON", "/usr/bin/python3"); }
 std::string chromium() { return environment_or("HOLOTRACK_CHROMIUM", "/usr/bin/chromium"); }
-
-Result shell(const fs::path& cwd, const std::string& command) {
-  const fs::path out = cwd / "stdout.txt", err = cwd / "stderr.txt";
-  const std::string line =
-      "cd '" + cwd.string() + "' && " + command + " > '" + out.string() + "' 2> '" + err.string() + "'";
-  const int status = std::system(line.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
-
-Result cli(const fs::path& cwd, const std::string& args) {
-  return shell(cwd, std::string("'") + HOLOTRACK_CLI_PATH + "' " + args);
-}
 
 // CSV as holotrack writes it (no quoting); empty fields, trailing ones included, are kept.
 struct Csv {
@@ -99,47 +78,6 @@ bool is_number(const std::string& text, double& value) {
   return end == text.c_str() + text.size();
 }
 
-// Thesis 4.5 shortened to 2 s on an imperfect arm, one block of each method (the figures overlay three).
-const char* kScenario =
-    "name: report_short\n"
-    "description: \"a short scleronomic run for the report test\"\n"
-    "model:\n"
-    "  urdf: " HOLOTRACK_SOURCE_DIR "/models/baxter/baxter_right_arm_thesis.urdf\n"
-    "  base_link: base\n"
-    "  tip_link: thesis_end_effector\n"
-    "start:\n"
-    "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
-    "task:\n"
-    "  period_s: 0.05\n"
-    "  duration_s: 2\n"
-    "  position_only: true\n"
-    "  trajectory:\n"
-    "    type: thesis_4_9\n"
-    "  constraints:\n"
-    "    - name: elbow_plane\n"
-    "      link: right_lower_elbow\n"
-    "      offset_m: [0.05, 0, 0]\n"
-    "      rows: [[1, 0, 0, 0, 0, 0]]\n"
-    "plant:\n"
-    "  type: kinematic\n"
-    "  bandwidth_hz: 10\n"
-    "  substeps: 4\n"
-    "  latency_s: 0.05\n"
-    "  encoder_resolution_rad: 3.835e-4\n"
-    "  position_disturbance_m: 0.005\n"
-    "  seed: 3\n"
-    "methods:\n"
-    "  - name: kc\n"
-    "    type: kc\n"
-    "    k_b: 5\n"
-    "    k_r: 10\n"
-    "  - name: qp\n"
-    "    type: qp\n"
-    "    period_s: 0.025\n"
-    "  - name: sqp\n"
-    "    type: sqp\n"
-    "    alpha: 0.5\n";
-
 constexpr int kMethods = 3, kJoints = 7;
 
 const std::vector<std::string> kRunFigures = {"path_3d",        "tracking_error", "constraint_velocity",
@@ -150,18 +88,19 @@ class Report : public ::testing::Test {
  protected:
   // One run and one sweep into the same directory, shared by the tests (each writes its report at the end).
   static void SetUpTestSuite() {
-    root_ = fs::temp_directory_path() / ("holotrack_report_test_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-    std::ofstream(root_ / "short.yaml") << kScenario;
+    // Thesis 4.5 shortened to 2 s on an imperfect arm, one block of each method (the figures overlay three).
+    temp_.emplace("holotrack_report_test");
+    root_ = temp_->root();
+    temp_->write("short.yaml",
+                 test::short_imperfect_scenario("report_short", "\"a short scleronomic run for the report test\""));
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static void TearDownTestSuite() { temp_.reset(); }
 
   // The shared run + sweep (ctest runs each test in its own process: only the tests that need it pay for it).
   static bool outputs() {
     if (run_.code < 0) {
-      run_ = cli(root_, "run short.yaml --out both");
-      sweep_ = cli(root_, "sweep short.yaml --alpha 0:0.125:1 --kb 0,50 --kr 0,10 --jobs 2 --out both");
+      run_ = test::run_cli(root_, "run short.yaml --out both");
+      sweep_ = test::run_cli(root_, "sweep short.yaml --alpha 0:0.125:1 --kb 0,50 --kr 0,10 --jobs 2 --out both");
     }
     EXPECT_EQ(run_.code, 0) << run_.err;
     EXPECT_EQ(sweep_.code, 0) << sweep_.err;
@@ -173,19 +112,21 @@ class Report : public ::testing::Test {
     std::string command = "'";
     command.append(python()).append("' '" HOLOTRACK_SOURCE_DIR "/tests/report/report_in_browser.py' '");
     command.append(report.string()).append("'");
-    const Result r = shell(root_, command);
+    const test::ProcessResult r = test::run_shell(root_, command);
     EXPECT_EQ(r.code, 0) << "the browser harness failed (packages chromium, chromium-driver, python3-selenium, "
                             "python3-pil):\n"
                          << r.err;
     return r.code == 0 ? json::parse(r.out) : json{};
   }
 
+  static std::optional<test::TempDirectory> temp_;
   static fs::path root_;
-  static Result run_, sweep_;
+  static test::ProcessResult run_, sweep_;
 };
 
+std::optional<test::TempDirectory> Report::temp_;
 fs::path Report::root_;
-Result Report::run_, Report::sweep_;
+test::ProcessResult Report::run_, Report::sweep_;
 
 #define SKIP_WITHOUT_CHROMIUM()                                                           \
   do {                                                                                    \
@@ -224,7 +165,7 @@ TEST_F(Report, RunAndSweepWriteFiguresAndAPage) {
   names.push_back("pareto_scatter");
   for (const auto& name : names)
     for (const char* ext : {".png", ".svg"}) {
-      const std::string bytes = slurp(dir / "figures" / (name + ext));
+      const std::string bytes = test::read_file(dir / "figures" / (name + ext));
       ASSERT_GT(bytes.size(), 1000u) << name << ext;
       if (std::string(ext) == ".png") {
         EXPECT_EQ(bytes.compare(1, 3, "PNG"), 0) << name;
@@ -232,7 +173,7 @@ TEST_F(Report, RunAndSweepWriteFiguresAndAPage) {
         EXPECT_NE(bytes.find("<svg"), std::string::npos) << name;
       }
     }
-  const std::string page = slurp(dir / "report.html");
+  const std::string page = test::read_file(dir / "report.html");
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(page.find("</html>"), std::string::npos);
   // Self-contained: no external script, style sheet or image.
@@ -265,7 +206,7 @@ TEST_F(Report, EveryFigureRendersWithDataInChromium) {
     expect_rendered(*f, count);
   }
   // Solve time: one series per method, plus the marks of steps not 'solved' of the methods that have some.
-  const json summary = json::parse(slurp(root_ / "both" / "summary.json"));
+  const json summary = json::parse(test::read_file(root_ / "both" / "summary.json"));
   int unsolved_series = 0;
   for (const auto& m : summary["methods"]) unsolved_series += m["status_counts"]["solved"] != m["rows"] ? 1 : 0;
   expect_rendered(*figure(page, "solve_time"), kMethods + unsolved_series);
@@ -357,15 +298,15 @@ TEST_F(Report, ReportCommandReproducesThePageFromTheFiles) {
   ASSERT_TRUE(outputs());
   const fs::path dir = root_ / "both";
   std::map<std::string, std::string> before;
-  before["report.html"] = slurp(dir / "report.html");
+  before["report.html"] = test::read_file(dir / "report.html");
   for (const auto& e : fs::directory_iterator(dir / "figures")) before["figures/" + e.path().filename().string()] =
-      slurp(e.path());
+      test::read_file(e.path());
   ASSERT_GE(before.size(), 1u + 2u * (kRunFigures.size() + 1));
   fs::remove(dir / "report.html");
   fs::remove_all(dir / "figures");
-  const Result r = cli(root_, "report both");
+  const test::ProcessResult r = test::run_cli(root_, "report both");
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const auto& [name, bytes] : before) EXPECT_EQ(slurp(dir / name), bytes) << name;  // byte for byte
+  for (const auto& [name, bytes] : before) EXPECT_EQ(test::read_file(dir / name), bytes) << name;  // byte for byte
 }
 
 // Another version of the log may lack columns and add others: the figures of absent columns are left out, and
@@ -376,7 +317,7 @@ TEST_F(Report, PlotsWhatTheLogsHold) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy_file(root_ / "both" / "summary.json", dir / "summary.json");
-  const json summary = json::parse(slurp(dir / "summary.json"));
+  const json summary = json::parse(test::read_file(dir / "summary.json"));
   for (const auto& m : summary["methods"]) {
     const fs::path log = root_ / "both" / m["log"].get<std::string>();
     Csv csv = read_csv(log);
@@ -401,7 +342,7 @@ TEST_F(Report, PlotsWhatTheLogsHold) {
   // A figure of an earlier report that this directory no longer supports is removed with its page entry.
   fs::create_directories(dir / "figures");
   fs::copy_file(root_ / "both" / "figures" / "manipulability.png", dir / "figures" / "manipulability.png");
-  const Result r = cli(root_, "report columns");
+  const test::ProcessResult r = test::run_cli(root_, "report columns");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir / "figures" / "manipulability.png"));
   EXPECT_FALSE(fs::exists(dir / "figures" / "pareto_scatter.png"));  // no sweep here
@@ -420,14 +361,15 @@ TEST_F(Report, PlotsWhatTheLogsHold) {
 // fails with the reason; --no-report draws nothing.
 TEST_F(Report, RunSucceedsWithAWarningWhenThePlottingLibraryIsMissing) {
   const std::string missing = "HOLOTRACK_PYTHON=/nonexistent/python3 ";
-  const Result r = shell(root_, missing + "'" + HOLOTRACK_CLI_PATH + "' run short.yaml --method kc --out nolib");
+  const test::ProcessResult r =
+      test::run_shell(root_, missing + "'" + HOLOTRACK_CLI_PATH + "' run short.yaml --method kc --out nolib");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(root_ / "nolib" / "summary.json"));
   EXPECT_FALSE(fs::exists(root_ / "nolib" / "report.html"));
   EXPECT_NE(r.err.find("holotrack: warning: no report.html written: cannot run /nonexistent/python3"),
             std::string::npos)
       << r.err;
-  const Result again = shell(root_, missing + "'" + HOLOTRACK_CLI_PATH + "' report nolib");
+  const test::ProcessResult again = test::run_shell(root_, missing + "'" + HOLOTRACK_CLI_PATH + "' report nolib");
   EXPECT_EQ(again.code, 2);
   EXPECT_NE(again.err.find("no report written"), std::string::npos) << again.err;
 
@@ -436,15 +378,16 @@ TEST_F(Report, RunSucceedsWithAWarningWhenThePlottingLibraryIsMissing) {
   std::ofstream(fake) << "#!/bin/sh\nexec '" << python() << "' -c 'import sys; sys.modules[\"matplotlib\"] = None; "
                       << "sys.argv = sys.argv[1:]; exec(open(sys.argv[0]).read())' \"$@\"\n";
   fs::permissions(fake, fs::perms::owner_all);
-  const Result nolib = shell(root_, "HOLOTRACK_PYTHON='" + fake.string() + "' '" + HOLOTRACK_CLI_PATH + "' report nolib");
+  const test::ProcessResult nolib =
+      test::run_shell(root_, "HOLOTRACK_PYTHON='" + fake.string() + "' '" + HOLOTRACK_CLI_PATH + "' report nolib");
   EXPECT_EQ(nolib.code, 2);
   EXPECT_NE(nolib.err.find("python3-matplotlib"), std::string::npos) << nolib.err;
 
-  const Result quiet = cli(root_, "run short.yaml --method kc --no-report --out quiet");
+  const test::ProcessResult quiet = test::run_cli(root_, "run short.yaml --method kc --no-report --out quiet");
   ASSERT_EQ(quiet.code, 0) << quiet.err;
   EXPECT_FALSE(fs::exists(root_ / "quiet" / "report.html"));
   EXPECT_FALSE(fs::exists(root_ / "quiet" / "figures"));
-  EXPECT_EQ(cli(root_, "report missing_directory").code, 2);
+  EXPECT_EQ(test::run_cli(root_, "report missing_directory").code, 2);
 }
 
 }  // namespace
