@@ -1,14 +1,16 @@
 #pragma once
-// Scenario texts written to a private temporary folder, and where their lines are (for the io tests).
+// Scenario texts written to a private temporary folder (tests/support/cli_process.hpp), and where their lines
+// are (for the io tests).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "support/cli_process.hpp"
 #include "support/models.hpp"
+#include "support/thesis_scenario.hpp"
 
 namespace holotrack::test {
 
@@ -16,25 +18,7 @@ inline std::string thesis_urdf() { return model_path("baxter/baxter_right_arm_th
 
 // A valid scenario: Table 4.2 start, eq 4.9, the thesis' elbow constraint, one KC and one SQP block.
 inline std::string base_scenario() {
-  return "name: base\n"
-         "description: a test scenario\n"
-         "model:\n"
-         "  urdf: " + thesis_urdf() + "\n"
-         "  base_link: base\n"
-         "  tip_link: thesis_end_effector\n"
-         "start:\n"
-         "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
-         "task:\n"
-         "  period_s: 0.05\n"
-         "  duration_s: 40\n"
-         "  position_only: true\n"
-         "  trajectory:\n"
-         "    type: thesis_4_9\n"
-         "  constraints:\n"
-         "    - name: elbow_plane\n"
-         "      link: right_lower_elbow\n"
-         "      offset_m: [0.05, 0, 0]\n"
-         "      rows: [[1, 0, 0, 0, 0, 0]]\n"
+  return thesis_4_5_scenario_head("base", "40", true, "a test scenario") +
          "methods:\n"
          "  - name: kc\n"
          "    type: kc\n"
@@ -45,31 +29,7 @@ inline std::string base_scenario() {
 }
 
 // A folder of its own under the system's temporary folder, removed with its files at the end of the test.
-class TempFolder {
- public:
-  TempFolder() {
-    static int count = 0;
-    path_ = std::filesystem::temp_directory_path() /
-            ("holotrack_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(++count));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-
-  std::string write(const std::string& name, const std::string& text) const {
-    const auto file = path_ / name;
-    std::ofstream(file) << text;
-    return file.string();
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using TempFolder = TempDirectory;
 
 // 1-based number of the first line of text containing needle (0, and a test failure, when none does).
 inline int line_of(const std::string& text, const std::string& needle) {
