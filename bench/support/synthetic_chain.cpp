@@ -69,19 +69,4 @@ task::TrackingProblem synthetic_problem(int n, int m, ConstraintLayout layout, d
   return p;
 }
 
-std::vector<LoopState> record_loop(control::Controller& controller, const task::TrackingProblem& problem,
-                                   const Eigen::VectorXd& start, int steps) {
-  std::vector<LoopState> states;
-  Eigen::VectorXd theta = start, u = Eigen::VectorXd::Zero(problem.dof());
-  control::Command cmd(problem.dof());
-  for (int k = 0; k < steps; ++k) {
-    const double t = k * problem.period_s;
-    states.push_back({theta, t, u});
-    controller.step(theta, t, u, cmd);
-    u = cmd.u;
-    theta += u * problem.period_s;
-  }
-  return states;
-}
-
 }  // namespace holotrack::bench

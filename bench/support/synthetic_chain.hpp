@@ -26,8 +26,4 @@ enum class ConstraintLayout {
 // along x of their links, v_d = 0, and the eq 4.9 sinusoid (amplitudes 15, 45, 30 mm) about the start tip.
 task::TrackingProblem synthetic_problem(int n, int m, ConstraintLayout layout, double period_s = 0.05);
 
-// The states (theta, t, u_prev) of `steps` periods of `controller` in the ideal plant (theta += u T) from `start`.
-std::vector<LoopState> record_loop(control::Controller& controller, const task::TrackingProblem& problem,
-                                   const Eigen::VectorXd& start, int steps);
-
 }  // namespace holotrack::bench

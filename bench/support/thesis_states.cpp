@@ -31,12 +31,10 @@ task::TrackingProblem thesis_4_5_problem(double period_s) {
   return p;
 }
 
-std::vector<LoopState> record_states(control::Controller& controller, const task::TrackingProblem& problem, int steps) {
-  using std::numbers::pi;
+std::vector<LoopState> record_loop(control::Controller& controller, const task::TrackingProblem& problem,
+                                   const Eigen::VectorXd& start, int steps) {
   std::vector<LoopState> states;
-  Eigen::VectorXd theta(7);
-  theta << pi / 6, -pi / 6, pi / 3, pi / 4, -pi / 3, pi / 4, 0.0;
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(problem.dof());
+  Eigen::VectorXd theta = start, u = Eigen::VectorXd::Zero(problem.dof());
   control::Command cmd(problem.dof());
   for (int k = 0; k < steps; ++k) {
     const double t = k * problem.period_s;
@@ -46,6 +44,13 @@ std::vector<LoopState> record_states(control::Controller& controller, const task
     theta += u * problem.period_s;
   }
   return states;
+}
+
+std::vector<LoopState> record_states(control::Controller& controller, const task::TrackingProblem& problem, int steps) {
+  using std::numbers::pi;
+  Eigen::VectorXd start(7);
+  start << pi / 6, -pi / 6, pi / 3, pi / 4, -pi / 3, pi / 4, 0.0;  // Table 4.2
+  return record_loop(controller, problem, start, steps);
 }
 
 }  // namespace holotrack::bench

@@ -19,5 +19,8 @@ struct LoopState {
 task::TrackingProblem thesis_4_5_problem(double period_s = 0.05);
 // Runs `controller` for `steps` periods in the ideal plant from Table 4.2's start.
 std::vector<LoopState> record_states(control::Controller& controller, const task::TrackingProblem& problem, int steps);
+// The states (theta, t, u_prev) of `steps` periods of `controller` in the ideal plant (theta += u T) from `start`.
+std::vector<LoopState> record_loop(control::Controller& controller, const task::TrackingProblem& problem,
+                                   const Eigen::VectorXd& start, int steps);
 
 }  // namespace holotrack::bench

@@ -10,21 +10,11 @@
 
 namespace holotrack::ros_nodes {
 
-namespace {
-
-std::vector<std::string> joint_names(const model::Robot& robot) {
-  std::vector<std::string> names;
-  for (int i = 0; i < robot.dof(); ++i) names.push_back(robot.joint(i).name);
-  return names;
-}
-
-}  // namespace
-
 ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : setup_(load_scenario_method(private_nh.param<std::string>("scenario", ""),
                                   private_nh.param<std::string>("method", ""),
                                   private_nh.param<std::string>("set", ""))),
-      state_(joint_names(*setup_.problem.robot)) {
+      state_(setup_.problem.robot->joint_names()) {
   const task::TrackingProblem& problem = setup_.problem;
   const int n = problem.dof();
   controller_ = control::make_controller(problem, setup_.method);

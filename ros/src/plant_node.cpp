@@ -9,21 +9,11 @@
 
 namespace holotrack::ros_nodes {
 
-namespace {
-
-std::vector<std::string> joint_names(const model::Robot& robot) {
-  std::vector<std::string> names;
-  for (int i = 0; i < robot.dof(); ++i) names.push_back(robot.joint(i).name);
-  return names;
-}
-
-}  // namespace
-
 PlantNode::PlantNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
     : setup_(load_scenario_method(private_nh.param<std::string>("scenario", ""),
                                   private_nh.param<std::string>("method", ""),
                                   private_nh.param<std::string>("set", ""))),
-      command_(joint_names(*setup_.problem.robot)) {
+      command_(setup_.problem.robot->joint_names()) {
   rate_hz_ = private_nh.param("rate_hz", rate_hz_);
   if (!(rate_hz_ > 0.0) || !std::isfinite(rate_hz_))
     throw Error({"", 0, "~rate_hz"}, "expected a rate > 0 Hz, got " + std::to_string(rate_hz_));

@@ -82,4 +82,10 @@ int Robot::joint_index(const std::string& joint_name) const {
   return -1;
 }
 
+std::vector<std::string> Robot::joint_names() const {
+  std::vector<std::string> names;
+  for (const auto& j : joints_) names.push_back(j.name);
+  return names;
+}
+
 }  // namespace holotrack::model

@@ -65,7 +65,7 @@ Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, doubl
   log.plant = plant_->name();
   log.period_s = period_s_;
   const model::Robot& robot = *problem_->robot;
-  for (int i = 0; i < n_; ++i) log.joint_names.push_back(robot.joint(i).name);
+  log.joint_names = robot.joint_names();
   log.velocity_max = robot.limits().velocity_max;
   return log;
 }

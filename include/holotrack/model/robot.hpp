@@ -50,6 +50,7 @@ class Robot {
   int dof() const { return static_cast<int>(joints_.size()); }
   const std::vector<Joint>& joints() const { return joints_; }
   const Joint& joint(int i) const { return joints_[static_cast<std::size_t>(i)]; }
+  std::vector<std::string> joint_names() const;  // in chain order (allocates)
   const JointLimits& limits() const { return limits_; }
   const std::vector<LinkPlacement>& links() const { return links_; }
   const std::string& base_link() const { return links_.front().link; }
