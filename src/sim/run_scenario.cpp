@@ -3,34 +3,39 @@
 #include "holotrack/sim/run.hpp"
 
 namespace holotrack::sim {
+namespace {
+
+// What both simulated plants share: the velocity-loop bandwidth and the measurement model (latency, encoder,
+// noise, tip offset, seed).
+template <class PlantSettings>
+PlantSettings with_measurement(const io::PlantSpec& spec) {
+  PlantSettings settings;
+  settings.bandwidth_hz = spec.bandwidth_hz;
+  settings.latency_s = spec.latency_s;
+  settings.encoder_resolution_rad = spec.encoder_resolution_rad;
+  settings.angle_noise_rad = spec.angle_noise_rad;
+  settings.position_disturbance_m = spec.position_disturbance_m;
+  settings.seed = spec.seed;
+  return settings;
+}
+
+}  // namespace
 
 std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
   switch (spec.kind) {
     case io::PlantKind::Ideal:
       return std::make_unique<IdealPlant>(robot.dof());
     case io::PlantKind::Kinematic: {
-      KinematicPlantSettings settings;
-      settings.bandwidth_hz = spec.bandwidth_hz;
+      auto settings = with_measurement<KinematicPlantSettings>(spec);
       settings.substeps = spec.substeps;
-      settings.latency_s = spec.latency_s;
-      settings.encoder_resolution_rad = spec.encoder_resolution_rad;
-      settings.angle_noise_rad = spec.angle_noise_rad;
-      settings.position_disturbance_m = spec.position_disturbance_m;
-      settings.seed = spec.seed;
       return std::make_unique<KinematicPlant>(robot.limits(), settings, period_s);
     }
     case io::PlantKind::Mujoco: {
-      MujocoPlantSettings settings;
+      auto settings = with_measurement<MujocoPlantSettings>(spec);
       settings.mjcf_path = spec.mjcf_path;
       settings.timestep_s = spec.timestep_s;
-      settings.bandwidth_hz = spec.bandwidth_hz;
       settings.kv = spec.kv;
       settings.gravity_compensation = spec.gravity_compensation;
-      settings.latency_s = spec.latency_s;
-      settings.encoder_resolution_rad = spec.encoder_resolution_rad;
-      settings.angle_noise_rad = spec.angle_noise_rad;
-      settings.position_disturbance_m = spec.position_disturbance_m;
-      settings.seed = spec.seed;
       return std::make_unique<MujocoPlant>(robot, settings, period_s);
     }
   }

@@ -119,41 +119,47 @@ Eigen::Vector3d omega_from_rotations(const Eigen::Matrix3d& plus, const Eigen::M
   return aa.angle() * aa.axis() / (2.0 * h);
 }
 
+Matrix6X jacobian_at(const Case& c) {
+  Workspace ws(*c.robot);
+  Matrix6X J(6, c.robot->dof());
+  kinematics::compute_forward(*c.robot, c.q, ws);
+  kinematics::point_jacobian(*c.robot, ws, c.point, J);
+  return J;
+}
+
+// Column j = combine(read(q + h e_j), read(q - h e_j)), read taking a quantity off the forward kinematics.
+template <class Read, class Combine>
+Eigen::Matrix3Xd central_columns(const Case& c, Read read, Combine combine) {
+  Workspace ws(*c.robot);
+  Eigen::Matrix3Xd fd(3, c.robot->dof());
+  for (int j = 0; j < fd.cols(); ++j) {
+    kinematics::compute_forward(*c.robot, shifted(c.q, j, kStep), ws);
+    const auto plus = read(ws);
+    kinematics::compute_forward(*c.robot, shifted(c.q, j, -kStep), ws);
+    fd.col(j) = combine(plus, read(ws));
+  }
+  return fd;
+}
+
 TEST(FiniteDifference, JacobianLinearRowsArePositionDerivatives) {
   Checker check("linear rows of point_jacobian vs d point_position_m / dq");
   for_each_case([&](const Case& c) {
-    const int n = c.robot->dof();
-    Workspace ws(*c.robot);
-    Matrix6X J(6, n);
-    kinematics::compute_forward(*c.robot, c.q, ws);
-    kinematics::point_jacobian(*c.robot, ws, c.point, J);
-    Eigen::Matrix3Xd fd(3, n);
-    for (int j = 0; j < n; ++j) {
-      kinematics::compute_forward(*c.robot, shifted(c.q, j, kStep), ws);
-      const Eigen::Vector3d plus = kinematics::point_position_m(ws, c.point);
-      kinematics::compute_forward(*c.robot, shifted(c.q, j, -kStep), ws);
-      fd.col(j) = (plus - kinematics::point_position_m(ws, c.point)) / (2.0 * kStep);
-    }
-    check.compare(J.topRows<3>(), fd, c.label);
+    const Eigen::Matrix3Xd fd = central_columns(
+        c, [&](const Workspace& ws) -> Eigen::Vector3d { return kinematics::point_position_m(ws, c.point); },
+        [](const Eigen::Vector3d& plus, const Eigen::Vector3d& minus) -> Eigen::Vector3d {
+          return (plus - minus) / (2.0 * kStep);
+        });
+    check.compare(jacobian_at(c).topRows<3>(), fd, c.label);
   });
 }
 
 TEST(FiniteDifference, JacobianAngularRowsAreRotationDerivatives) {
   Checker check("angular rows of point_jacobian vs log(R(q+h) R(q-h)^T) / 2h");
   for_each_case([&](const Case& c) {
-    const int n = c.robot->dof();
-    Workspace ws(*c.robot);
-    Matrix6X J(6, n);
-    kinematics::compute_forward(*c.robot, c.q, ws);
-    kinematics::point_jacobian(*c.robot, ws, c.point, J);
-    Eigen::Matrix3Xd fd(3, n);
-    for (int j = 0; j < n; ++j) {
-      kinematics::compute_forward(*c.robot, shifted(c.q, j, kStep), ws);
-      const Eigen::Matrix3d plus = kinematics::point_rotation(ws, c.point);
-      kinematics::compute_forward(*c.robot, shifted(c.q, j, -kStep), ws);
-      fd.col(j) = omega_from_rotations(plus, kinematics::point_rotation(ws, c.point), kStep);
-    }
-    check.compare(J.bottomRows<3>(), fd, c.label);
+    const Eigen::Matrix3Xd fd = central_columns(
+        c, [&](const Workspace& ws) -> Eigen::Matrix3d { return kinematics::point_rotation(ws, c.point); },
+        [](const Eigen::Matrix3d& plus, const Eigen::Matrix3d& minus) { return omega_from_rotations(plus, minus, kStep); });
+    check.compare(jacobian_at(c).bottomRows<3>(), fd, c.label);
   });
 }
 
