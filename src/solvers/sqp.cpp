@@ -20,12 +20,13 @@ const char* to_string(SqpStatus status) noexcept {
   return "unknown";
 }
 
-SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings)
+SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings, int inequalities)
     : n_(variables),
       m_(equalities),
+      p_(std::max(inequalities, 0)),
       settings_(settings),
-      qp_(variables, equalities, 0),
-      soc_qp_(variables, equalities, 0),
+      qp_(variables, equalities, p_),
+      soc_qp_(variables, equalities, p_),
       B_(Eigen::MatrixXd::Identity(n_, n_) * settings.initial_hessian),
       H_qp_(n_, n_),
       H_elastic_(n_, n_),
@@ -37,6 +38,10 @@ SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings)
       best_x_(n_), jd_(m_), grad_lag_(n_), grad_lag_trial_(n_), y_(n_), Bs_(n_), empty_vec_(0),
       best_c_(Eigen::VectorXd::Zero(m_)), c_result_(Eigen::VectorXd::Zero(m_)),
       penalties_(Eigen::VectorXd::Zero(m_)),
+      h_(Eigen::VectorXd::Zero(p_)), h_trial_(Eigen::VectorXd::Zero(p_)), row_lower_(Eigen::VectorXd::Zero(p_)),
+      row_upper_(Eigen::VectorXd::Constant(p_, std::numeric_limits<double>::infinity())), mu_(Eigen::VectorXd::Zero(p_)),
+      ineq_penalties_(Eigen::VectorXd::Zero(p_)), hd_(Eigen::VectorXd::Zero(p_)),
+      hjac_(Eigen::MatrixXd::Zero(p_, n_)), hjac_trial_(Eigen::MatrixXd::Zero(p_, n_)),
       identity_(Eigen::MatrixXd::Identity(n_, n_)),
       soc_zero_(Eigen::VectorXd::Zero(n_)), soc_step_(n_), soc_bounds_lower_(n_), soc_bounds_upper_(n_),
       F_(Eigen::MatrixXd::Identity(n_, n_)), llt_work_(Eigen::MatrixXd::Zero(n_, n_)),
@@ -144,13 +149,20 @@ void SqpSolver::bfgs_update(const Eigen::VectorXd& s, const Eigen::VectorXd& y_r
 bool SqpSolver::second_order_correction(SmoothProblem&, const Eigen::Ref<const Eigen::VectorXd>& lower,
                                         const Eigen::Ref<const Eigen::VectorXd>& upper,
                                         const Eigen::Ref<const Eigen::VectorXd>& x) {
-  // min 0.5 |d_soc|^2  s.t.  J(x) d_soc = -c(x + d), x + d + d_soc within the bounds.
+  // min 0.5 |d_soc|^2  s.t.  J(x) d_soc = -c(x + d), H(x) d_soc >= -h(x + d), x + d + d_soc within the bounds.
   soc_bounds_lower_ = lower - x_trial_;
   soc_bounds_upper_ = upper - x_trial_;
   neg_c_ = -c_trial_;
   soc_zero_.setZero();
-  const QpInfo qp = soc_qp_.solve(identity_, soc_zero_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, soc_bounds_lower_,
-                                  soc_bounds_upper_, soc_step_);
+  QpInfo qp;
+  if (p_ > 0) {
+    row_lower_ = -h_trial_;
+    qp = soc_qp_.solve(identity_, soc_zero_, jac_, neg_c_, hjac_, row_lower_, row_upper_, soc_bounds_lower_, soc_bounds_upper_,
+                       soc_step_);
+  } else {
+    qp = soc_qp_.solve(identity_, soc_zero_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, soc_bounds_lower_,
+                       soc_bounds_upper_, soc_step_);
+  }
   if (qp.status != QpStatus::Solved) return false;
   (void)x;
   x_trial_ += soc_step_;
@@ -164,28 +176,49 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
   const double tol = settings_.tolerance, rho = settings_.elastic_weight;
   SqpResult result;
   c_result_valid_ = false;
+  if (p_ > 0 && problem.inequalities() != p_) {
+    contiguous_ = 0;
+    return result;
+  }
   qp_.settings().warm_start = settings_.qp_warm_start;
   predict_start(lower, upper, x);
   x = x.cwiseMax(lower).cwiseMin(upper);
-  double f = problem.evaluate(x, grad_, c_, jac_);
+  // f, grad, c, J and (with inequalities) h, H at a point; every value is checked for finiteness by the caller.
+  auto evaluate = [&](const Eigen::Ref<const Eigen::VectorXd>& point, Eigen::VectorXd& grad, Eigen::VectorXd& c,
+                      Eigen::MatrixXd& jac, Eigen::VectorXd& h, Eigen::MatrixXd& hjac) {
+    const double value = problem.evaluate(point, grad, c, jac);
+    if (p_ > 0) problem.evaluate_inequalities(point, h, hjac);
+    return value;
+  };
+  auto finite = [&](double value, const Eigen::VectorXd& grad, const Eigen::VectorXd& c, const Eigen::MatrixXd& jac,
+                    const Eigen::VectorXd& h, const Eigen::MatrixXd& hjac) {
+    return std::isfinite(value) && grad.allFinite() && c.allFinite() && jac.allFinite() &&
+           (p_ == 0 || (h.allFinite() && hjac.allFinite()));
+  };
+  auto ineq_violation = [&](const Eigen::VectorXd& h) { return p_ > 0 ? std::max(0.0, -h.minCoeff()) : 0.0; };
+  double f = evaluate(x, grad_, c_, jac_, h_, hjac_);
   result.evaluations = 1;
-  if (!std::isfinite(f) || !grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) {
+  if (!finite(f, grad_, c_, jac_, h_, hjac_)) {
     contiguous_ = 0;
     return result;
   }
   penalties_.setZero();
+  ineq_penalties_.setZero();
+  mu_.setZero();
   best_x_ = x;
   best_c_ = c_;
-  double best_violation = c_.lpNorm<Eigen::Infinity>(), best_f = f;
+  double best_violation = c_.lpNorm<Eigen::Infinity>(), best_ineq = ineq_violation(h_), best_f = f;
   auto keep_best = [&](const Eigen::Ref<const Eigen::VectorXd>& point, const Eigen::VectorXd& c_point, double violation,
-                       double value) {
-    // Feasible beats infeasible; among feasible the lower objective, else the lower violation. Every evaluated
-    // point competes, trial points the line search rejected included: when the iterations or the time run out,
-    // the command returned is the best point seen, not only the best accepted one.
-    if (!std::isfinite(value) || !std::isfinite(violation)) return;
-    const bool better = (std::max(violation, tol) < std::max(best_violation, tol)) ||
-                        (std::max(violation, tol) == std::max(best_violation, tol) && value < best_f);
-    if (better) best_x_ = point, best_c_ = c_point, best_violation = violation, best_f = value;
+                       double ineq, double value) {
+    // The inequalities are hard (header): the lower violation of h >= 0 first, then feasible beats infeasible;
+    // among feasible the lower objective, else the lower violation. Every evaluated point competes, trial points
+    // the line search rejected included: when the iterations or the time run out, the command returned is the
+    // best point seen, not only the best accepted one.
+    if (!std::isfinite(value) || !std::isfinite(violation) || !std::isfinite(ineq)) return;
+    const double a_in = std::max(ineq, tol), b_in = std::max(best_ineq, tol);
+    const double a_eq = std::max(violation, tol), b_eq = std::max(best_violation, tol);
+    const bool better = a_in < b_in || (a_in == b_in && (a_eq < b_eq || (a_eq == b_eq && value < best_f)));
+    if (better) best_x_ = point, best_c_ = c_point, best_violation = violation, best_ineq = ineq, best_f = value;
   };
   auto finish = [&](SqpStatus status) {
     if (status != SqpStatus::Converged) x = best_x_;
@@ -200,9 +233,16 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
       history_[0] = x;
       contiguous_ = std::min(contiguous_ + 1, 3);
     }
-    result.constraint_violation = status == SqpStatus::Converged ? c_.lpNorm<Eigen::Infinity>() : best_violation;
+    result.constraint_violation = status == SqpStatus::Converged ? std::max(c_.lpNorm<Eigen::Infinity>(), ineq_violation(h_))
+                                                                 : std::max(best_violation, best_ineq);
     result.objective = status == SqpStatus::Converged ? f : best_f;
     return result;
+  };
+  // l1 merit f + sum nu_i |c_i| + sum pi_i max(0, -h_i).
+  auto merit = [&](double value, const Eigen::VectorXd& c, const Eigen::VectorXd& h) {
+    double out = value + penalties_.dot(c.cwiseAbs());
+    if (p_ > 0) out += ineq_penalties_.dot((-h).cwiseMax(0.0));
+    return out;
   };
 
   for (int it = 0; it < settings_.max_iterations; ++it) {
@@ -220,21 +260,49 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     }
     H_qp_ = B_;
     H_qp_.diagonal().array() += delta_;
-    // QP subproblem (eq 3.37): min 0.5 d'Bd + grad'd  s.t.  J d = -c, bounds on x + d.
-    QpInfo qp = qp_.solve_with_inverse_factor(F_, H_qp_, grad_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
-                                              d_upper_, d_);
+    // QP subproblem (eq 3.37): min 0.5 d'Bd + grad'd  s.t.  J d = -c, H d >= -h, bounds on x + d.
+    QpInfo qp;
+    if (p_ > 0) {
+      row_lower_ = -h_;
+      qp = qp_.solve_with_inverse_factor(F_, H_qp_, grad_, jac_, neg_c_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
+    } else {
+      qp = qp_.solve_with_inverse_factor(F_, H_qp_, grad_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
+                                         d_upper_, d_);
+    }
     result.qp_iterations += qp.iterations;
-    bool elastic = false;
+    bool elastic = false, relaxed = false;  // relaxed: the elastic QP relaxed the inequalities too
     if (qp.status == QpStatus::Solved) {
       lambda_ = qp_.equality_multipliers();
+      if (p_ > 0) mu_ = qp_.row_multipliers();
     } else if (qp.status == QpStatus::Infeasible || qp.status == QpStatus::MaxIterations) {
-      // Elastic mode: the linearised equalities move into the objective as 0.5 rho |J d + c|^2.
+      // Elastic mode: the linearised equalities move into the objective as 0.5 rho |J d + c|^2. The inequalities
+      // stay hard rows h + H d >= 0. Where those cannot be met inside the bounds either, they may only not get worse,
+      // h + H d >= min(h, 0) (d = 0 meets that and the bounds, so this QP is feasible), and the violated ones are
+      // pulled back by 0.5 rho_h (h_i + H_i d)^2 with rho_h = 1e3 rho, ahead of the equalities.
       H_elastic_ = H_qp_;
       H_elastic_.noalias() += rho * jac_.transpose() * jac_;
       g_elastic_ = grad_;
       g_elastic_.noalias() += rho * jac_.transpose() * c_;
-      qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
-                     d_upper_, d_);
+      relaxed = false;
+      if (p_ > 0) {
+        row_lower_ = -h_;
+        qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
+        if (qp.status == QpStatus::Infeasible || qp.status == QpStatus::MaxIterations) {
+          result.qp_iterations += qp.iterations;
+          relaxed = true;
+          const double rho_h = 1e3 * rho;
+          for (int i = 0; i < p_; ++i) {
+            if (h_[i] >= 0.0) continue;
+            H_elastic_.noalias() += rho_h * hjac_.row(i).transpose() * hjac_.row(i);
+            g_elastic_.noalias() += (rho_h * h_[i]) * hjac_.row(i).transpose();
+          }
+          row_lower_ = -h_.cwiseMax(0.0);
+          qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
+        }
+      } else {
+        qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
+                       d_upper_, d_);
+      }
       result.qp_iterations += qp.iterations;
       if (qp.status == QpStatus::NonConvex && !hessian_fresh_) {
         // rho J'J swamped a B grown ill-conditioned: restart the quasi-Newton model and try again.
@@ -243,9 +311,26 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
         continue;
       }
       if (qp.status != QpStatus::Solved) return finish(SqpStatus::Failed);
+      if (p_ > 0 && !result.elastic && !hessian_fresh_) {
+        // With inequalities, the first elastic iteration of a call restarts the quasi-Newton model: B learnt on the
+        // Lagrangian with O(1) multipliers misjudges the elastic one, whose multipliers are O(rho |c|), and the
+        // iterations then crawl along the bounds (examples/obstacle.yaml lost the path, 614 mm, without this restart;
+        // docs/methods.md). The equality-only elastic mode keeps B, as it always did.
+        reset_hessian();
+        result.elastic = true;
+        --it;
+        continue;
+      }
       elastic = true;
       jd_.noalias() = jac_ * d_;
       lambda_ = -rho * (jd_ + c_);
+      if (p_ > 0) {  // g + B d = J' lambda + H' mu + lambda_b, the pull's gradient counted in mu
+        mu_ = qp_.row_multipliers();
+        hd_.noalias() = hjac_ * d_;
+        if (relaxed)
+          for (int i = 0; i < p_; ++i)
+            if (h_[i] < 0.0) mu_[i] -= 1e3 * rho * (h_[i] + hd_[i]);
+      }
     } else if (qp.status == QpStatus::NonConvex && !hessian_fresh_) {
       reset_hessian();  // B lost definiteness to roundoff: restart the quasi-Newton model
       --it;
@@ -255,18 +340,25 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     }
     result.elastic = result.elastic || elastic;
     lambda_bounds_ = qp_.bound_multipliers();
-    Bs_.noalias() = B_ * d_;  // = grad f - J' lambda - lambda_b at the QP solution
+    Bs_.noalias() = B_ * d_;  // = -(grad f - J' lambda - H' mu - lambda_b) at the QP solution
     result.stationarity = Bs_.lpNorm<Eigen::Infinity>();
-    const double violation = c_.lpNorm<Eigen::Infinity>();
+    const double violation = std::max(c_.lpNorm<Eigen::Infinity>(), ineq_violation(h_));
     if (d_.lpNorm<Eigen::Infinity>() <= tol && violation <= tol) return finish(SqpStatus::Converged);
 
-    // Penalty update of eqs 3.68-3.69: nu_i = max(|lambda_i|, (nu_i + |lambda_i|) / 2).
+    // Penalty update of eqs 3.68-3.69: nu_i = max(|lambda_i|, (nu_i + |lambda_i|) / 2), and likewise pi_i from mu_i.
     for (int i = 0; i < m_; ++i)
       penalties_[i] = std::max(std::abs(lambda_[i]), 0.5 * (penalties_[i] + std::abs(lambda_[i])));
-    const double merit0 = f + penalties_.dot(c_.cwiseAbs());
+    for (int i = 0; i < p_; ++i)
+      ineq_penalties_[i] = std::max(std::abs(mu_[i]), 0.5 * (ineq_penalties_[i] + std::abs(mu_[i])));
+    const double merit0 = merit(f, c_, h_);
+    // Directional derivative of the merit along d: the linearised violations after the step minus today's.
     double slope = grad_.dot(d_);
     if (elastic) slope += penalties_.dot((jd_ + c_).cwiseAbs() - c_.cwiseAbs());
     else slope -= penalties_.dot(c_.cwiseAbs());
+    if (p_ > 0) {
+      if (elastic) slope += ineq_penalties_.dot((-(h_ + hd_)).cwiseMax(0.0) - (-h_).cwiseMax(0.0));
+      else slope -= ineq_penalties_.dot((-h_).cwiseMax(0.0));
+    }
 
     // Backtracking on the l1 merit, with a safeguarded quadratic interpolation. The test allows the
     // merit's own rounding (a few eps |merit|), which near the solution is all that changes.
@@ -278,19 +370,20 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     bool corrected = false;  // d replaced by the corrected step
     for (int ls = 0; ls < 30; ++ls) {
       x_trial_ = x + step * d_;
-      f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+      f_trial = evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
       ++result.evaluations;
-      keep_best(x_trial_, c_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
-      const double merit1 = f_trial + penalties_.dot(c_trial_.cwiseAbs());
+      keep_best(x_trial_, c_trial_, c_trial_.lpNorm<Eigen::Infinity>(), ineq_violation(h_trial_), f_trial);
+      const double merit1 = merit(f_trial, c_trial_, h_trial_);
       if (acceptable(merit1, step)) break;
-      if (ls == 0 && !elastic && m_ > 0 && std::isfinite(merit1) && second_order_correction(problem, lower, upper, x)) {
+      if (ls == 0 && !elastic && (m_ > 0 || p_ > 0) && std::isfinite(merit1) && (p_ == 0 || h_trial_.allFinite()) &&
+          second_order_correction(problem, lower, upper, x)) {
         // The full step cured the linearised violation but not the true one (Maratos effect): the
-        // corrected point x + d + d_soc, with J d_soc = -c(x + d), is tried before shortening.
-        f_trial = problem.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+        // corrected point x + d + d_soc, with J d_soc = -c(x + d) and H d_soc >= -h(x + d), is tried before shortening.
+        f_trial = evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
         ++result.evaluations;
         ++result.corrections;
-        keep_best(x_trial_, c_trial_, c_trial_.lpNorm<Eigen::Infinity>(), f_trial);
-        if (acceptable(f_trial + penalties_.dot(c_trial_.cwiseAbs()), 1.0)) {
+        keep_best(x_trial_, c_trial_, c_trial_.lpNorm<Eigen::Infinity>(), ineq_violation(h_trial_), f_trial);
+        if (acceptable(merit(f_trial, c_trial_, h_trial_), 1.0)) {
           d_ = x_trial_ - x;
           corrected = true;
           break;
@@ -301,14 +394,17 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
       step = std::clamp(next, 0.1 * step, 0.5 * step);
     }
     // Every accepted point is checked here (and the start above), so the QP subproblems need not check again.
-    if (!std::isfinite(f_trial) || !grad_trial_.allFinite() || !c_trial_.allFinite() || !jac_trial_.allFinite())
-      return finish(SqpStatus::Failed);
+    if (!finite(f_trial, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_)) return finish(SqpStatus::Failed);
 
     // BFGS on the Lagrangian's gradient change (same multipliers on both sides).
     grad_lag_ = grad_;
     grad_lag_.noalias() -= jac_.transpose() * lambda_;
     grad_lag_trial_ = grad_trial_;
     grad_lag_trial_.noalias() -= jac_trial_.transpose() * lambda_;
+    if (p_ > 0) {
+      grad_lag_.noalias() -= hjac_.transpose() * mu_;
+      grad_lag_trial_.noalias() -= hjac_trial_.transpose() * mu_;
+    }
     d_ *= step;
     grad_lag_trial_ -= grad_lag_;
     // B d is known from the stationarity measure unless the correction replaced d: B (step d) = step (B d).
@@ -320,7 +416,11 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     grad_.swap(grad_trial_);
     c_.swap(c_trial_);
     jac_.swap(jac_trial_);
-    const double new_violation = c_.lpNorm<Eigen::Infinity>();
+    if (p_ > 0) {
+      h_.swap(h_trial_);
+      hjac_.swap(hjac_trial_);
+    }
+    const double new_violation = std::max(c_.lpNorm<Eigen::Infinity>(), ineq_violation(h_));
     if (d_.lpNorm<Eigen::Infinity>() <= tol) {
       if (new_violation <= tol) return finish(SqpStatus::Converged);
       if (elastic) return finish(SqpStatus::Infeasible);  // stationary for the violation: cannot do better

@@ -4,6 +4,15 @@
 // little from one period to the next), the l1 merit function with the multiplier-driven penalty
 // update of eqs 3.68-3.69 and a backtracking line search, an elastic (least-squares) mode when the
 // linearised equalities cannot be met inside the bounds, bounded iterations and a wall-clock budget.
+//
+// Inequalities h(x) >= 0 (SmoothProblem::inequalities, p rows fixed at construction) are linearised as rows
+// h + H d >= 0 of the QP subproblem, enter the Lagrangian (grad f = J' lambda + H' mu + lambda_b, mu >= 0), the l1
+// merit (penalty pi_i max(0, -h_i), pi from mu as for eqs 3.68-3.69) and the second-order correction. They are hard,
+// like the bounds: the elastic mode relaxes the equalities only and keeps every linearised inequality from getting
+// worse (h + H d >= min(h, 0)), pulling the violated ones back by 0.5 rho (h_i + H_i d)^2; the best point ranks the
+// inequality violation before the equality violation. So a problem whose equalities cannot be met returns the point
+// that meets them as closely as h >= 0 allows (Infeasible), and one whose inequalities cannot be met the point that
+// violates them least (Infeasible).
 #include <Eigen/Core>
 
 #include "holotrack/solvers/dense_qp.hpp"
@@ -12,9 +21,11 @@
 namespace holotrack::solvers {
 
 enum class SqpStatus {
-  Converged,      // |c| <= tolerance and the step (KKT) below tolerance
-  Infeasible,     // the equalities could not be met: x minimises their violation (elastic mode)
-  MaxIterations,  // x is the best point evaluated: feasible (|c| <= tolerance) first, then the lower objective, else the lower |c|
+  Converged,      // |c| <= tolerance, h >= -tolerance and the step (KKT) below tolerance
+  Infeasible,     // the equalities (or inequalities) could not be met: x minimises their violation (elastic mode)
+  // x is the best point evaluated: the lower inequality violation max(0, -h) first (all within tolerance tie), then
+  // feasible (|c| <= tolerance) first, then the lower objective, else the lower |c|
+  MaxIterations,
   TimeLimit,      // likewise, budget exhausted
   Failed,         // a QP subproblem failed (non-convex or invalid data): x is the start point
 };
@@ -40,24 +51,28 @@ struct SqpResult {
   int evaluations = 0;                // of the problem (each with derivatives)
   int corrections = 0;                // second-order corrections tried
   double objective = 0.0;
-  double constraint_violation = 0.0;  // |c(x)|_inf
-  double stationarity = 0.0;          // |grad f - J' lambda - lambda_bounds|_inf at the last QP
+  double constraint_violation = 0.0;  // max(|c(x)|_inf, max_i -h_i(x), 0)
+  double stationarity = 0.0;          // |grad f - J' lambda - H' mu - lambda_bounds|_inf at the last QP
   bool elastic = false;
 };
 
 class SqpSolver {
  public:
-  SqpSolver(int variables, int equalities, SqpSolverSettings settings = {});
+  // inequalities: p, the rows of h the problems will have (0: the problems' inequalities are ignored).
+  SqpSolver(int variables, int equalities, SqpSolverSettings settings = {}, int inequalities = 0);
 
   // x holds the start on entry (clipped into the bounds) and the result on exit. No allocation.
+  // Failed without iterating when the solver takes inequalities and problem.inequalities() differs from their count.
   SqpResult solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
                   const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept;
 
   // Forgets the quasi-Newton model and the start history (a new run).
   void reset_hessian() noexcept;
   SqpSolverSettings& settings() noexcept { return settings_; }
-  // Multipliers of the last QP subproblem (DenseQp's sign convention): grad f = J' lambda + lambda_b.
+  // Multipliers of the last QP subproblem (DenseQp's sign convention): grad f = J' lambda + H' mu + lambda_b,
+  // mu >= 0 on an active inequality.
   const Eigen::VectorXd& multipliers() const { return lambda_; }
+  const Eigen::VectorXd& inequality_multipliers() const { return mu_; }
   const Eigen::VectorXd& bound_multipliers() const { return lambda_bounds_; }
   const Eigen::MatrixXd& hessian() const { return B_; }
   // c(x) at the x returned by the last solve, as the problem evaluated it (any status but Failed): a caller that
@@ -75,7 +90,7 @@ class SqpSolver {
   void predict_start(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
                      Eigen::Ref<Eigen::VectorXd> x);
 
-  int n_, m_;
+  int n_, m_, p_;
   SqpSolverSettings settings_;
   DenseQp qp_, soc_qp_;  // the correction has its own QP, so neither disturbs the other's active-set warm start
   Eigen::MatrixXd B_, H_qp_, H_elastic_, jac_, jac_trial_, empty_rows_;
@@ -84,6 +99,10 @@ class SqpSolver {
   Eigen::VectorXd best_c_, c_result_;  // c at best_x_; c at the returned x
   bool c_result_valid_ = false;
   Eigen::VectorXd penalties_;   // nu_i of the l1 merit f + sum nu_i |c_i|
+  // Inequalities: h and its Jacobian at x and at the trial point, the QP rows' lower sides, +inf upper sides,
+  // mu, the merit's penalties pi_i and H d.
+  Eigen::VectorXd h_, h_trial_, row_lower_, row_upper_, mu_, ineq_penalties_, hd_;
+  Eigen::MatrixXd hjac_, hjac_trial_;
   bool hessian_fresh_ = true;   // B is still B_0: scale it on the first update
   Eigen::MatrixXd identity_;
   Eigen::VectorXd soc_zero_, soc_step_, soc_bounds_lower_, soc_bounds_upper_;
