@@ -40,7 +40,13 @@ methods:
     type: qp
     k1_per_s: 6.0
   - name: sqp
-    type: sqp                    # d(theta + uT) >= d_s as nonlinear inequalities: NLopt's SLSQP only (docs/obstacles.md)
+    type: sqp                    # d(theta + uT) >= d_s as nonlinear inequalities, holotrack's own SQP (docs/obstacles.md)
+    alpha: 0.5
+    epsilon_radps: 0.5
+    smoothing_weight: 0.1
+    tolerance: 1e-8
+  - name: sqp_nlopt
+    type: sqp                    # the same program with NLopt's SLSQP
     backend: nlopt_slsqp
     alpha: 0.5
     epsilon_radps: 0.5

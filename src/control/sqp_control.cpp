@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "holotrack/control/command_guard.hpp"
-#include "holotrack/error.hpp"
+#include <utility>
 
 namespace holotrack::control {
 namespace {
@@ -34,18 +34,14 @@ StepStatus step_status(const solvers::SqpResult& r, double tolerance) {
 
 }  // namespace
 
-static const task::TrackingProblem& checked_obstacles(const task::TrackingProblem& problem, const SqpSettings& settings) {
-  if (problem.obstacles.constrains() && settings.backend == SqpBackend::Own)
-    throw Error({"", 0, "obstacles"}, "sqp keeps distances to obstacles with backend nlopt_slsqp only (holotrack's own SQP solver "
-                                      "takes equalities and bounds only): set backend: nlopt_slsqp, or use qp");
-  return problem;
-}
-
 SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings)
-    : problem_(checked_obstacles(problem, settings)),
+    : problem_(std::move(problem)),
       settings_(settings),
       nlp_(problem_, settings_),
-      own_(problem_.dof(), nlp_.equalities(), own_settings(settings_)),
+      // Both backends take the distance inequalities d_k(theta + uT) >= d_s of SqpStepProblem. The own solver keeps
+      // them hard in its elastic mode, so it needs no ElasticStepProblem: when tracking and distances conflict it
+      // returns Infeasible at the point tracking as closely as the distances allow.
+      own_(problem_.dof(), nlp_.equalities(), own_settings(settings_), nlp_.inequalities()),
       lower_(Eigen::VectorXd::Zero(problem_.dof())),
       upper_(Eigen::VectorXd::Zero(problem_.dof())),
       u_(Eigen::VectorXd::Zero(problem_.dof())) {

@@ -102,16 +102,17 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   validate_problem(s, root);
   check_method_support(s, root);
   const auto methods = root.find("methods");
-  if (s.problem.obstacles.constrains() && methods && !methods->is_null())  // docs/methods.md: kc and sqp refuse them
-    for (const auto& item : methods->named_items()) {
-      const std::string type = item.child("type").as_string();
-      const auto backend = item.find("backend");
-      if (type == "kc")
-        item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: kc has no inequality constraints");
-      if (type == "sqp" && !(backend && backend->as_string() == "nlopt_slsqp"))
-        item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: holotrack's own SQP solver "
-                                "takes equalities and bounds only");
+  if (s.problem.obstacles.constrains() && methods && !methods->is_null()) {  // docs/methods.md: kc and the horizon SQP refuse them
+    const auto items = methods->named_items();
+    for (std::size_t i = 0; i < s.methods.size() && i < items.size(); ++i) {
+      const auto& method = s.methods[i];
+      if (method.kind == control::MethodKind::Kc)
+        items[i].child("type").fail("expected qp or sqp with obstacles: kc has no inequality constraints");
+      if (method.kind == control::MethodKind::Sqp && (method.sqp.horizon > 1 || !method.sqp.objective.is_thesis()))
+        items[i].child("type").fail("expected qp, or sqp with horizon 1 and the thesis objective, with obstacles: the horizon "
+                                    "SQP does not keep distances to obstacles");
     }
+  }
   return s;
 }
 

@@ -211,7 +211,8 @@ std::vector<Case> cases() {
     problem.orientation_rpy = std::make_shared<task::SinusoidTrajectory>(Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d::Zero(), terms);
     for (const auto& m : method_cases(6)) all.push_back({m.label + ", Baxter full pose" + (constrained ? ", constraint" : ""), problem, m, start});
   }
-  // Distance constraints (QP velocity dampers): a ball in the way of eq 4.9 and a table, tool sphere and forearm capsule.
+  // Distance constraints (QP velocity dampers, SQP inequalities): a ball in the way of eq 4.9 and a table, tool sphere
+  // and forearm capsule.
   {
     auto problem = test::thesis_4_5_problem(0.05, true);
     kinematics::Workspace ws(*problem.robot);
@@ -225,7 +226,13 @@ std::vector<Case> cases() {
     set.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
     set.bodies.push_back({"forearm", problem.robot->point_on_frame("f5", 5, Eigen::Vector3d::Zero()), problem.tip, 0.02});
     for (const auto& m : method_cases(3))
-      if (m.kind == control::MethodKind::Qp) all.push_back({m.label + ", obstacles", problem, m, start});
+      if (m.kind == control::MethodKind::Qp || (m.kind == control::MethodKind::Sqp && m.sqp.horizon == 1 && m.sqp.objective.is_thesis()))
+        all.push_back({m.label + ", obstacles", problem, m, start});
+    // The own SQP's elastic modes with the inequalities: the tool starts 20 mm inside the ball, which it cannot leave
+    // in one period (the inequalities relaxed too), then cannot track (the equalities relaxed).
+    auto inside = problem;
+    inside.obstacles.obstacles.front() = {"ball", geometry::Sphere{tip + Eigen::Vector3d(0.0, 0.0, 0.03), 0.03}};
+    all.push_back({"sqp, start inside an obstacle", inside, sqp("sqp", 0.5), start});
   }
   // The N-stage program refuses full pose, a remote centre and the constraint feedback (docs/methods.md).
   const auto refused = [](const Case& c) {

@@ -1,7 +1,12 @@
-// examples/obstacle.yaml end to end: with the QP's velocity dampers no body comes closer to an obstacle than d_s
-// (less a tolerance); without them (obstacles.enforce: false) the same path goes through the ball and the table,
-// so the test can fail. The logged distances are checked against FCL at the logged angles.
+// examples/obstacle.yaml end to end: with the QP's velocity dampers, and with the SQP's distance inequalities (both
+// backends), no body comes closer to an obstacle than d_s (less a tolerance); without them (obstacles.enforce: false)
+// the same path goes through the ball and the table, so the test can fail. The logged distances are checked against
+// FCL at the logged angles.
 #include <gtest/gtest.h>
+
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "holotrack/analysis/metrics.hpp"
 #include "holotrack/error.hpp"
@@ -67,17 +72,23 @@ TEST(ObstacleExample, LoggedDistancesAgreeWithFcl) {
   EXPECT_GT(compared, 100);
 }
 
-TEST(ObstacleExample, KcAndSqpRefuseEnforcedDistancesWithTheirReason) {
-  for (const std::string type : {"kc", "sqp"}) {
+TEST(ObstacleExample, KcAndTheHorizonSqpRefuseEnforcedDistancesWithTheirReason) {
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"{name: m, type: kc}", "expected qp or sqp with obstacles: kc has no inequality constraints"},
+      {"{name: m, type: sqp, horizon: 5}", "expected qp, or sqp with horizon 1 and the thesis objective, with obstacles"}};
+  for (const auto& [method, reason] : refused) {
     try {
-      io::load_scenario(kExample, {{"methods", "[{name: m, type: " + type + "}]"}});
-      ADD_FAILURE() << type;
+      io::load_scenario(kExample, {{"methods", "[" + method + "]"}});
+      ADD_FAILURE() << method;
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("expected qp, or sqp with backend nlopt_slsqp"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
     }
   }
+  // sqp with one period is accepted with both backends.
+  for (const std::string backend : {"own", "nlopt_slsqp"})
+    EXPECT_NO_THROW(io::load_scenario(kExample, {{"methods", "[{name: m, type: sqp, backend: " + backend + "}]"}})) << backend;
   // Monitoring only: every method runs and logs the distances.
-  const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}, {"methods", "[{name: m, type: sqp}]"}});
+  const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}, {"methods", "[{name: m, type: kc}]"}});
   EXPECT_EQ(run_qp(s).distance_m.rows(), 4);
 }
 
@@ -95,6 +106,41 @@ TEST(ObstacleExample, SqpKeepsTheDistanceAtTheEndOfEachPeriod) {
   // point the solver reports as its best.
   EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
   EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
+}
+
+// The same program with holotrack's own SQP (the default backend): d_k(theta + uT) >= d_s is a hard inequality of every
+// step, the elastic one included, and in the ideal plant theta + uT is the next sample, so no logged distance is below
+// d_s by more than the solver's tolerance (1e-8 m here; 1e-6 m as for NLopt). Both backends solve the same program:
+// their tracking errors agree (28.76 and 28.84 mm measured; 1 mm allowed for different local optima of the steps
+// where the path is blocked).
+TEST(ObstacleExample, OwnSqpKeepsTheDistanceAtTheEndOfEachPeriod) {
+  const std::string settings = "alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8";
+  const io::Scenario s = io::load_scenario(kExample, {{"methods", "[{name: sqp, type: sqp, " + settings + "}]"}});
+  ASSERT_EQ(s.methods.front().sqp.backend, control::SqpBackend::Own);
+  const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
+  const io::Scenario ref = io::load_scenario(
+      kExample, {{"methods", "[{name: sqp, type: sqp, backend: nlopt_slsqp, " + settings + "}]"}});
+  const analysis::Metrics m_ref = analysis::compute_metrics(run_qp(ref));
+  std::printf("[ measured ] sqp (own): min distance %.8g m, max |e_p| %.5g m (nlopt %.5g m), solved %d infeasible %d fallback %d\n",
+              m.obstacles.min_over_pairs_m, m.max_abs_error_m, m_ref.max_abs_error_m, m.count(control::StepStatus::Solved),
+              m.count(control::StepStatus::Infeasible), m.count(control::StepStatus::Fallback));
+  EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
+  EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
+  EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
+  EXPECT_NEAR(m.max_abs_error_m, m_ref.max_abs_error_m, 1e-3);
+}
+
+// The counter-check: the same own SQP without the inequalities (obstacles.enforce: false) tracks the path through the
+// ball and the table.
+TEST(ObstacleExample, OwnSqpWithoutTheConstraintPenetrates) {
+  const io::Scenario s = io::load_scenario(
+      kExample, {{"obstacles.enforce", "false"},
+                 {"methods", "[{name: sqp, type: sqp, alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8}]"}});
+  const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
+  std::printf("[ measured ] sqp (own) without: min distance %.6g m, max |e_p| %.3g m\n", m.obstacles.min_over_pairs_m,
+              m.max_abs_error_m);
+  EXPECT_LT(m.obstacles.min_over_pairs_m, 0.0);
+  EXPECT_LT(m.max_abs_error_m, 1e-4);
 }
 
 }  // namespace

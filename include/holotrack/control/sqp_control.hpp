@@ -3,6 +3,8 @@
 // (allocation-free, warm-started) and NLopt's SLSQP (the thesis' algorithm, as a reference).
 // When the equalities cannot be met in one period the step reports Infeasible and returns the command
 // that minimises their violation within the bounds (elastic mode), so the loop keeps its feedback.
+// With obstacles both backends keep d_k(theta + uT) >= d_s hard, the elastic mode included: the command then tracks
+// as closely as the distances allow.
 #include <memory>
 
 #include "holotrack/control/controller.hpp"

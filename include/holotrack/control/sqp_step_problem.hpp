@@ -3,7 +3,7 @@
 //   min  (1 - alpha)(-w_b(theta + uT)) + alpha(-w_r(theta + uT)) [+ w_s |u - u_prev|^2]      (3.83)
 //   s.t. p_d(t + T) - FK(theta + uT) = 0                                                        (3.84a)
 //        wrap(phi_d(t + T) - RPY(theta + uT)) = 0   full pose only (eq 2.8; d/du = -T E^-1 J_omega)
-//        d_k(theta + uT) - d_s >= 0   every (body, obstacle) pair, with obstacles (d/du = T G_k(theta + uT), NLopt only)
+//        d_k(theta + uT) - d_s >= 0   every (body, obstacle) pair, with obstacles (d/du = T G_k(theta + uT), both backends)
 //        D Phi_cb J_b(theta + uT) u_1..b = v_d(t + T)   for every constraint                    (3.84b)
 //        lower <= u <= upper  (velocity limits, one-period joint-limit box, trust box, 3.84c-d)
 //        e_rcm(theta + uT) = 0                          the remote centre, 2 rows (remote_centre_rows.hpp)
