@@ -154,15 +154,9 @@ bool SqpSolver::second_order_correction(SmoothProblem&, const Eigen::Ref<const E
   soc_bounds_upper_ = upper - x_trial_;
   neg_c_ = -c_trial_;
   soc_zero_.setZero();
-  QpInfo qp;
-  if (p_ > 0) {
-    row_lower_ = -h_trial_;
-    qp = soc_qp_.solve(identity_, soc_zero_, jac_, neg_c_, hjac_, row_lower_, row_upper_, soc_bounds_lower_, soc_bounds_upper_,
-                       soc_step_);
-  } else {
-    qp = soc_qp_.solve(identity_, soc_zero_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, soc_bounds_lower_,
-                       soc_bounds_upper_, soc_step_);
-  }
+  row_lower_ = -h_trial_;  // no rows without inequalities (p = 0)
+  const QpInfo qp = soc_qp_.solve(identity_, soc_zero_, jac_, neg_c_, hjac_, row_lower_, row_upper_, soc_bounds_lower_,
+                                  soc_bounds_upper_, soc_step_);
   if (qp.status != QpStatus::Solved) return false;
   (void)x;
   x_trial_ += soc_step_;
@@ -261,14 +255,8 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     H_qp_ = B_;
     H_qp_.diagonal().array() += delta_;
     // QP subproblem (eq 3.37): min 0.5 d'Bd + grad'd  s.t.  J d = -c, H d >= -h, bounds on x + d.
-    QpInfo qp;
-    if (p_ > 0) {
-      row_lower_ = -h_;
-      qp = qp_.solve_with_inverse_factor(F_, H_qp_, grad_, jac_, neg_c_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
-    } else {
-      qp = qp_.solve_with_inverse_factor(F_, H_qp_, grad_, jac_, neg_c_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
-                                         d_upper_, d_);
-    }
+    row_lower_ = -h_;
+    QpInfo qp = qp_.solve_with_inverse_factor(F_, H_qp_, grad_, jac_, neg_c_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
     result.qp_iterations += qp.iterations;
     bool elastic = false, relaxed = false;  // relaxed: the elastic QP relaxed the inequalities too
     if (qp.status == QpStatus::Solved) {
@@ -283,25 +271,18 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
       H_elastic_.noalias() += rho * jac_.transpose() * jac_;
       g_elastic_ = grad_;
       g_elastic_.noalias() += rho * jac_.transpose() * c_;
-      relaxed = false;
-      if (p_ > 0) {
-        row_lower_ = -h_;
-        qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
-        if (qp.status == QpStatus::Infeasible || qp.status == QpStatus::MaxIterations) {
-          result.qp_iterations += qp.iterations;
-          relaxed = true;
-          const double rho_h = 1e3 * rho;
-          for (int i = 0; i < p_; ++i) {
-            if (h_[i] >= 0.0) continue;
-            H_elastic_.noalias() += rho_h * hjac_.row(i).transpose() * hjac_.row(i);
-            g_elastic_.noalias() += (rho_h * h_[i]) * hjac_.row(i).transpose();
-          }
-          row_lower_ = -h_.cwiseMax(0.0);
-          qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
+      qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
+      if (p_ > 0 && (qp.status == QpStatus::Infeasible || qp.status == QpStatus::MaxIterations)) {
+        result.qp_iterations += qp.iterations;
+        relaxed = true;
+        const double rho_h = 1e3 * rho;
+        for (int i = 0; i < p_; ++i) {
+          if (h_[i] >= 0.0) continue;
+          H_elastic_.noalias() += rho_h * hjac_.row(i).transpose() * hjac_.row(i);
+          g_elastic_.noalias() += (rho_h * h_[i]) * hjac_.row(i).transpose();
         }
-      } else {
-        qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, empty_rows_, empty_vec_, empty_vec_, d_lower_,
-                       d_upper_, d_);
+        row_lower_ = -h_.cwiseMax(0.0);
+        qp = qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, hjac_, row_lower_, row_upper_, d_lower_, d_upper_, d_);
       }
       result.qp_iterations += qp.iterations;
       if (qp.status == QpStatus::NonConvex && !hessian_fresh_) {
