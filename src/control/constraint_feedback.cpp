@@ -26,13 +26,23 @@ void ConstraintDrift::reset() {
   for (auto& point : points_) point.delta.setZero();
 }
 
-void ConstraintDrift::add_correction(double k_c_per_s, Eigen::Ref<Eigen::VectorXd> out) const {
+void ConstraintDrift::end_of_period_target(double k_c_per_s, double period_s, const Eigen::Ref<const Eigen::VectorXd>& drift,
+                                           const Eigen::Ref<const Eigen::VectorXd>& vd_integral,
+                                           Eigen::Ref<Eigen::VectorXd> vd) const {
+  if (k_c_per_s == 0.0) return;
+  vd += k_c_per_s * vd_integral;
+  add_correction(k_c_per_s, drift, vd);
+  vd /= 1.0 + k_c_per_s * period_s;
+}
+
+void ConstraintDrift::add_correction(double k_c_per_s, const Eigen::Ref<const Eigen::VectorXd>& drift,
+                                     Eigen::Ref<Eigen::VectorXd> out) const {
   if (k_c_per_s == 0.0) return;
   for (const auto& point : points_)
     for (int r = 0; r < point.constraint->rows(); ++r) {
       const bool rotation = point.constraint->D.row(r).head<3>().isZero(0.0);
       const double cap = rotation ? max_correction_radps : max_correction_mps;
-      out[point.row + r] += std::clamp(k_c_per_s * drift_[point.row + r], -cap, cap);
+      out[point.row + r] += std::clamp(k_c_per_s * drift[point.row + r], -cap, cap);
     }
 }
 

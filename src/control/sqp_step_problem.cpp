@@ -74,11 +74,7 @@ void SqpStepProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
   if (rows_constraints_ > 0) {
     kinematics::compute_forward(*problem_.robot, theta, ws_);
     drift_.update(ws_, t_s);
-    if (k_c_ != 0.0) {  // constraint feedback at the end of the period (header)
-      vd_ += k_c_ * vd_integral_;
-      drift_.add_correction(k_c_, vd_);
-      vd_ /= 1.0 + k_c_ * period_s_;
-    }
+    drift_.end_of_period_target(k_c_, period_s_, drift_.drift(), vd_integral_, vd_);  // the feedback (header)
   }
   command_box(problem_.robot->limits(), theta, period_s_, lower, upper);
   const double eps = settings_.epsilon_radps;
@@ -125,12 +121,8 @@ double SqpStepProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& u, Eige
   // eq 3.85: p_d(t+T) - FK(theta + uT) = 0, d/du = -T J_v(theta + uT).
   c.head<3>() = pd_next_m_ - kinematics::point_position_m(ws_, problem_.tip);
   jacobian.topRows<3>() = -T * Je->topRows<3>();
-  if (rows_track_ == 6) {
-    // wrap(phi_d(t+T) - RPY(theta + uT)) = 0, d/du = -T E^-1(phi) J_omega (eq 2.29), pitch kept off +-pi/2.
-    Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws_, problem_.tip));
-    for (int i = 0; i < 3; ++i) c[3 + i] = wrap_angle(rpy_d_next_rad_[i] - rpy[i]);
-    rpy.y() = std::clamp(rpy.y(), -max_rpy_pitch_rad, max_rpy_pitch_rad);
-    kinematics::analytic_jacobian(*Je, rpy, analytic_J_);
+  if (rows_track_ == 6) {  // wrap(phi_d(t+T) - RPY(theta + uT)) = 0, d/du = -T E^-1(phi) J_omega (eq 2.29)
+    c.segment<3>(3) = orientation_error(ws_, problem_.tip, rpy_d_next_rad_, *Je, analytic_J_);
     jacobian.middleRows<3>(3) = -T * analytic_J_.bottomRows<3>();
   }
   // eq 3.84b: A(theta + uT) u_1..b - v_d(t+T) = 0, d/du_j = A e_j [j < b] + T (dA/dq_j) u_1..b.
@@ -171,8 +163,7 @@ void SqpStepProblem::residuals(const Eigen::Ref<const Eigen::VectorXd>& u, doubl
   kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
   tracking_m = (pd_next_m_ - kinematics::point_position_m(ws_, problem_.tip)).lpNorm<Eigen::Infinity>();
   if (rows_track_ == 6) {
-    const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws_, problem_.tip));
-    for (int i = 0; i < 3; ++i) tracking_m = std::max(tracking_m, std::abs(wrap_angle(rpy_d_next_rad_[i] - rpy[i])));
+    tracking_m = std::max(tracking_m, orientation_error(ws_, problem_.tip, rpy_d_next_rad_).lpNorm<Eigen::Infinity>());
   }
   constraint = 0.0;
   int row = 0;

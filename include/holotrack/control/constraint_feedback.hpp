@@ -35,7 +35,16 @@ class ConstraintDrift {
   // out += k_c drift, each row clipped to +-max_correction (displacement rows, m/s) or +-max_correction_rad (rotation
   // rows, rad/s): the feedback corrects drift, it must not ask for velocities that the arm meets only by saturating
   // (near a singularity of A a large correction needs large joint velocities). No allocation.
-  void add_correction(double k_c_per_s, Eigen::Ref<Eigen::VectorXd> out) const;
+  void add_correction(double k_c_per_s, Eigen::Ref<Eigen::VectorXd> out) const { add_correction(k_c_per_s, drift_, out); }
+  // The same for a given drift (rows(), e.g. one predicted ahead of the last update). No allocation.
+  void add_correction(double k_c_per_s, const Eigen::Ref<const Eigen::VectorXd>& drift, Eigen::Ref<Eigen::VectorXd> out) const;
+  // The right-hand side of D V_c = target imposed at the end of a period [t_a, t_a + T] with the feedback:
+  // the drift at t_a + T predicted to first order, drift + int v_d - T D V_c, fed back with k_c and solved for D V_c:
+  //   target = (v_d(t_a + T) + k_c int_t_a^t_a+T v_d + clip(k_c drift)) / (1 + k_c T)
+  // vd holds v_d(t_a + T) on entry and the target on return; drift is the drift at t_a. k_c = 0 leaves vd as it is.
+  // No allocation.
+  void end_of_period_target(double k_c_per_s, double period_s, const Eigen::Ref<const Eigen::VectorXd>& drift,
+                            const Eigen::Ref<const Eigen::VectorXd>& vd_integral, Eigen::Ref<Eigen::VectorXd> vd) const;
   static constexpr double max_correction_mps = 0.005;
   static constexpr double max_correction_radps = 0.05;
 
