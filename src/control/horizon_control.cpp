@@ -12,18 +12,11 @@ namespace holotrack::control {
 namespace {
 
 const task::TrackingProblem& checked(const task::TrackingProblem& problem, const SqpSettings& settings) {
-  // docs/methods.md, feature x method: what the N-stage program (and so any non-thesis objective) takes.
-  if (!problem.position_only)
-    throw Error({"", 0, "task.position_only"},
-                "the receding-horizon SQP and the SQP objectives track the tip position only (full pose: the one-step "
-                "sqp, kc or qp)");
-  if (problem.remote_centre)
-    throw Error({"", 0, "task.remote_centre"},
-                "the receding-horizon SQP and the SQP objectives take no remote centre (use the one-step sqp, kc or qp)");
-  if (!problem.constraints.empty() && problem.constraint_gain_per_s() != 0.0)
-    throw Error({"", 0, "task.constraint_feedback_per_s"},
-                "the receding-horizon SQP and the SQP objectives have no constraint feedback: expected "
-                "constraint_feedback_per_s: 0 (the one-step sqp, kc and qp have it)");
+  // docs/methods.md, feature x method: the N-stage program has equalities, bounds and linear rows, no distance rows.
+  if (problem.obstacles.constrains())
+    throw Error({"", 0, "obstacles"},
+                "the receding-horizon SQP and the SQP objectives keep no distances to obstacles: expected no enforced "
+                "obstacles (use qp, or the one-step sqp with backend nlopt_slsqp)");
   settings.validate("", "sqp");
   return problem;
 }
@@ -123,6 +116,7 @@ std::string HorizonSqpController::name() const { return "sqp-horizon-" + std::to
 
 void HorizonSqpController::reset() noexcept {
   have_plan_ = false;
+  nlp_.reset();
   reset_hessian();
 }
 

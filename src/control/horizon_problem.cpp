@@ -27,8 +27,11 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       settings_(settings),
       N_(settings.horizon),
       n_(problem.dof()),
+      rows_track_(problem.task_rows()),
       rows_constraints_(problem.constraint_rows()),
+      rows_rcm_(problem.remote_centre_rows()),
       period_s_(problem.period_s),
+      k_c_(problem.constraints.empty() ? 0.0 : problem.constraint_gain_per_s()),
       chain_length_m_(manipulability::chain_length_m(*problem.robot, problem.tip)),
       ws_(*problem.robot),
       tip_volume_(3, problem.dof()),
@@ -37,6 +40,12 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       quadratic_hessian_(Eigen::MatrixXd::Zero(N_ * n_, N_ * n_)),
       pd_m_(Eigen::MatrixXd::Zero(3, N_)),
       vd_(Eigen::MatrixXd::Zero(std::max(rows_constraints_, 1), N_)),
+      rpy_d_(Eigen::Matrix3Xd::Zero(3, N_)),
+      drift_(problem),
+      orientation_(problem),
+      analytic_J_(kinematics::Matrix6X::Zero(6, n_)),
+      vd_integral_(Eigen::VectorXd::Zero(rows_constraints_)),
+      drift_ahead_(Eigen::VectorXd::Zero(rows_constraints_)),
       angle_grad_(Eigen::MatrixXd::Zero(problem.dof(), N_)),
       theta_(Eigen::VectorXd::Zero(n_)),
       u_prev_(Eigen::VectorXd::Zero(n_)),
@@ -46,10 +55,11 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       suffix_(Eigen::VectorXd::Zero(n_)),
       residual_(Eigen::VectorXd::Zero(max_constraint_rows(problem))),
       work_n_(Eigen::VectorXd::Zero(n_)),
-      stage_block_(Eigen::MatrixXd::Zero(3 + rows_constraints_, n_)),
+      stage_block_(Eigen::MatrixXd::Zero(rows_track_ + rows_constraints_ + rows_rcm_, n_)),
       rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)) {
   constrained_.reserve(problem.constraints.size());
   for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, true);
+  if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);
   const double T = period_s_;
   const int trust = (N_ - 1) * n_;
   for (int k = 1; k < N_; ++k)
@@ -92,6 +102,33 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
     for (const auto& c : problem_.constraints) {
       c.vd.evaluate(t_k, vd_.col(k).segment(row, c.rows()));
       row += c.rows();
+    }
+  }
+  if (rows_track_ == 6) {  // phi_d at every stage; a held orientation is the tip's at the first step
+    Eigen::Vector3d current = Eigen::Vector3d::Zero(), rate;
+    if (orientation_.holds() && !orientation_.latched()) {
+      kinematics::compute_forward(*problem_.robot, theta, ws_);
+      current = kinematics::rpy_from_rotation(kinematics::point_rotation(ws_, problem_.tip));
+    }
+    for (int k = 0; k < N_; ++k) orientation_.desired(t_s + (k + 1) * period_s_, current, rpy_d_.col(k), rate);
+  }
+  if (rows_constraints_ > 0) {  // the constraint feedback of every stage (header): r_k from the drift ahead
+    kinematics::compute_forward(*problem_.robot, theta, ws_);
+    drift_.update(ws_, t_s);
+    if (k_c_ != 0.0) {
+      drift_ahead_ = drift_.drift();
+      for (int k = 0; k < N_; ++k) {
+        const double t_a = t_s + k * period_s_;
+        int row = 0;
+        for (const auto& c : problem_.constraints) {
+          c.vd.integrate(t_a, t_a + period_s_, vd_integral_.segment(row, c.rows()));
+          row += c.rows();
+        }
+        auto target = vd_.col(k).head(rows_constraints_);
+        drift_.end_of_period_target(k_c_, period_s_, drift_ahead_, vd_integral_, target);
+        drift_ahead_ += vd_integral_;
+        drift_ahead_.noalias() -= period_s_ * target;
+      }
     }
   }
   // Stage 0: the one-step SQP's box (eqs 3.84c-d and the trust box; the physical box wins where they do not meet).
@@ -202,20 +239,29 @@ double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eige
     auto ck = c.segment(k * me, me);
     ck.head<3>() = pd_m_.col(k) - kinematics::point_position_m(ws_, problem_.tip);
     stage_block_.topRows<3>() = -T * tip_J_.topRows<3>();
-    // eq 3.84b: A(theta_k+1) u_k,1..b - v_d; d/du_j = T (dA/dq) u_k,1..b for j <= k, + A on u_k itself.
-    int row = 3;
+    if (rows_track_ == 6) {  // wrap(phi_d - RPY(theta_k+1)); d/du_j = -T E^-1 J_omega(theta_k+1) for j <= k
+      ck.segment<3>(3) = orientation_error(ws_, problem_.tip, rpy_d_.col(k), tip_J_, analytic_J_);
+      stage_block_.middleRows<3>(3) = -T * analytic_J_.bottomRows<3>();
+    }
+    // eq 3.84b: A(theta_k+1) u_k,1..b - r_k; d/du_j = T (dA/dq) u_k,1..b for j <= k, + A on u_k itself.
+    int row = rows_track_;
     for (const auto& cj : constrained_) {
       const int m = cj.m(), b = cj.b();
       const auto ub = uk.head(b);
       ck.segment(row, m).noalias() = cj.constraint_rows() * ub;
-      ck.segment(row, m) -= vd_.col(k).segment(row - 3, m);
+      ck.segment(row, m) -= vd_.col(k).segment(row - rows_track_, m);
       auto dAu = rows_derivative_.topRows(m);
       cj.constraint_rows_derivative_times(ws_, ub, dAu);
       stage_block_.middleRows(row, m) = T * dAu;
       row += m;
     }
+    if (rcm_rows_) {  // e_rcm(theta_k+1) = 0; d/du_j = T J_rcm(theta_k+1) for j <= k
+      rcm_rows_->compute(ws_, true);
+      ck.segment(row, rows_rcm_) = rcm_rows_->error();
+      stage_block_.middleRows(row, rows_rcm_) = T * rcm_rows_->jacobian();
+    }
     for (int j = 0; j <= k; ++j) jacobian.block(k * me, j * n_, me, n_) = stage_block_;
-    row = 3;
+    row = rows_track_;
     for (const auto& cj : constrained_) {
       jacobian.block(k * me + row, k * n_, cj.m(), cj.b()) += cj.constraint_rows();
       row += cj.m();
@@ -242,6 +288,8 @@ void HorizonProblem::first_stage_residuals(const Eigen::Ref<const Eigen::VectorX
   theta_next_ = theta_ + u0 * period_s_;
   kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
   tracking_m = (pd_m_.col(0) - kinematics::point_position_m(ws_, problem_.tip)).lpNorm<Eigen::Infinity>();
+  if (rows_track_ == 6)
+    tracking_m = std::max(tracking_m, orientation_error(ws_, problem_.tip, rpy_d_.col(0)).lpNorm<Eigen::Infinity>());
   constraint = 0.0;
   int row = 0;
   for (auto& cj : constrained_) {
@@ -251,6 +299,10 @@ void HorizonProblem::first_stage_residuals(const Eigen::Ref<const Eigen::VectorX
     r -= vd_.col(0).segment(row, cj.m());
     constraint = std::max(constraint, r.lpNorm<Eigen::Infinity>());
     row += cj.m();
+  }
+  if (rcm_rows_) {
+    rcm_rows_->compute(ws_, false);
+    constraint = std::max(constraint, rcm_rows_->error().lpNorm<Eigen::Infinity>());
   }
 }
 

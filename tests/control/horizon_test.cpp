@@ -28,16 +28,41 @@ control::SqpSettings horizon_settings(int N, double eps) {
   return s;
 }
 
-// Central differences of F, c and the Jacobian along every variable, at a random plan near the start.
+// The 4.5 problem with every row a stage can have: full pose (held orientation), the 4.5 constraint with a moving
+// v_d and the constraint feedback, and a remote centre on the last link (the trocar 0.1 m along its shaft's line).
+task::TrackingProblem every_row_problem() {
+  auto p = test::thesis_4_5_problem();
+  p.position_only = false;
+  p.constraint_feedback_per_s = 4.0;
+  auto& vd = p.constraints.front().vd;  // rheonomic: 0.01 + 0.02 sin(2 t) m/s
+  vd.offset = Eigen::VectorXd::Constant(1, 0.01);
+  vd.amplitude = Eigen::VectorXd::Constant(1, 0.02);
+  vd.omega_radps = 2.0;
+  task::RemoteCentre centre;
+  centre.shaft_start = p.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
+  centre.shaft_end = p.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
+  kinematics::Workspace ws(*p.robot);
+  kinematics::compute_forward(*p.robot, test::table_4_2_start(), ws);
+  centre.trocar_m = kinematics::point_position_m(ws, centre.shaft_start) +
+                    kinematics::point_rotation(ws, centre.shaft_start) * Eigen::Vector3d(0.003, -0.002, 0.1);
+  p.remote_centre = centre;
+  return p;
+}
+
+// Central differences of F, c and the Jacobian along every variable, at a random plan near the start: the whole
+// lower block-triangular Jacobian of all stages (and its zero upper part), with every kind of row on.
 TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
-  for (const bool constrained : {false, true}) {
-    SCOPED_TRACE(constrained ? "with the 4.5 constraint" : "no constraint");
-    const auto problem = test::thesis_4_5_problem(0.05, constrained);
+  for (const int variant : {0, 1, 2}) {
+    SCOPED_TRACE(variant == 0 ? "no constraint" : variant == 1 ? "with the 4.5 constraint" : "full pose, constraint, feedback, RCM");
+    const auto problem = variant == 2 ? every_row_problem() : test::thesis_4_5_problem(0.05, variant == 1);
     auto s = horizon_settings(3, 0.5);
     s.smoothing_weight = 0.3;
     s.objective = {1.0, 0.7, 0.5, 0.2, 0.4};  // every term at once
     control::HorizonProblem nlp(problem, s);
     const int nv = nlp.variables(), ne = nlp.equalities();
+    if (variant == 2) {
+      ASSERT_EQ(nlp.stage_equalities(), 6 + 1 + 2);
+    }
     Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows());
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> uniform(-0.4, 0.4);
@@ -141,6 +166,54 @@ TEST(HorizonSqp, OneStageAgreesWithTheOneStepSqp) {
   EXPECT_GE(compared, 50);
 }
 
+// With N = 1 the stage rows are the one-step SQP's for each feature the horizon takes: the horizon's command meets
+// SqpStepProblem's equalities (its own RPY rows, remote-centre rows and feedback target, evaluated independently) to
+// the solver tolerance, on a closed loop whose measured angles carry 0.1 mrad of deterministic noise, so that the
+// constraint drifts and the feedback target differs from v_d.
+TEST(HorizonSqp, OneStageMeetsTheOneStepRowsOfEveryFeature) {
+  auto pose = every_row_problem();
+  pose.constraints.clear();
+  pose.remote_centre.reset();
+  auto rcm = every_row_problem();
+  rcm.constraints.clear();
+  rcm.position_only = true;
+  auto feedback = every_row_problem();
+  feedback.position_only = true;
+  feedback.remote_centre.reset();
+  const std::pair<const char*, task::TrackingProblem> cases[] = {{"full pose", pose}, {"remote centre", rcm}, {"feedback", feedback}};
+  for (const auto& [name, problem] : cases) {
+    SCOPED_TRACE(name);
+    auto s = horizon_settings(1, 0.5);
+    control::HorizonSqpController horizon(problem, s);
+    control::SqpController one_step(problem, s);
+    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
+    control::Command a(7), b(7);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
+    const int ne = one_step.step_problem().equalities();
+    Eigen::VectorXd g(7), cc(ne);
+    Eigen::MatrixXd JJ(ne, 7);
+    int compared = 0, agree = 0;
+    for (int k = 0; k < 40; ++k) {
+      horizon.step(theta, k * problem.period_s, u, a);
+      one_step.step(theta, k * problem.period_s, u, b);
+      agree += a.info.status == b.info.status;
+      if (a.info.status == control::StepStatus::Solved) {
+        one_step.step_problem().evaluate(a.u, g, cc, JJ);
+        EXPECT_LT(cc.lpNorm<Eigen::Infinity>(), 1e-9) << "step " << k;  // both solvers stop at |c| <= 1e-10
+        ++compared;
+      }
+      u = a.u;
+      theta += problem.period_s * u;
+      for (int i = 0; i < 7; ++i) theta[i] += noise(rng);
+    }
+    // The 4.9 path asks more than the 0.5 rad/s trust box gives with the full pose or the remote centre on some
+    // steps: both solvers then report the same program infeasible (measured: 20 and 24 of 40 solved, all agreeing).
+    EXPECT_GE(compared, 15);
+    EXPECT_GE(agree, 36);
+  }
+}
+
 // The plan of a converged step meets every stage's equalities, bounds and rows (checked here from their definitions,
 // not from the solver's residuals), and u_0 is the command.
 TEST(HorizonSqp, PlanMeetsEveryStageConstraint) {
@@ -212,35 +285,27 @@ TEST(HorizonSqp, GuardsItsOutputWhateverTheInput) {
 }
 
 TEST(HorizonSqp, RefusesWhatTheProgramDoesNotModel) {
-  // The N-stage program has position rows, holonomic constraints without feedback and nothing else; each of the
-  // features it lacks is refused naming its key, while the one-step SQP takes the same problem.
+  // The N-stage program has equalities, bounds and linear rows but no distance rows: enforced obstacles are refused
+  // naming their key, while the one-step SQP with the NLopt backend takes the same problem. Full pose, the remote
+  // centre and the constraint feedback are taken (every_row_problem has all three).
   control::MethodSpec m;
   m.kind = control::MethodKind::Sqp;
   m.sqp = horizon_settings(5, 0.2);
-  const auto expect_refused = [&](const task::TrackingProblem& p, const std::string& key) {
-    try {
-      control::make_controller(p, m);
-      ADD_FAILURE() << "accepted a problem with " << key;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.where().key, key);
-    }
-    control::MethodSpec one_step = m;
-    one_step.sqp.horizon = 1;
-    EXPECT_NO_THROW(control::make_controller(p, one_step)) << key;
-  };
-  auto feedback = test::thesis_4_5_problem();
-  feedback.constraint_feedback_per_s = 4.0;
-  expect_refused(feedback, "task.constraint_feedback_per_s");
-  auto pose = test::thesis_4_5_problem();
-  pose.position_only = false;
-  expect_refused(pose, "task.position_only");
-  auto rcm = test::thesis_4_5_problem(0.05, false);
-  task::RemoteCentre centre;
-  centre.shaft_start = rcm.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
-  centre.shaft_end = rcm.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
-  centre.trocar_m = Eigen::Vector3d(0.8, -0.2, 0.3);
-  rcm.remote_centre = centre;
-  expect_refused(rcm, "task.remote_centre");
+  EXPECT_NO_THROW(control::make_controller(every_row_problem(), m));
+  auto obstacles = test::thesis_4_5_problem();
+  obstacles.obstacles.obstacles.push_back({"ball", geometry::Sphere{Eigen::Vector3d(0.9, -0.2, 0.4), 0.05}});
+  obstacles.obstacles.bodies.push_back({"tool", obstacles.tip, obstacles.tip, 0.02});
+  ASSERT_TRUE(obstacles.obstacles.constrains());
+  try {
+    control::make_controller(obstacles, m);
+    ADD_FAILURE() << "accepted a problem with obstacles";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().key, "obstacles");
+  }
+  control::MethodSpec one_step = m;
+  one_step.sqp.horizon = 1;
+  one_step.sqp.backend = control::SqpBackend::NloptSlsqp;
+  EXPECT_NO_THROW(control::make_controller(obstacles, one_step));
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ struct HorizonResult {
 
 class HorizonSqpController final : public Controller {
  public:
-  // Throws holotrack::Error when the problem is not position-only or the settings are invalid.
+  // Throws holotrack::Error when the problem has enforced obstacles or the settings are invalid.
   HorizonSqpController(task::TrackingProblem problem, SqpSettings settings);
 
   std::string name() const override;

@@ -5,19 +5,35 @@
 //   min  sum_k  f(theta_k+1, u_k)                       f: the weighted objective terms (SqpObjectiveWeights)
 //               + w_s |u_k - u_k-1|^2                   (u_-1 = u_prev; the optional smoothing weight)
 //   s.t. p_d(t + (k+1)T) - FK(theta_k+1) = 0                      eq 3.84a at every stage
-//        D Phi_cb J_b(theta_k+1) u_k,1..b = v_d(t + (k+1)T)       eq 3.84b at every stage, every constraint
+//        wrap(phi_d(t + (k+1)T) - RPY(theta_k+1)) = 0              full pose only (orientation_reference.hpp)
+//        D Phi_cb J_b(theta_k+1) u_k,1..b = r_k                    eq 3.84b at every stage, every constraint
+//        e_rcm(theta_k+1) = 0                                      the remote centre (remote_centre_rows.hpp)
 //        velocity limits on every u_k; u_0 also in the one-period joint box and the trust box around u_prev
 //        (the physical box wins where they do not meet, as in the one-step SQP)             bounds
 //        |u_k - u_k-1| <= epsilon, theta^- <= theta_k+1 <= theta^+   for k >= 1             linear rows
 //        theta^- <= theta_N + (T v_max / (2 epsilon)) u_N-1 <= theta^+  (N > 1)      terminal braking rows
 // The terminal rows keep the horizon recursively feasible: from u_N-1 the trust box brakes a joint within
 // T u^2 / (2 epsilon) <= (T v_max / (2 epsilon)) |u|, so the plan never ends where the next one must break a limit.
-// The equality Jacobian is lower block-triangular: block (k, j <= k) is [-T J_v(theta_k+1); T (dA/dq) u_k]
-// (+ [0; A] on the diagonal), i.e. one forward kinematics, Jacobian and index gradient per stage fill all of it;
-// the objective gradient is a suffix sum over the stages. The rows are constant (built once).
+// The stage rows are the one-step SQP's (SqpStepProblem) in the same order: tracking (3, or 6 with the RPY rows),
+// constraints, remote centre. Constraint feedback: r_k = v_d(t_k+1) without it (k_c = 0); with it, the reference of
+// the constrained point keeps moving with v_d over the horizon and each stage feeds back the drift predicted at its
+// start, as the one-step SQP does at stage 0 (ConstraintDrift::end_of_period_target):
+//   r_k = (v_d(t_k+1) + k_c int_t_k^t_k+1 v_d + clip(k_c delta_k)) / (1 + k_c T),
+//   delta_0 = the measured drift,  delta_k+1 = delta_k + int_t_k^t_k+1 v_d - T r_k
+// (the drift of the plan once the stages before k meet their rows, so r_k is data and the rows' Jacobian is that
+// of eq 3.84b; the planned drift decays by 1 / (1 + k_c T) per stage).
+// The equality Jacobian is lower block-triangular: block (k, j <= k) is
+// [-T J_v; -T E^-1 J_omega; T (dA/dq) u_k; T J_rcm] at theta_k+1 (+ [0; 0; A; 0] on the diagonal), i.e. one forward
+// kinematics, Jacobian and index gradient per stage fill all of it; the objective gradient is a suffix sum over the
+// stages. The rows are constant (built once). The objective's indexes use the position rows of the tip task (S = [I 0])
+// also for a full pose. Obstacles are not modelled (the constructor of HorizonSqpController refuses them).
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
+#include "holotrack/control/constraint_feedback.hpp"
+#include "holotrack/control/orientation_reference.hpp"
+#include "holotrack/control/remote_centre_rows.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
@@ -28,13 +44,14 @@ namespace holotrack::control {
 
 class HorizonProblem {
  public:
-  // problem must outlive this object; it must be position-only.
+  // problem must outlive this object.
   HorizonProblem(const task::TrackingProblem& problem, const SqpSettings& settings);
 
   int stages() const { return N_; }
   int dof() const { return n_; }
   int variables() const { return N_ * n_; }
-  int stage_equalities() const { return 3 + rows_constraints_; }
+  int stage_equalities() const { return rows_track_ + rows_constraints_ + rows_rcm_; }
+  int tracking_rows() const { return rows_track_; }  // 3, or 6 with the full pose
   int equalities() const { return N_ * stage_equalities(); }
   // Trust rows (k = 1..N-1), joint-limit rows (k = 1..N-1), then the terminal braking rows (N > 1 only).
   int rows() const { return N_ > 1 ? (2 * N_ - 1) * n_ : 0; }
@@ -52,7 +69,15 @@ class HorizonProblem {
   // F(U); fills grad (variables()), c (equalities()) and the Jacobian (equalities() x variables()). No allocation.
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
                   Eigen::Ref<Eigen::MatrixXd> jacobian);
-  // Residuals of the first stage at u_0 (the command applied): |tracking|_inf (m) and |constraint|_inf.
+  // A new run: the drift reference restarts and a held orientation is latched again at the next set_step.
+  void reset() {
+    drift_.reset();
+    orientation_.reset();
+  }
+  // Right-hand side r_k of stage k's constraint rows (rows of problem.constraints; after set_step).
+  Eigen::Ref<const Eigen::VectorXd> constraint_target(int k) const { return vd_.col(k).head(rows_constraints_); }
+  // Residuals of the first stage at u_0 (the command applied): |tracking|_inf (m, and rad for the RPY rows) and
+  // |constraint|_inf (with the remote centre's rows, m).
   void first_stage_residuals(const Eigen::Ref<const Eigen::VectorXd>& u0, double& tracking_m, double& constraint);
 
   // The stage objective f(theta_next, u) without the smoothing term and its gradients in theta_next and u
@@ -68,8 +93,8 @@ class HorizonProblem {
 
   const task::TrackingProblem& problem_;
   SqpSettings settings_;
-  int N_, n_, rows_constraints_;
-  double period_s_;
+  int N_, n_, rows_track_, rows_constraints_, rows_rcm_;
+  double period_s_, k_c_;
   double chain_length_m_;  // l_w of the relative index
   kinematics::Workspace ws_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;
@@ -77,7 +102,13 @@ class HorizonProblem {
   kinematics::Matrix6X tip_J_;
   Eigen::MatrixXd rows_, quadratic_hessian_;
   Eigen::MatrixXd pd_m_;   // 3 x N: p_d(t + (k+1)T)
-  Eigen::MatrixXd vd_;     // rows_constraints x N
+  Eigen::MatrixXd vd_;     // rows_constraints x N: r_k
+  Eigen::Matrix3Xd rpy_d_;  // 3 x N: phi_d(t + (k+1)T) (full pose)
+  ConstraintDrift drift_;
+  OrientationReference orientation_;
+  std::optional<RemoteCentreRows> rcm_rows_;
+  kinematics::Matrix6X analytic_J_;
+  Eigen::VectorXd vd_integral_, drift_ahead_;
   Eigen::MatrixXd angle_grad_;  // n x N: T df_k/dtheta_k+1
   Eigen::VectorXd theta_, u_prev_, theta_next_, grad_theta_, grad_u_, suffix_, residual_, work_n_;
   Eigen::MatrixXd stage_block_, rows_derivative_;
