@@ -108,6 +108,10 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
       const auto backend = item.find("backend");
       if (type == "kc")
         item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: kc has no inequality constraints");
+      const auto horizon = item.find("horizon");
+      if (type == "sqp" && horizon && horizon->as_integer(1, 50) > 1)
+        horizon->fail("expected no horizon (or horizon: 1 with backend nlopt_slsqp), with obstacles: the receding-horizon "
+                      "SQP keeps no distances to obstacles; use qp, or the one-step sqp with backend nlopt_slsqp");
       if (type == "sqp" && !(backend && backend->as_string() == "nlopt_slsqp"))
         item.child("type").fail("expected qp, or sqp with backend nlopt_slsqp, with obstacles: holotrack's own SQP solver "
                                 "takes equalities and bounds only");
