@@ -35,3 +35,10 @@ methods:
     # Without it the per-step optimum is bang-bang and joint 3 runs into its upper limit at t = 1.05 s faster
     # than the trust box lets it brake: 6 infeasible steps, 10.6 mm and 0.046 rad of error (docs/methods.md).
     smoothing_weight: 0.1
+  # The receding-horizon SQP tracks the full pose at every stage; its braking rows keep every step feasible even
+  # without the smoothing weight (docs/methods.md, "Receding-horizon SQP"):
+  # - name: sqp_horizon10
+  #   type: sqp
+  #   alpha: 0.5
+  #   epsilon_radps: 0.5
+  #   horizon: 10

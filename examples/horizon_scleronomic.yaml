@@ -15,7 +15,7 @@ task:
   period_s: 0.05                 # T of KC and SQP (thesis 4.2)
   duration_s: 40
   position_only: true            # S of eq 4.1
-  constraint_feedback_per_s: 0   # the thesis law (the horizon program has no constraint feedback)
+  constraint_feedback_per_s: 0   # the thesis law, as measured in docs/methods.md (the horizon takes k_c > 0 too)
   trajectory:
     type: thesis_4_9             # about p(0) = FK(theta(0))
   constraints:

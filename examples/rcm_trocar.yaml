@@ -49,3 +49,9 @@ methods:
     type: sqp
     alpha: 0.5
     epsilon_radps: 0.5
+  # The receding-horizon SQP takes the remote centre at every stage (docs/methods.md, "Receding-horizon SQP"):
+  # - name: sqp_horizon10
+  #   type: sqp
+  #   alpha: 0.5
+  #   epsilon_radps: 0.5
+  #   horizon: 10
