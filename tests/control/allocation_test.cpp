@@ -227,15 +227,6 @@ std::vector<Case> cases() {
     for (const auto& m : method_cases(3))
       if (m.kind == control::MethodKind::Qp) all.push_back({m.label + ", obstacles", problem, m, start});
   }
-  // The N-stage program refuses full pose, a remote centre and the constraint feedback (docs/methods.md).
-  const auto refused = [](const Case& c) {
-    const bool horizon = c.method.kind == control::MethodKind::Sqp &&
-                         (c.method.sqp.horizon > 1 || !c.method.sqp.objective.is_thesis());
-    const auto& p = c.problem;
-    return horizon && (!p.position_only || p.remote_centre ||
-                       (!p.constraints.empty() && p.constraint_gain_per_s() != 0.0));
-  };
-  std::erase_if(all, refused);
   return all;
 }
 
