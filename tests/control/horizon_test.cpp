@@ -3,13 +3,16 @@
 // against the one-step SQP's own solver, and the guard's contract.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "holotrack/control/constraint_feedback.hpp"
 #include "holotrack/control/horizon_control.hpp"
 #include "holotrack/control/joint_limit_potential.hpp"
 #include "holotrack/control/method.hpp"
+#include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/kinematics/forward.hpp"
@@ -254,6 +257,95 @@ TEST(HorizonSqp, PlanMeetsEveryStageConstraint) {
     theta += problem.period_s * u;
   }
   EXPECT_GE(checked, 70);
+}
+
+// With the features on, a converged plan meets every stage's rows, each checked from its definition with the
+// kinematics alone: the RPY error against the orientation held from the first step, the trocar's distance from the
+// shaft's line, and D V_c of the constraint point (from its Jacobian, in F_c) against the feedback law of
+// docs/methods.md ("Receding-horizon SQP", item 7) driven by a ConstraintDrift fed the same angles. The angles carry
+// 0.1 mrad of deterministic noise per step so that the constraint drifts and every r_k differs from v_d.
+TEST(HorizonSqp, PlanMeetsEveryStageRowOfEachFeature) {
+  auto pose = every_row_problem();  // full pose alone
+  pose.constraints.clear();
+  pose.remote_centre.reset();
+  auto feedback = every_row_problem();  // position and the rheonomic constraint with feedback
+  feedback.position_only = true;
+  feedback.remote_centre.reset();
+  auto rcm = every_row_problem();  // position and the remote centre
+  rcm.position_only = true;
+  rcm.constraints.clear();
+  // (All three at once leave one degree of freedom on the 4.9 path and its steps are infeasible.)
+  const std::pair<const char*, task::TrackingProblem> cases[] = {{"full pose", pose}, {"constraint feedback", feedback}, {"remote centre", rcm}};
+  for (const auto& [name, problem] : cases) {
+    SCOPED_TRACE(name);
+    const int N = 6;
+    const double T = problem.period_s, k_c = problem.constraint_gain_per_s();
+    control::HorizonSqpController c(problem, horizon_settings(N, 0.5));
+    control::ConstraintDrift drift(problem);
+    kinematics::Workspace ws(*problem.robot);
+    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
+    kinematics::compute_forward(*problem.robot, theta, ws);
+    const Eigen::Vector3d held_rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws, problem.tip));
+    control::Command cmd(7);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
+    kinematics::Matrix6X Jc(6, 7);
+    int checked = 0;
+    double largest_correction = 0.0;
+    int unclipped = 0;
+    for (int k = 0; k < 40; ++k) {
+      const double t = k * T;
+      c.step(theta, t, u, cmd);
+      kinematics::compute_forward(*problem.robot, theta, ws);
+      drift.update(ws, t);
+      if (cmd.info.status == control::StepStatus::Solved) {
+        const Eigen::VectorXd& U = c.plan();
+        Eigen::VectorXd th = theta, delta = drift.drift();
+        for (int j = 0; j < N; ++j) {
+          const Eigen::VectorXd uj = U.segment(7 * j, 7);
+          th += T * uj;
+          kinematics::compute_forward(*problem.robot, th, ws);
+          if (!problem.position_only) {
+            const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws, problem.tip));
+            for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(control::wrap_angle(held_rpy[i] - rpy[i])), 1e-9) << k << "/" << j;
+          }
+          if (problem.remote_centre) {  // |(c - p1) x axis|: the trocar's distance from the shaft's line
+            const Eigen::Vector3d p1 = kinematics::point_position_m(ws, problem.remote_centre->shaft_start);
+            const Eigen::Vector3d p2 = kinematics::point_position_m(ws, problem.remote_centre->shaft_end);
+            EXPECT_LT((problem.remote_centre->trocar_m - p1).cross((p2 - p1).normalized()).norm(), 1e-9) << k << "/" << j;
+          }
+          for (const auto& hc : problem.constraints) {  // one constraint of one row here
+            kinematics::point_jacobian(*problem.robot, ws, hc.point, Jc);
+            const Eigen::Matrix3d R = kinematics::point_rotation(ws, hc.point);
+            Eigen::Matrix<double, 6, 1> V;
+            V.head<3>() = R.transpose() * (Jc.topRows<3>() * uj);
+            V.tail<3>() = R.transpose() * (Jc.bottomRows<3>() * uj);
+            const double DVc = (hc.D * V)[0];
+            Eigen::VectorXd vd(1), integral(1);
+            hc.vd.evaluate(t + (j + 1) * T, vd);
+            hc.vd.integrate(t + j * T, t + (j + 1) * T, integral);
+            const double correction = std::clamp(k_c * delta[0], -0.005, 0.005);
+            largest_correction = std::max(largest_correction, std::abs(correction));
+            unclipped += std::abs(k_c * delta[0]) > 1e-5 && std::abs(k_c * delta[0]) < 0.005;
+            const double r = (vd[0] + k_c * integral[0] + correction) / (1.0 + k_c * T);
+            EXPECT_NEAR(DVc, r, 1e-9) << k << "/" << j;
+            delta[0] += integral[0] - T * DVc;  // the drift the plan leaves at the next stage
+          }
+        }
+        ++checked;
+      }
+      u = cmd.u;
+      theta += T * u;
+      for (int i = 0; i < 7; ++i) theta[i] += noise(rng);
+    }
+    EXPECT_GE(checked, 15);
+    if (!problem.constraints.empty()) {
+      EXPECT_GT(largest_correction, 1e-5);  // the feedback was exercised (m/s)
+      EXPECT_GT(unclipped, 10);             // below its clip too
+    }
+    std::printf("[ measured ] %s: %d of 40 plans checked, largest correction %.3g m/s, %d stages unclipped\n", name, checked,
+                largest_correction, unclipped);
+  }
 }
 
 TEST(HorizonSqp, GuardsItsOutputWhateverTheInput) {
