@@ -108,9 +108,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
       const auto& method = s.methods[i];
       if (method.kind == control::MethodKind::Kc)
         items[i].child("type").fail("expected qp or sqp with obstacles: kc has no inequality constraints");
-      if (method.kind == control::MethodKind::Sqp && (method.sqp.horizon > 1 || !method.sqp.objective.is_thesis()))
-        items[i].child("type").fail("expected qp, or sqp with horizon 1 and the thesis objective, with obstacles: the horizon "
-                                    "SQP does not keep distances to obstacles");
+      if (method.kind == control::MethodKind::Sqp && (method.sqp.horizon > 1 || !method.sqp.objective.is_thesis())) {
+        const auto key = items[i].find(method.sqp.horizon > 1 ? "horizon" : "objective");
+        (key ? *key : items[i].child("type"))
+            .fail("expected qp, or sqp with horizon 1 and the thesis objective, with obstacles: the receding-horizon SQP "
+                  "keeps no distances to obstacles (the objectives run on it)");
+      }
     }
   }
   return s;

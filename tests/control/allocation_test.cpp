@@ -234,15 +234,6 @@ std::vector<Case> cases() {
     inside.obstacles.obstacles.front() = {"ball", geometry::Sphere{tip + Eigen::Vector3d(0.0, 0.0, 0.03), 0.03}};
     all.push_back({"sqp, start inside an obstacle", inside, sqp("sqp", 0.5), start});
   }
-  // The N-stage program refuses full pose, a remote centre and the constraint feedback (docs/methods.md).
-  const auto refused = [](const Case& c) {
-    const bool horizon = c.method.kind == control::MethodKind::Sqp &&
-                         (c.method.sqp.horizon > 1 || !c.method.sqp.objective.is_thesis());
-    const auto& p = c.problem;
-    return horizon && (!p.position_only || p.remote_centre ||
-                       (!p.constraints.empty() && p.constraint_gain_per_s() != 0.0));
-  };
-  std::erase_if(all, refused);
   return all;
 }
 

@@ -3,13 +3,16 @@
 // against the one-step SQP's own solver, and the guard's contract.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "holotrack/control/constraint_feedback.hpp"
 #include "holotrack/control/horizon_control.hpp"
 #include "holotrack/control/joint_limit_potential.hpp"
 #include "holotrack/control/method.hpp"
+#include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/kinematics/forward.hpp"
@@ -28,16 +31,41 @@ control::SqpSettings horizon_settings(int N, double eps) {
   return s;
 }
 
-// Central differences of F, c and the Jacobian along every variable, at a random plan near the start.
+// The 4.5 problem with every row a stage can have: full pose (held orientation), the 4.5 constraint with a moving
+// v_d and the constraint feedback, and a remote centre on the last link (the trocar 0.1 m along its shaft's line).
+task::TrackingProblem every_row_problem() {
+  auto p = test::thesis_4_5_problem();
+  p.position_only = false;
+  p.constraint_feedback_per_s = 4.0;
+  auto& vd = p.constraints.front().vd;  // rheonomic: 0.01 + 0.02 sin(2 t) m/s
+  vd.offset = Eigen::VectorXd::Constant(1, 0.01);
+  vd.amplitude = Eigen::VectorXd::Constant(1, 0.02);
+  vd.omega_radps = 2.0;
+  task::RemoteCentre centre;
+  centre.shaft_start = p.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
+  centre.shaft_end = p.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
+  kinematics::Workspace ws(*p.robot);
+  kinematics::compute_forward(*p.robot, test::table_4_2_start(), ws);
+  centre.trocar_m = kinematics::point_position_m(ws, centre.shaft_start) +
+                    kinematics::point_rotation(ws, centre.shaft_start) * Eigen::Vector3d(0.003, -0.002, 0.1);
+  p.remote_centre = centre;
+  return p;
+}
+
+// Central differences of F, c and the Jacobian along every variable, at a random plan near the start: the whole
+// lower block-triangular Jacobian of all stages (and its zero upper part), with every kind of row on.
 TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
-  for (const bool constrained : {false, true}) {
-    SCOPED_TRACE(constrained ? "with the 4.5 constraint" : "no constraint");
-    const auto problem = test::thesis_4_5_problem(0.05, constrained);
+  for (const int variant : {0, 1, 2}) {
+    SCOPED_TRACE(variant == 0 ? "no constraint" : variant == 1 ? "with the 4.5 constraint" : "full pose, constraint, feedback, RCM");
+    const auto problem = variant == 2 ? every_row_problem() : test::thesis_4_5_problem(0.05, variant == 1);
     auto s = horizon_settings(3, 0.5);
     s.smoothing_weight = 0.3;
     s.objective = {1.0, 0.7, 0.5, 0.2, 0.4};  // every term at once
     control::HorizonProblem nlp(problem, s);
     const int nv = nlp.variables(), ne = nlp.equalities();
+    if (variant == 2) {
+      ASSERT_EQ(nlp.stage_equalities(), 6 + 1 + 2);
+    }
     Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows());
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> uniform(-0.4, 0.4);
@@ -141,6 +169,54 @@ TEST(HorizonSqp, OneStageAgreesWithTheOneStepSqp) {
   EXPECT_GE(compared, 50);
 }
 
+// With N = 1 the stage rows are the one-step SQP's for each feature the horizon takes: the horizon's command meets
+// SqpStepProblem's equalities (its own RPY rows, remote-centre rows and feedback target, evaluated independently) to
+// the solver tolerance, on a closed loop whose measured angles carry 0.1 mrad of deterministic noise, so that the
+// constraint drifts and the feedback target differs from v_d.
+TEST(HorizonSqp, OneStageMeetsTheOneStepRowsOfEveryFeature) {
+  auto pose = every_row_problem();
+  pose.constraints.clear();
+  pose.remote_centre.reset();
+  auto rcm = every_row_problem();
+  rcm.constraints.clear();
+  rcm.position_only = true;
+  auto feedback = every_row_problem();
+  feedback.position_only = true;
+  feedback.remote_centre.reset();
+  const std::pair<const char*, task::TrackingProblem> cases[] = {{"full pose", pose}, {"remote centre", rcm}, {"feedback", feedback}};
+  for (const auto& [name, problem] : cases) {
+    SCOPED_TRACE(name);
+    auto s = horizon_settings(1, 0.5);
+    control::HorizonSqpController horizon(problem, s);
+    control::SqpController one_step(problem, s);
+    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
+    control::Command a(7), b(7);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
+    const int ne = one_step.step_problem().equalities();
+    Eigen::VectorXd g(7), cc(ne);
+    Eigen::MatrixXd JJ(ne, 7);
+    int compared = 0, agree = 0;
+    for (int k = 0; k < 40; ++k) {
+      horizon.step(theta, k * problem.period_s, u, a);
+      one_step.step(theta, k * problem.period_s, u, b);
+      agree += a.info.status == b.info.status;
+      if (a.info.status == control::StepStatus::Solved) {
+        one_step.step_problem().evaluate(a.u, g, cc, JJ);
+        EXPECT_LT(cc.lpNorm<Eigen::Infinity>(), 1e-9) << "step " << k;  // both solvers stop at |c| <= 1e-10
+        ++compared;
+      }
+      u = a.u;
+      theta += problem.period_s * u;
+      for (int i = 0; i < 7; ++i) theta[i] += noise(rng);
+    }
+    // The 4.9 path asks more than the 0.5 rad/s trust box gives with the full pose or the remote centre on some
+    // steps: both solvers then report the same program infeasible (measured: 20 and 24 of 40 solved, all agreeing).
+    EXPECT_GE(compared, 15);
+    EXPECT_GE(agree, 36);
+  }
+}
+
 // The plan of a converged step meets every stage's equalities, bounds and rows (checked here from their definitions,
 // not from the solver's residuals), and u_0 is the command.
 TEST(HorizonSqp, PlanMeetsEveryStageConstraint) {
@@ -183,6 +259,95 @@ TEST(HorizonSqp, PlanMeetsEveryStageConstraint) {
   EXPECT_GE(checked, 70);
 }
 
+// With the features on, a converged plan meets every stage's rows, each checked from its definition with the
+// kinematics alone: the RPY error against the orientation held from the first step, the trocar's distance from the
+// shaft's line, and D V_c of the constraint point (from its Jacobian, in F_c) against the feedback law of
+// docs/methods.md ("Receding-horizon SQP", item 7) driven by a ConstraintDrift fed the same angles. The angles carry
+// 0.1 mrad of deterministic noise per step so that the constraint drifts and every r_k differs from v_d.
+TEST(HorizonSqp, PlanMeetsEveryStageRowOfEachFeature) {
+  auto pose = every_row_problem();  // full pose alone
+  pose.constraints.clear();
+  pose.remote_centre.reset();
+  auto feedback = every_row_problem();  // position and the rheonomic constraint with feedback
+  feedback.position_only = true;
+  feedback.remote_centre.reset();
+  auto rcm = every_row_problem();  // position and the remote centre
+  rcm.position_only = true;
+  rcm.constraints.clear();
+  // (All three at once leave one degree of freedom on the 4.9 path and its steps are infeasible.)
+  const std::pair<const char*, task::TrackingProblem> cases[] = {{"full pose", pose}, {"constraint feedback", feedback}, {"remote centre", rcm}};
+  for (const auto& [name, problem] : cases) {
+    SCOPED_TRACE(name);
+    const int N = 6;
+    const double T = problem.period_s, k_c = problem.constraint_gain_per_s();
+    control::HorizonSqpController c(problem, horizon_settings(N, 0.5));
+    control::ConstraintDrift drift(problem);
+    kinematics::Workspace ws(*problem.robot);
+    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
+    kinematics::compute_forward(*problem.robot, theta, ws);
+    const Eigen::Vector3d held_rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws, problem.tip));
+    control::Command cmd(7);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
+    kinematics::Matrix6X Jc(6, 7);
+    int checked = 0;
+    double largest_correction = 0.0;
+    int unclipped = 0;
+    for (int k = 0; k < 40; ++k) {
+      const double t = k * T;
+      c.step(theta, t, u, cmd);
+      kinematics::compute_forward(*problem.robot, theta, ws);
+      drift.update(ws, t);
+      if (cmd.info.status == control::StepStatus::Solved) {
+        const Eigen::VectorXd& U = c.plan();
+        Eigen::VectorXd th = theta, delta = drift.drift();
+        for (int j = 0; j < N; ++j) {
+          const Eigen::VectorXd uj = U.segment(7 * j, 7);
+          th += T * uj;
+          kinematics::compute_forward(*problem.robot, th, ws);
+          if (!problem.position_only) {
+            const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws, problem.tip));
+            for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(control::wrap_angle(held_rpy[i] - rpy[i])), 1e-9) << k << "/" << j;
+          }
+          if (problem.remote_centre) {  // |(c - p1) x axis|: the trocar's distance from the shaft's line
+            const Eigen::Vector3d p1 = kinematics::point_position_m(ws, problem.remote_centre->shaft_start);
+            const Eigen::Vector3d p2 = kinematics::point_position_m(ws, problem.remote_centre->shaft_end);
+            EXPECT_LT((problem.remote_centre->trocar_m - p1).cross((p2 - p1).normalized()).norm(), 1e-9) << k << "/" << j;
+          }
+          for (const auto& hc : problem.constraints) {  // one constraint of one row here
+            kinematics::point_jacobian(*problem.robot, ws, hc.point, Jc);
+            const Eigen::Matrix3d R = kinematics::point_rotation(ws, hc.point);
+            Eigen::Matrix<double, 6, 1> V;
+            V.head<3>() = R.transpose() * (Jc.topRows<3>() * uj);
+            V.tail<3>() = R.transpose() * (Jc.bottomRows<3>() * uj);
+            const double DVc = (hc.D * V)[0];
+            Eigen::VectorXd vd(1), integral(1);
+            hc.vd.evaluate(t + (j + 1) * T, vd);
+            hc.vd.integrate(t + j * T, t + (j + 1) * T, integral);
+            const double correction = std::clamp(k_c * delta[0], -0.005, 0.005);
+            largest_correction = std::max(largest_correction, std::abs(correction));
+            unclipped += std::abs(k_c * delta[0]) > 1e-5 && std::abs(k_c * delta[0]) < 0.005;
+            const double r = (vd[0] + k_c * integral[0] + correction) / (1.0 + k_c * T);
+            EXPECT_NEAR(DVc, r, 1e-9) << k << "/" << j;
+            delta[0] += integral[0] - T * DVc;  // the drift the plan leaves at the next stage
+          }
+        }
+        ++checked;
+      }
+      u = cmd.u;
+      theta += T * u;
+      for (int i = 0; i < 7; ++i) theta[i] += noise(rng);
+    }
+    EXPECT_GE(checked, 15);
+    if (!problem.constraints.empty()) {
+      EXPECT_GT(largest_correction, 1e-5);  // the feedback was exercised (m/s)
+      EXPECT_GT(unclipped, 10);             // below its clip too
+    }
+    std::printf("[ measured ] %s: %d of 40 plans checked, largest correction %.3g m/s, %d stages unclipped\n", name, checked,
+                largest_correction, unclipped);
+  }
+}
+
 TEST(HorizonSqp, GuardsItsOutputWhateverTheInput) {
   const auto problem = test::thesis_4_5_problem();
   control::MethodSpec m;
@@ -212,35 +377,27 @@ TEST(HorizonSqp, GuardsItsOutputWhateverTheInput) {
 }
 
 TEST(HorizonSqp, RefusesWhatTheProgramDoesNotModel) {
-  // The N-stage program has position rows, holonomic constraints without feedback and nothing else; each of the
-  // features it lacks is refused naming its key, while the one-step SQP takes the same problem.
+  // The N-stage program has equalities, bounds and linear rows but no distance rows: enforced obstacles are refused
+  // naming their key, while the one-step SQP with the NLopt backend takes the same problem. Full pose, the remote
+  // centre and the constraint feedback are taken (every_row_problem has all three).
   control::MethodSpec m;
   m.kind = control::MethodKind::Sqp;
   m.sqp = horizon_settings(5, 0.2);
-  const auto expect_refused = [&](const task::TrackingProblem& p, const std::string& key) {
-    try {
-      control::make_controller(p, m);
-      ADD_FAILURE() << "accepted a problem with " << key;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.where().key, key);
-    }
-    control::MethodSpec one_step = m;
-    one_step.sqp.horizon = 1;
-    EXPECT_NO_THROW(control::make_controller(p, one_step)) << key;
-  };
-  auto feedback = test::thesis_4_5_problem();
-  feedback.constraint_feedback_per_s = 4.0;
-  expect_refused(feedback, "task.constraint_feedback_per_s");
-  auto pose = test::thesis_4_5_problem();
-  pose.position_only = false;
-  expect_refused(pose, "task.position_only");
-  auto rcm = test::thesis_4_5_problem(0.05, false);
-  task::RemoteCentre centre;
-  centre.shaft_start = rcm.robot->point_on_frame("p1", 7, Eigen::Vector3d::Zero());
-  centre.shaft_end = rcm.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
-  centre.trocar_m = Eigen::Vector3d(0.8, -0.2, 0.3);
-  rcm.remote_centre = centre;
-  expect_refused(rcm, "task.remote_centre");
+  EXPECT_NO_THROW(control::make_controller(every_row_problem(), m));
+  auto obstacles = test::thesis_4_5_problem();
+  obstacles.obstacles.obstacles.push_back({"ball", geometry::Sphere{Eigen::Vector3d(0.9, -0.2, 0.4), 0.05}});
+  obstacles.obstacles.bodies.push_back({"tool", obstacles.tip, obstacles.tip, 0.02});
+  ASSERT_TRUE(obstacles.obstacles.constrains());
+  try {
+    control::make_controller(obstacles, m);
+    ADD_FAILURE() << "accepted a problem with obstacles";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().key, "obstacles");
+  }
+  control::MethodSpec one_step = m;
+  one_step.sqp.horizon = 1;
+  one_step.sqp.backend = control::SqpBackend::NloptSlsqp;
+  EXPECT_NO_THROW(control::make_controller(obstacles, one_step));
 }
 
 }  // namespace
