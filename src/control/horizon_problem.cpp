@@ -33,6 +33,7 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       ws_(*problem.robot),
       tip_volume_(3, problem.dof()),
       tip_J_(kinematics::Matrix6X::Zero(6, n_)),
+      index_objectives_(problem, settings.objective),
       rows_(Eigen::MatrixXd::Zero(N_ > 1 ? (2 * N_ - 1) * n_ : 0, N_ * n_)),
       quadratic_hessian_(Eigen::MatrixXd::Zero(N_ * n_, N_ * n_)),
       pd_m_(Eigen::MatrixXd::Zero(3, N_)),
@@ -173,6 +174,7 @@ double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& 
     f += w.velocity_norm * u.squaredNorm();
     grad_u.noalias() += 2.0 * w.velocity_norm * u;
   }
+  if (index_objectives_.active()) f += index_objectives_.add_terms(ws_, theta_next_, tip_J_, grad_theta);
   return f;
 }
 

@@ -53,6 +53,33 @@ void SqpSettings::validate(const std::string& source, const std::string& key) co
           objective.velocity_norm);
   require(finite_nonnegative(objective.relative_manipulability), source, key + ".objective.relative_manipulability",
           "a weight >= 0", objective.relative_manipulability);
+  const auto weight = [&](const char* name, double value) {
+    require(finite_nonnegative(value), source, key + ".objective." + name, "a weight >= 0", value);
+  };
+  weight("min_semi_axis", objective.min_semi_axis);
+  weight("inverse_condition", objective.inverse_condition);
+  weight("polytope_volume", objective.polytope_volume);
+  weight("extended_manipulability", objective.extended_manipulability);
+  weight("null_space_manipulability", objective.null_space_manipulability);
+  weight("avoidance", objective.avoidance);
+  if (objective.null_space_manipulability > 0.0) {
+    if (objective.failed_joints.empty())
+      throw Error({source, 0, key + ".objective.failed_joints"},
+                  "expected at least one failed joint for null_space_manipulability, got none");
+    for (std::size_t i = 0; i < objective.failed_joints.size(); ++i) {
+      const int j = objective.failed_joints[i];
+      if (j < 0) throw Error({source, 0, key + ".objective.failed_joints"}, "expected joint indices >= 0, got " + std::to_string(j));
+      for (std::size_t l = 0; l < i; ++l)
+        if (objective.failed_joints[l] == j)
+          throw Error({source, 0, key + ".objective.failed_joints"}, "expected distinct joints, got " + std::to_string(j) + " twice");
+    }
+  }
+  if (objective.avoidance > 0.0) {
+    if (objective.avoidance_link.empty())
+      throw Error({source, 0, key + ".objective.avoidance_point"}, "expected the link of the avoidance point, got none");
+    if (!objective.avoidance_offset_m.allFinite())
+      throw Error({source, 0, key + ".objective.avoidance_point"}, "expected a finite offset of the avoidance point");
+  }
   if (backend == SqpBackend::NloptSlsqp && (horizon > 1 || !objective.is_thesis()))
     throw Error({source, 0, key + ".backend"},
                 "expected backend own with a horizon or another objective: nlopt_slsqp runs the one-step eq 3.83 only");

@@ -101,6 +101,16 @@ control::MethodSpec sqp_horizon(const std::string& label, int horizon, control::
   return m;
 }
 
+// Every manipulability-index term of the SQP objective (control/index_objectives.hpp) at once, on Baxter's links.
+control::SqpObjectiveWeights every_index_term() {
+  control::SqpObjectiveWeights w;
+  w.min_semi_axis = w.inverse_condition = w.polytope_volume = w.extended_manipulability = 1.0;
+  w.null_space_manipulability = w.avoidance = 1.0;
+  w.failed_joints = {4};
+  w.avoidance_link = "right_lower_elbow";
+  return w;
+}
+
 // Every method configuration that has its own code path in a step.
 std::vector<control::MethodSpec> method_cases(int rows) {
   using control::VelocityLimitMode;
@@ -115,6 +125,8 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       sqp("sqp", 0.9),
       sqp_horizon("sqp horizon 5, smoothing", 5, {1.0, 0.0, 0.0, 0.0}, 0.1),
       sqp_horizon("sqp one step, every objective term", 1, {1.0, 1.0, 1.0, 0.1, 1.0}, 0.0),
+      sqp_horizon("sqp one step, every index term", 1, every_index_term(), 0.0),
+      sqp_horizon("sqp horizon 3, every index term", 3, every_index_term(), 0.0),
   };
 }
 

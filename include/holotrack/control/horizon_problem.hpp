@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "holotrack/control/index_objectives.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
@@ -75,6 +76,7 @@ class HorizonProblem {
   std::vector<manipulability::ConstrainedJacobian> constrained_;
   manipulability::GramVolume tip_volume_;
   kinematics::Matrix6X tip_J_;
+  IndexObjectives index_objectives_;  // the manipulability-index terms (index_objectives.hpp)
   Eigen::MatrixXd rows_, quadratic_hessian_;
   Eigen::MatrixXd pd_m_;   // 3 x N: p_d(t + (k+1)T)
   Eigen::MatrixXd vd_;     // rows_constraints x N

@@ -3,6 +3,7 @@
 // (docs/scenario.md), with documented defaults and validate() (throws holotrack::Error).
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace holotrack::control {
 
@@ -43,9 +44,23 @@ struct SqpObjectiveWeights {
   double joint_limit_distance = 0.0;  // -beta(theta), the joint-limit potential of Table 3.4
   double velocity_norm = 0.0;         // |u|^2 (rad/s)^2: the minimum joint-velocity norm
   double relative_manipulability = 0.0;  // -w_n = -det(S J_e S J_e')^(1/3) / l_w^2, the relative index of the tip
+  // The other indexes of thesis 2.6 at the tip's position rows S J_e (manipulability/index_gradients.hpp):
+  double min_semi_axis = 0.0;             // -sigma_min(S J_e) (m/rad), the velocity ellipsoid's smallest semi-axis
+  double inverse_condition = 0.0;         // -sigma_min / sigma_max of S J_e, in [0, 1]
+  double polytope_volume = 0.0;           // -vol (m/s)^3 of the velocity polytope (zonotope, eqs 2.52-2.54)
+  double extended_manipulability = 0.0;   // -w_em (eq 2.66), the conservative joint-limit penalties
+  double null_space_manipulability = 0.0; // -w_rm (eq 2.67) for failed_joints
+  double avoidance = 0.0;                 // -||J_A (I - J_e^+ J_e)||_F^2 (m/rad)^2 (eq 2.60) at the avoidance point
+  std::vector<int> failed_joints;         // joint indices 0..n-1 of w_rm (distinct, at least one)
+  std::string avoidance_link;             // the link of the avoidance point J_A
+  Eigen::Vector3d avoidance_offset_m = Eigen::Vector3d::Zero();  // its offset in that link's frame
+  bool has_index_terms() const {
+    return min_semi_axis != 0.0 || inverse_condition != 0.0 || polytope_volume != 0.0 || extended_manipulability != 0.0 ||
+           null_space_manipulability != 0.0 || avoidance != 0.0;
+  }
   bool is_thesis() const {
     return thesis == 1.0 && tip_manipulability == 0.0 && joint_limit_distance == 0.0 && velocity_norm == 0.0 &&
-           relative_manipulability == 0.0;
+           relative_manipulability == 0.0 && !has_index_terms();
   }
 };
 
