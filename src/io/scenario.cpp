@@ -97,7 +97,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   detail::read_task(root.child("task"), folder, s);
   if (const auto obstacles = root.find("obstacles")) s.problem.obstacles = detail::read_obstacles(*obstacles, *model.robot);
   if (const auto plant = root.find("plant")) s.plant = detail::read_plant(*plant, folder, s.urdf_path, s.problem.dof());
-  if (const auto methods = root.find("methods")) s.methods = detail::read_methods(*methods, s.problem.task_rows());
+  if (const auto methods = root.find("methods")) s.methods = detail::read_methods(*methods, s.problem.task_rows(), *s.problem.robot);
 
   validate_problem(s, root);
   check_method_support(s, root);

@@ -84,7 +84,46 @@ void read_qp(const YamlNode& b, control::QpSettings& s) {
   number(b, "regularization", s.regularization);
 }
 
-void read_sqp(const YamlNode& b, control::SqpSettings& s) {
+// The parameters of the index terms: failed_joints (joint names) of null_space_manipulability, avoidance_point
+// {link, offset_m | offset_mm} of avoidance. Each is required by its term and refused without it.
+void read_index_parameters(const YamlNode& o, const model::Robot& robot, control::SqpObjectiveWeights& w) {
+  const auto failed = o.find("failed_joints");
+  if (w.null_space_manipulability > 0.0 && !failed)
+    o.fail("expected failed_joints (a list of joint names) with null_space_manipulability");
+  if (failed) {
+    if (!(w.null_space_manipulability > 0.0)) failed->fail("expected failed_joints only with null_space_manipulability > 0");
+    if (!failed->is_sequence() || failed->items().empty()) failed->fail("expected a non-empty list of joint names");
+    for (const auto& item : failed->items()) {
+      const std::string name = item.as_string();
+      const int index = robot.joint_index(name);
+      if (index < 0) {
+        std::string names;
+        for (const auto& j : robot.joint_names()) names += (names.empty() ? "" : ", ") + j;
+        item.fail("expected a joint of the chain (" + names + "), got '" + name + "'");
+      }
+      for (const int j : w.failed_joints)
+        if (j == index) item.fail("expected distinct failed joints, got '" + name + "' twice");
+      w.failed_joints.push_back(index);
+    }
+    if (static_cast<int>(w.failed_joints.size()) > robot.dof() - 3)
+      failed->fail("expected at most " + std::to_string(robot.dof() - 3) +
+                   " failed joints (n - 3: with more, the 3 position rows cannot be kept), got " +
+                   std::to_string(w.failed_joints.size()));
+  }
+  const auto point = o.find("avoidance_point");
+  if (w.avoidance > 0.0 && !point) o.fail("expected avoidance_point {link, offset_m} with avoidance");
+  if (point) {
+    if (!(w.avoidance > 0.0)) point->fail("expected avoidance_point only with avoidance > 0");
+    point->expect_map();
+    point->check_keys({"link", "offset_m", "offset_mm"});
+    const auto link = point->child("link");
+    w.avoidance_link = link.as_string();
+    if (const auto offset = point->find_unit(length_keys("offset"))) w.avoidance_offset_m = offset->node.as_vector(3, offset->to_si);
+    at_node(link, [&] { (void)robot.point_on_link("avoidance_point", w.avoidance_link, w.avoidance_offset_m); });
+  }
+}
+
+void read_sqp(const YamlNode& b, const model::Robot& robot, control::SqpSettings& s) {
   number(b, "alpha", s.alpha);  // eq 3.83
   number(b, "epsilon_radps", s.epsilon_radps);
   number(b, "tolerance", s.tolerance);
@@ -99,8 +138,11 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
   number(b, "horizon_metric", s.horizon_metric);
   if (const auto o = b.find("objective")) {  // weighted sum of objective terms; an unnamed term has weight 0
     o->expect_map();
-    o->check_keys({"thesis", "tip_manipulability", "joint_limit_distance", "velocity_norm", "relative_manipulability"});
-    s.objective = control::SqpObjectiveWeights{0.0, 0.0, 0.0, 0.0, 0.0};
+    o->check_keys({"thesis", "tip_manipulability", "joint_limit_distance", "velocity_norm", "relative_manipulability",
+                   "min_semi_axis", "inverse_condition", "polytope_volume", "extended_manipulability",
+                   "null_space_manipulability", "avoidance", "failed_joints", "avoidance_point"});
+    s.objective = control::SqpObjectiveWeights{};
+    s.objective.thesis = 0.0;
     const auto weight = [&](const char* key, double& field) {
       if (const auto w = o->find(key)) {
         field = w->as_number();
@@ -112,6 +154,13 @@ void read_sqp(const YamlNode& b, control::SqpSettings& s) {
     weight("joint_limit_distance", s.objective.joint_limit_distance);
     weight("velocity_norm", s.objective.velocity_norm);
     weight("relative_manipulability", s.objective.relative_manipulability);
+    weight("min_semi_axis", s.objective.min_semi_axis);
+    weight("inverse_condition", s.objective.inverse_condition);
+    weight("polytope_volume", s.objective.polytope_volume);
+    weight("extended_manipulability", s.objective.extended_manipulability);
+    weight("null_space_manipulability", s.objective.null_space_manipulability);
+    weight("avoidance", s.objective.avoidance);
+    read_index_parameters(*o, robot, s.objective);
   }
 }
 
@@ -138,7 +187,7 @@ void validate_settings(const YamlNode& block, const control::MethodSpec& spec, i
 
 }  // namespace
 
-std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows) {
+std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows, const model::Robot& robot) {
   std::vector<control::MethodSpec> out;
   if (methods.is_null()) return out;
   std::map<std::string, int> lines;
@@ -168,7 +217,7 @@ std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_
     switch (spec.kind) {
       case MethodKind::Kc: read_kc(block, task_rows, spec.kc); break;
       case MethodKind::Qp: read_qp(block, spec.qp); break;
-      case MethodKind::Sqp: read_sqp(block, spec.sqp); break;
+      case MethodKind::Sqp: read_sqp(block, robot, spec.sqp); break;
     }
     validate_settings(block, spec, task_rows);
     out.push_back(std::move(spec));

@@ -32,7 +32,7 @@ std::shared_ptr<const task::Trajectory> read_orientation(const YamlNode& orienta
                                                          double duration_s, double period_s);
 // obstacles: min_distance, influence_distance, damper_speed_mps, shapes (sphere | capsule | plane), bodies.
 task::ObstacleSet read_obstacles(const YamlNode& obstacles, const model::Robot& robot);
-std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows);
+std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows, const model::Robot& robot);
 
 // Runs `check`; a holotrack::Error it throws without a line is thrown again at `node` (its key kept when it is
 // `node`'s key or below, otherwise `node`'s), and a `located` one is passed through.
