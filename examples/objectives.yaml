@@ -3,7 +3,7 @@
 # "SQP objectives"). Each block names its weights; a term it does not name has weight 0.
 # Run it:  holotrack run examples/objectives.yaml
 name: objectives
-description: "Thesis 4.5 with SQP objectives: eq 3.83, the tip manipulability, the joint-limit distance, the minimum velocity norm."
+description: "Thesis 4.5 with SQP objectives: eq 3.83, the tip manipulability, the joint-limit distance, the minimum velocity norm, the relative index, and the ellipsoid, polytope, extended, null-space and avoidance indexes."
 model:
   urdf: ../models/baxter/baxter_right_arm_thesis.urdf   # Baxter's right arm with Table 4.1 limits
   base_link: base
@@ -44,3 +44,23 @@ methods:
     type: sqp
     alpha: 0.90
     objective: {thesis: 1, velocity_norm: 0.01, joint_limit_distance: 0.1}
+  - name: min_semi_axis
+    type: sqp
+    objective: {min_semi_axis: 1}            # -sigma_min(S J_e), the velocity ellipsoid's smallest semi-axis
+  - name: inverse_condition
+    type: sqp
+    objective: {inverse_condition: 1}        # -sigma_min / sigma_max of S J_e
+  - name: polytope_volume
+    type: sqp
+    objective: {polytope_volume: 1}          # -vol of the velocity polytope (zonotope, eqs 2.52-2.54), (m/s)^3
+  - name: extended
+    type: sqp
+    objective: {extended_manipulability: 1}  # -w_em (eq 2.66), the joint-limit penalties on the nearer side
+  - name: null_space
+    type: sqp
+    objective: {null_space_manipulability: 1, failed_joints: [right_w0]}  # -w_rm (eq 2.67) if right_w0 failed
+  - name: avoidance
+    type: sqp
+    objective:                               # -||J_A (I - J_e^+ J_e)||_F^2 (eq 2.60) of the elbow (F4)
+      avoidance: 1
+      avoidance_point: {link: right_lower_elbow, offset_m: [0, 0, 0]}
