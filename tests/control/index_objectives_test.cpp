@@ -124,6 +124,34 @@ TEST(IndexObjectives, EachTermHasItsExactGradient) {
   }
 }
 
+// Every index term at once in a 3-stage plan: the gradient of F(U) (the suffix sums over the stages) against central
+// differences along every variable, with the tolerance of the stage test (|F| ~ 500: the polytope volumes).
+TEST(IndexObjectives, HorizonGradientWithEveryTermMatchesCentralDifferences) {
+  const auto problem = test::thesis_4_5_problem(0.05, true);
+  control::SqpObjectiveWeights w = terms().front().weights;
+  w.min_semi_axis = w.inverse_condition = w.polytope_volume = w.extended_manipulability = 1.0;
+  w.null_space_manipulability = w.avoidance = 1.0;
+  auto s = settings(w);
+  s.horizon = 3;
+  control::HorizonProblem nlp(problem, s);
+  const int nv = nlp.variables(), ne = nlp.equalities();
+  Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows()), grad(nv), c(ne), gp(nv), cp(ne);
+  Eigen::MatrixXd J(ne, nv), Jp(ne, nv);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uniform(-0.4, 0.4);
+  nlp.set_step(test::table_4_2_start(), 0.7, Eigen::VectorXd::Zero(7), lower, upper, rl, ru);
+  Eigen::VectorXd U(nv);
+  for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
+  const double f = nlp.evaluate(U, grad, c, J);
+  const double h = 1e-6, floor = 1e-8 * std::max(1.0, std::abs(f));
+  for (int j = 0; j < nv; ++j) {
+    Eigen::VectorXd Up = U, Um = U;
+    Up[j] += h, Um[j] -= h;
+    const double fd = (nlp.evaluate(Up, gp, cp, Jp) - nlp.evaluate(Um, gp, cp, Jp)) / (2 * h);
+    EXPECT_NEAR(grad[j], fd, floor + 1e-6 * std::abs(fd)) << "variable " << j << ", F = " << f;
+  }
+}
+
 TEST(IndexObjectives, SettingsNameTheKeyTheyRefuse) {
   const auto message = [](const control::SqpSettings& s) {
     try {
