@@ -25,6 +25,7 @@ namespace {
 
 struct Measures {
   int not_solved = 0;
+  int fallback = 0;  // steps with status Fallback (the method failed; a safe command)
   double max_error_m = 0.0;
   double rms_u_radps = 0.0;  // RMS of |u| over the run
   double mean_beta = 0.0;    // joint-limit potential, <= 0, 0 at mid-range
@@ -62,6 +63,7 @@ std::map<std::string, Measures> run_objectives() {
     const analysis::Metrics m = analysis::compute_metrics(log);
     Measures r;
     r.not_solved = log.rows() - m.count(control::StepStatus::Solved);
+    r.fallback = m.count(control::StepStatus::Fallback);
     r.max_error_m = m.max_abs_error_m;
     for (int k = 0; k < log.rows(); ++k) {
       r.rms_u_radps += log.u_radps.col(k).squaredNorm();
@@ -121,13 +123,15 @@ TEST(SqpObjectives, EachObjectiveDoesWhatItSays) {
 // The index objectives (manipulability/index_gradients.hpp), one step ahead like eq 3.83: each raises its own index
 // over eq 3.83's run and over the minimum-velocity run. Tracking: the one-step program shares eq 3.83's limitation
 // (docs/methods.md): a term that drives joints fast can leave a step where the position equality cannot be met inside
-// the trust box; those steps are Infeasible (the least-squares command), never a fallback, and the error stays bounded.
+// the trust box; those steps end Infeasible (the least-squares command) or at max_iterations, never Fallback, and the
+// error stays bounded.
 TEST(SqpObjectives, EachIndexObjectiveRaisesItsIndex) {
   auto r = run_objectives();
   for (const std::string label : {"min_semi_axis", "inverse_condition", "polytope_volume", "extended", "null_space", "avoidance"}) {
     SCOPED_TRACE(label);
     EXPECT_LT(r[label].max_error_m, 0.02);  // measured 0.3-17 mm over 10 s; 0 for the polytope volume
-    EXPECT_LE(r[label].not_solved, 10);     // measured 0-8 Infeasible steps of 201
+    EXPECT_EQ(r[label].fallback, 0);
+    EXPECT_LE(r[label].not_solved, 10);     // measured 0-8 of 201 (Infeasible, one MaxIterations)
   }
   const auto raises = [&](const std::string& label, double Measures::*m) {
     SCOPED_TRACE(label);
