@@ -101,11 +101,15 @@ control::MethodSpec sqp_horizon(const std::string& label, int horizon, control::
   return m;
 }
 
-// Every manipulability-index term of the SQP objective (control/index_objectives.hpp) at once, on Baxter's links.
-control::SqpObjectiveWeights every_index_term() {
+// The manipulability-index terms of the SQP objective (control/index_objectives.hpp) on Baxter's links: one (index
+// 0..5: min_semi_axis, inverse_condition, polytope_volume, extended, null-space, avoidance) or all (-1) of them.
+control::SqpObjectiveWeights index_terms(int which = -1) {
   control::SqpObjectiveWeights w;
-  w.min_semi_axis = w.inverse_condition = w.polytope_volume = w.extended_manipulability = 1.0;
-  w.null_space_manipulability = w.avoidance = 1.0;
+  double* weights[] = {&w.min_semi_axis, &w.inverse_condition, &w.polytope_volume, &w.extended_manipulability,
+                       &w.null_space_manipulability, &w.avoidance};
+  for (int i = 0; i < 6; ++i)
+    if (which < 0 || which == i) *weights[i] = 1.0;
+  if (which >= 0) w.thesis = 0.0;
   w.failed_joints = {4};
   w.avoidance_link = "right_lower_elbow";
   return w;
@@ -125,8 +129,13 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       sqp("sqp", 0.9),
       sqp_horizon("sqp horizon 5, smoothing", 5, {1.0, 0.0, 0.0, 0.0}, 0.1),
       sqp_horizon("sqp one step, every objective term", 1, {1.0, 1.0, 1.0, 0.1, 1.0}, 0.0),
-      sqp_horizon("sqp one step, every index term", 1, every_index_term(), 0.0),
-      sqp_horizon("sqp horizon 3, every index term", 3, every_index_term(), 0.0),
+      sqp_horizon("sqp one step, min_semi_axis", 1, index_terms(0), 0.0),
+      sqp_horizon("sqp one step, inverse_condition", 1, index_terms(1), 0.0),
+      sqp_horizon("sqp one step, polytope_volume", 1, index_terms(2), 0.0),
+      sqp_horizon("sqp one step, extended_manipulability", 1, index_terms(3), 0.0),
+      sqp_horizon("sqp one step, null_space_manipulability", 1, index_terms(4), 0.0),
+      sqp_horizon("sqp one step, avoidance", 1, index_terms(5), 0.0),
+      sqp_horizon("sqp horizon 3, every index term", 3, index_terms(), 0.0),
   };
 }
 
