@@ -175,6 +175,39 @@ TEST(EllipsoidAxisGradient, GradientsMatchCentralDifferences) {
   }
 }
 
+// Pose rows (6 x 7 on Baxter): the general path (Eigen's JacobiSVD of J) rather than the three-row QR path.
+TEST(EllipsoidAxisGradient, PoseRowsGradientsMatchCentralDifferences) {
+  const model::Robot robot = test::baxter_thesis();
+  std::mt19937 rng(13);
+  TipKinematics k(robot);
+  manipulability::EllipsoidAxisGradient e(6, robot.dof());
+  Stats stats;
+  for (const bool inverse : {false, true}) {
+    const Index f = [&](const Eigen::VectorXd& q, Eigen::VectorXd& grad) {
+      k.at(q, test::tip_point(robot));
+      Eigen::VectorXd g(robot.dof());
+      const double v = inverse ? e.inverse_condition(k.J, k.dJ, g) : e.min_semi_axis(k.J, k.dJ, g);
+      if (grad.size() == g.size()) grad = g;
+      return v;
+    };
+    for (int d = 0; d < test::scaled_count(300); ++d) {
+      const Eigen::VectorXd q = test::random_configuration(rng, robot);
+      k.at(q, test::tip_point(robot));
+      const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(k.J)).singularValues();
+      ++stats.draws;
+      bool close = s[0] > kMaxCondition * s[5];
+      for (int i = 0; i < 5; ++i) close = close || s[i] - s[i + 1] < 1e-3 * s[0];
+      if (close) {
+        ++stats.skipped;
+        continue;
+      }
+      compare(f, q, stats);
+    }
+  }
+  EXPECT_LT(stats.skipped, 0.05 * stats.draws);
+  std::printf("ellipsoid, pose rows: %d draws, %d skipped, worst %.2e\n", stats.draws, stats.skipped, stats.worst);
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 TEST(ZonotopeVolumeGradient, VolumeEqualsQhullsPolytopeVolume) {
   std::mt19937 rng(21);

@@ -11,6 +11,7 @@
 // and throws nothing. A size mismatch (a programming error) returns NaN and fills grad with NaN.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <span>
 #include <vector>
@@ -31,6 +32,9 @@ void contract_derivatives(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eige
 // minimum of two smooth branches, with a kink. The SVD returns one pair of the (rotatable) singular vectors,
 // and the result is the derivative along one branch: a one-sided derivative and an element of the Clarke
 // generalized gradient, bounded, never NaN. At sigma_min = 0 (a singularity) the same holds for |.|.
+// Three rows and up to 64 joints (the position task): a Householder QR J^T = Q R in fixed-capacity storage and the
+// 3 x 3 SVD R^T = U S W^T, so J = U S (Q W)^T without squaring J (3x faster than the general k x n Jacobi SVD);
+// otherwise Eigen's JacobiSVD of J.
 // ---------------------------------------------------------------------------------------------
 class EllipsoidAxisGradient {
  public:
@@ -46,8 +50,19 @@ class EllipsoidAxisGradient {
  private:
   bool decompose(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::MatrixXd>& dJ,
                  const Eigen::Ref<Eigen::VectorXd>& grad);
+  static constexpr int kMaxTallRows = 64;
+  using Tall = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::ColMajor, kMaxTallRows, 3>;
+  bool three_rows() const { return rows_ == 3 && cols_ >= 3 && cols_ <= kMaxTallRows; }
+  // Singular value i and its vectors (u_i, v_i) from whichever decomposition ran.
+  double sigma(int i) const;
+  void add_outer(double scale, int i);  // X += scale u_i v_i^T
+
   int rows_, cols_;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_;
+  Tall tall_, right_;  // J^T and its QR; the right singular vectors Q [W; 0]
+  Eigen::HouseholderQR<Tall> qr_;
+  Eigen::JacobiSVD<Eigen::Matrix3d> small_svd_;
+  Eigen::Matrix<double, 1, 3> householder_work_;
   Eigen::MatrixXd J_, X_;
 };
 
