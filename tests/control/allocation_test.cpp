@@ -221,7 +221,8 @@ std::vector<Case> cases() {
   std::mt19937 rng(5);
   Eigen::VectorXd random_start;
   const auto pose = random_pose_problem(rng, random_start);
-  for (const auto& m : method_cases(6)) all.push_back({m.label + ", random 6-row", pose, m, random_start});
+  for (const auto& m : method_cases(6))  // the index terms name Baxter's links: they run on Baxter only
+    if (m.sqp.objective.avoidance_link.empty()) all.push_back({m.label + ", random 6-row", pose, m, random_start});
   // Full pose on Baxter with a desired orientation path (task::TrackingProblem::orientation_rpy), with and without
   // the 4.5 constraint.
   for (const bool constrained : {false, true}) {
