@@ -164,14 +164,25 @@ double DenseQp::slack(const Problem& p, int id) const {
   return (c.upper ? -value : value) - rhs(p, id);
 }
 
+// A row's trailing zeros are left out of the product (exactly: they only add 0 * J); for the staircase rows of a
+// multi-stage program this halves the work, and with a lower-triangular start factor d keeps trailing zeros too,
+// which add_active skips.
 void DenseQp::compute_d(const Problem& p, int id) {
   const Constraint c = decode(id);
   const double sign = c.upper ? -1.0 : 1.0;
   const auto J = J_.topLeftCorner(n_, n_);
   auto d = d_.head(n_);
+  auto product = [&](const auto& a) {
+    int length = n_;
+    while (length > 0 && a[length - 1] == 0.0) --length;
+    if (length == 0)
+      d.setZero();
+    else
+      d.noalias() = sign * J.topRows(length).transpose() * a.head(length).transpose();
+  };
   switch (c.kind) {
-    case Constraint::Equality: d.noalias() = J.transpose() * p.Ae.row(c.index).transpose(); break;
-    case Constraint::Row: d.noalias() = sign * J.transpose() * p.Ai.row(c.index).transpose(); break;
+    case Constraint::Equality: product(p.Ae.row(c.index)); break;
+    case Constraint::Row: product(p.Ai.row(c.index)); break;
     case Constraint::Bound: d = sign * J.row(c.index).transpose(); break;
   }
 }
