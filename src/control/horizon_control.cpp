@@ -1,5 +1,7 @@
 #include "holotrack/control/horizon_control.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -55,6 +57,9 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       s_(Eigen::VectorXd::Zero(nv_)),
       y_(Eigen::VectorXd::Zero(nv_)),
       Bs_(Eigen::VectorXd::Zero(nv_)),
+      B_reversed_(Eigen::MatrixXd::Zero(nv_, nv_)),
+      U_(Eigen::MatrixXd::Zero(nv_, nv_)),
+      F_(Eigen::MatrixXd::Zero(nv_, nv_)),
       jac_(Eigen::MatrixXd::Zero(ne_, nv_)),
       jac_trial_(Eigen::MatrixXd::Zero(ne_, nv_)),
       H_elastic_(Eigen::MatrixXd::Zero(nv_, nv_)),
@@ -80,6 +85,9 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       last_command_(Eigen::VectorXd::Zero(problem_.dof())),
       empty_rows_(Eigen::MatrixXd::Zero(0, nv_)),
       empty_vec_(Eigen::VectorXd::Zero(0)) {
+  solvers::DenseQpSettings& qp = qp_.settings();
+  qp.check_finite = false;        // B_ is kept finite (bfgs_update), the rows are constant, qp_step checks the rest
+  qp.compute_residuals = false;   // only the solution, status and multipliers are used
   reset_hessian();
 }
 
@@ -119,6 +127,35 @@ void HorizonSqpController::bfgs_update() noexcept {
   if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) reset_hessian();
 }
 
+// F = U^-T for B = U U' with U upper triangular: the Cholesky factor of B with the variables in reverse order,
+// P B P = L L' (P the reversal), U = P L P. F is lower triangular, so for an equality row a that reaches stages
+// 0..k only, F' a is zero beyond stage k: adding a stage's rows to the QP's active set takes rotations within
+// stages 0..k instead of all N (DenseQp::add_active skips the zeros). The singularity test is DenseQp's.
+bool HorizonSqpController::factorise_hessian() noexcept {
+  const int n = nv_;
+  B_reversed_ = B_.reverse();
+  Eigen::Ref<Eigen::MatrixXd> L_ref(B_reversed_);
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L_ref);  // in place, reads and writes the lower triangle
+  if (llt.info() != Eigen::Success) return false;
+  const double singular = 16.0 * n * std::numeric_limits<double>::epsilon() * B_.diagonal().maxCoeff();
+  if (B_reversed_.diagonal().array().square().minCoeff() <= singular) return false;
+  // W = L^-T (upper triangular) in place, the column sweep of LINPACK's dtrdi (n^3/3 flops); F = P W P.
+  auto& W = U_;
+  W.triangularView<Eigen::StrictlyLower>().setZero();
+  W.triangularView<Eigen::Upper>() = B_reversed_.transpose();
+  for (int k = 0; k < n; ++k) {
+    W(k, k) = 1.0 / W(k, k);
+    W.col(k).head(k) *= -W(k, k);
+    for (int j = k + 1; j < n; ++j) {
+      const double t = W(k, j);
+      W(k, j) = 0.0;
+      W.col(j).head(k + 1) += t * W.col(k).head(k + 1);
+    }
+  }
+  F_ = W.reverse();
+  return true;
+}
+
 std::string HorizonSqpController::name() const { return "sqp-horizon-" + std::to_string(settings_.horizon); }
 
 void HorizonSqpController::reset() noexcept {
@@ -136,13 +173,15 @@ bool HorizonSqpController::qp_step() {
     d_row_lower_ = row_lower_ - row_x_;
     d_row_upper_ = row_upper_ - row_x_;
   }
-  solvers::QpInfo info = qp_.solve(B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
-  result_.qp_iterations += info.iterations;
-  if (info.status == solvers::QpStatus::NonConvex) {  // the quasi-Newton model lost its definiteness numerically
+  // qp_ does not check for NaN/inf: B_ is finite (bfgs_update) and the rows constant; the model's data here.
+  if (!grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) return false;
+  if (!factorise_hessian()) {  // the quasi-Newton model lost its definiteness numerically
     reset_hessian();
-    info = qp_.solve(B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
-    result_.qp_iterations += info.iterations;
+    if (!factorise_hessian()) return false;
   }
+  solvers::QpInfo info =
+      qp_.solve_with_inverse_factor(F_, B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
+  result_.qp_iterations += info.iterations;
   if (info.status == solvers::QpStatus::Solved) {
     elastic_ = false;
     return true;
