@@ -1,6 +1,5 @@
 #include "holotrack/control/horizon_control.hpp"
 
-#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <chrono>
@@ -57,9 +56,7 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       s_(Eigen::VectorXd::Zero(nv_)),
       y_(Eigen::VectorXd::Zero(nv_)),
       Bs_(Eigen::VectorXd::Zero(nv_)),
-      B_reversed_(Eigen::MatrixXd::Zero(nv_, nv_)),
-      U_(Eigen::MatrixXd::Zero(nv_, nv_)),
-      F_(Eigen::MatrixXd::Zero(nv_, nv_)),
+      factor_(nv_),
       jac_(Eigen::MatrixXd::Zero(ne_, nv_)),
       jac_trial_(Eigen::MatrixXd::Zero(ne_, nv_)),
       H_elastic_(Eigen::MatrixXd::Zero(nv_, nv_)),
@@ -93,6 +90,7 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
 
 // B_0 = mu I + the exact Hessian of the quadratic terms (positive definite since mu > 0).
 void HorizonSqpController::reset_hessian() noexcept {
+  factor_current_ = false;
   B_ = nlp_.quadratic_hessian();
   B_.diagonal().array() += settings_.horizon_metric;
 }
@@ -100,6 +98,7 @@ void HorizonSqpController::reset_hessian() noexcept {
 // The plan moves one stage on: so does the quasi-Newton model, block (k, j) <- block (k+1, j+1); the last stage
 // keeps its diagonal block and loses its coupling.
 void HorizonSqpController::shift_hessian() noexcept {
+  factor_current_ = false;
   const int n = problem_.dof(), N = nlp_.stages();
   for (int j = 0; j + 1 < N; ++j)
     for (int k = 0; k + 1 < N; ++k) B_.block(k * n, j * n, n, n) = B_.block((k + 1) * n, (j + 1) * n, n, n);
@@ -124,36 +123,11 @@ void HorizonSqpController::bfgs_update() noexcept {
   if (!(sy > 1e-300) || !y_.allFinite()) return;
   const double inv_sy = 1.0 / sy, inv_sBs = 1.0 / sBs;
   for (int j = 0; j < nv_; ++j) B_.col(j) += (y_[j] * inv_sy) * y_ - (Bs_[j] * inv_sBs) * Bs_;
-  if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) reset_hessian();
-}
-
-// F = U^-T for B = U U' with U upper triangular: the Cholesky factor of B with the variables in reverse order,
-// P B P = L L' (P the reversal), U = P L P. F is lower triangular, so for an equality row a that reaches stages
-// 0..k only, F' a is zero beyond stage k: adding a stage's rows to the QP's active set takes rotations within
-// stages 0..k instead of all N (DenseQp::add_active skips the zeros). The singularity test is DenseQp's.
-bool HorizonSqpController::factorise_hessian() noexcept {
-  const int n = nv_;
-  B_reversed_ = B_.reverse();
-  Eigen::Ref<Eigen::MatrixXd> L_ref(B_reversed_);
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L_ref);  // in place, reads and writes the lower triangle
-  if (llt.info() != Eigen::Success) return false;
-  const double singular = 16.0 * n * std::numeric_limits<double>::epsilon() * B_.diagonal().maxCoeff();
-  if (B_reversed_.diagonal().array().square().minCoeff() <= singular) return false;
-  // W = L^-T (upper triangular) in place, the column sweep of LINPACK's dtrdi (n^3/3 flops); F = P W P.
-  auto& W = U_;
-  W.triangularView<Eigen::StrictlyLower>().setZero();
-  W.triangularView<Eigen::Upper>() = B_reversed_.transpose();
-  for (int k = 0; k < n; ++k) {
-    W(k, k) = 1.0 / W(k, k);
-    W.col(k).head(k) *= -W(k, k);
-    for (int j = k + 1; j < n; ++j) {
-      const double t = W(k, j);
-      W(k, j) = 0.0;
-      W.col(j).head(k + 1) += t * W.col(k).head(k + 1);
-    }
+  if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) {
+    reset_hessian();
+    return;
   }
-  F_ = W.reverse();
-  return true;
+  if (factor_current_) factor_current_ = factor_.bfgs_update(s_, y_);  // the same (damped) pair
 }
 
 std::string HorizonSqpController::name() const { return "sqp-horizon-" + std::to_string(settings_.horizon); }
@@ -175,12 +149,16 @@ bool HorizonSqpController::qp_step() {
   }
   // qp_ does not check for NaN/inf: B_ is finite (bfgs_update) and the rows constant; the model's data here.
   if (!grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) return false;
-  if (!factorise_hessian()) {  // the quasi-Newton model lost its definiteness numerically
-    reset_hessian();
-    if (!factorise_hessian()) return false;
+  if (!factor_current_) {
+    factor_current_ = factor_.factorise(B_);
+    if (!factor_current_) {  // the quasi-Newton model lost its definiteness numerically
+      reset_hessian();
+      factor_current_ = factor_.factorise(B_);
+      if (!factor_current_) return false;
+    }
   }
   solvers::QpInfo info =
-      qp_.solve_with_inverse_factor(F_, B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
+      qp_.solve_with_inverse_factor(factor_.matrix(), B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
   result_.qp_iterations += info.iterations;
   if (info.status == solvers::QpStatus::Solved) {
     elastic_ = false;

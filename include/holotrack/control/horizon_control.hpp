@@ -13,6 +13,7 @@
 #include "holotrack/control/horizon_problem.hpp"
 #include "holotrack/control/settings.hpp"
 #include "holotrack/solvers/dense_qp.hpp"
+#include "holotrack/solvers/lower_inverse_factor.hpp"
 
 namespace holotrack::control {
 
@@ -54,7 +55,6 @@ class HorizonSqpController final : public Controller {
   void solve(double deadline_us, const std::chrono::steady_clock::time_point& start) noexcept;
   bool qp_step();  // d from the QP (or its elastic form); false when both fail
   void reset_hessian() noexcept;
-  bool factorise_hessian() noexcept;  // F_ from B_; false when B_ is not numerically positive definite
   void shift_hessian() noexcept;
   void bfgs_update() noexcept;  // from s_, y_
 
@@ -65,9 +65,11 @@ class HorizonSqpController final : public Controller {
   solvers::DenseQp qp_, elastic_qp_;
   Eigen::MatrixXd B_;  // damped-BFGS model of the Lagrangian's Hessian, kept (shifted) from step to step
   Eigen::VectorXd s_, y_, Bs_;
-  // F_ with F' B F = I, lower triangular (B = U U' with U upper triangular, F = U^-T): the QP's equality rows of
-  // stage k reach u_0..u_k only, so F' a is zero beyond stage k and DenseQp folds it in with few Givens rotations.
-  Eigen::MatrixXd B_reversed_, U_, F_;
+  // F with F' B F = I, lower triangular: the QP's equality rows of stage k reach u_0..u_k only, so F' a is zero
+  // beyond stage k and DenseQp folds them in with rotations within stages 0..k. Factorised when B is reset or
+  // shifted (once per step), kept by its O(n^2) BFGS update in between.
+  solvers::LowerInverseFactor factor_;
+  bool factor_current_ = false;
   Eigen::MatrixXd jac_, jac_trial_, H_elastic_;
   Eigen::VectorXd x_, x_trial_, d_, grad_, grad_trial_, c_, c_trial_, g_elastic_, neg_c_;
   Eigen::VectorXd lower_, upper_, row_lower_, row_upper_, d_lower_, d_upper_, d_row_lower_, d_row_upper_, row_x_;
