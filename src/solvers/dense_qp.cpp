@@ -23,11 +23,14 @@ Givens make_givens(double a, double b) {
   return {a / h, b / h, h};
 }
 
-// J <- J G' on columns (a, b): the same rotation seen from the other side of Q.
-void rotate_columns(Eigen::MatrixXd& J, int n, int a, int b, const Givens& G) {
+// J <- J G' on columns (a, b): the same rotation seen from the other side of Q. top[c] is the first row of
+// column c that may be nonzero (the rows above are exactly zero); both columns start at the smaller one after.
+void rotate_columns(Eigen::MatrixXd& J, std::vector<int>& top, int n, int a, int b, const Givens& G) {
+  const int first = std::min(top[a], top[b]);
+  top[a] = top[b] = first;
   double* ja = J.col(a).data();
   double* jb = J.col(b).data();
-  for (int i = 0; i < n; ++i) {
+  for (int i = first; i < n; ++i) {
     const double va = ja[i], vb = jb[i];
     ja[i] = G.c * va + G.s * vb;
     jb[i] = G.c * vb - G.s * va;
@@ -91,6 +94,7 @@ DenseQp::DenseQp(int n_max, int m_eq_max, int m_in_max, const DenseQpSettings& s
   lambda_in_ = Eigen::VectorXd::Zero(m_in_max);
   lambda_b_ = Eigen::VectorXd::Zero(n_max);
   active_.resize(n_max);
+  top_.resize(n_max);
   guess_.resize(n_max);
   row_side_.assign(m_in_max, ActiveSide::Inactive);
   bound_side_.assign(n_max, ActiveSide::Inactive);
@@ -164,9 +168,9 @@ double DenseQp::slack(const Problem& p, int id) const {
   return (c.upper ? -value : value) - rhs(p, id);
 }
 
-// A row's trailing zeros are left out of the product (exactly: they only add 0 * J); for the staircase rows of a
-// multi-stage program this halves the work, and with a lower-triangular start factor d keeps trailing zeros too,
-// which add_active skips.
+// A row's trailing zeros are left out of the product (exactly: they only add 0 * J), and so are the columns of J
+// that are zero in the rows left (top_). For the staircase rows of a multi-stage program with a lower-triangular
+// start factor this is about a quarter of the product, and d keeps trailing zeros, which add_active skips.
 void DenseQp::compute_d(const Problem& p, int id) {
   const Constraint c = decode(id);
   const double sign = c.upper ? -1.0 : 1.0;
@@ -175,10 +179,11 @@ void DenseQp::compute_d(const Problem& p, int id) {
   auto product = [&](const auto& a) {
     int length = n_;
     while (length > 0 && a[length - 1] == 0.0) --length;
-    if (length == 0)
-      d.setZero();
-    else
-      d.noalias() = sign * J.topRows(length).transpose() * a.head(length).transpose();
+    int columns = n_;
+    while (columns > 0 && top_[columns - 1] >= length) --columns;
+    d.tail(n_ - columns).setZero();
+    if (columns > 0)
+      d.head(columns).noalias() = sign * J.topLeftCorner(length, columns).transpose() * a.head(length).transpose();
   };
   switch (c.kind) {
     case Constraint::Equality: product(p.Ae.row(c.index)); break;
@@ -201,7 +206,7 @@ void DenseQp::add_active(int id) {
     const Givens G = make_givens(d_[j - 1], d_[j]);
     d_[j - 1] = G.h;
     d_[j] = 0.0;
-    rotate_columns(J_, n_, j - 1, j, G);
+    rotate_columns(J_, top_, n_, j - 1, j, G);
   }
   R_.col(q_).head(q_ + 1) = d_.head(q_ + 1);
   active_[q_] = id;
@@ -235,7 +240,7 @@ void DenseQp::drop_active(int position) {
       R_(i, k) = G.c * a + G.s * b;
       R_(i + 1, k) = G.c * b - G.s * a;
     }
-    rotate_columns(J_, n_, i, i + 1, G);
+    rotate_columns(J_, top_, n_, i, i + 1, G);
   }
 }
 
@@ -461,6 +466,13 @@ QpInfo DenseQp::solve_factored(const Problem& p, Eigen::Ref<Eigen::VectorXd> x) 
   std::fill_n(row_side_.begin(), m_in, ActiveSide::Inactive);
   std::fill_n(bound_side_.begin(), n, ActiveSide::Inactive);
   if (m_in > 0) row_scale_.head(m_in) = Ai.rowwise().norm().cwiseMax(1.0).cwiseInverse();
+
+  for (int c = 0; c < n; ++c) {  // the start factor's leading zeros (none for L^-T; a lower-triangular F has them)
+    const double* column = J_.col(c).data();
+    int first = 0;
+    while (first < n && column[first] == 0.0) ++first;
+    top_[c] = first;
+  }
 
   int iterations = 0;
   QpStatus status = initialise(p, iterations);

@@ -146,6 +146,7 @@ class DenseQp {
   Eigen::VectorXd work_, eq_work_, row_ax_, row_scale_;
   Eigen::VectorXd lambda_eq_, lambda_in_, lambda_b_;
   std::vector<int> active_, guess_;   // constraint ids (see decode) of the active set, in R's order
+  std::vector<int> top_;              // top_[c]: rows above it are exactly zero in J's column c
   std::vector<ActiveSide> row_side_, bound_side_;
 };
 
