@@ -168,8 +168,8 @@ double DenseQp::slack(const Problem& p, int id) const {
   return (c.upper ? -value : value) - rhs(p, id);
 }
 
-// A row's trailing zeros are left out of the product (exactly: they only add 0 * J), and so are the columns of J
-// that are zero in the rows left (top_). For the staircase rows of a multi-stage program with a lower-triangular
+// With a start factor that has leading zeros, a row's trailing zeros are left out of the product (exactly: they
+// only add 0 * J), and so are the columns of J that are zero in the rows left (top_). For the staircase rows of a multi-stage program with a lower-triangular
 // start factor this is about a quarter of the product, and d keeps trailing zeros, which add_active skips.
 void DenseQp::compute_d(const Problem& p, int id) {
   const Constraint c = decode(id);
@@ -177,6 +177,10 @@ void DenseQp::compute_d(const Problem& p, int id) {
   const auto J = J_.topLeftCorner(n_, n_);
   auto d = d_.head(n_);
   auto product = [&](const auto& a) {
+    if (!leading_zeros_) {  // a dense start factor (the solver's own L^-T): the plain product
+      d.noalias() = sign * J.transpose() * a.transpose();
+      return;
+    }
     int length = n_;
     while (length > 0 && a[length - 1] == 0.0) --length;
     int columns = n_;
@@ -467,11 +471,13 @@ QpInfo DenseQp::solve_factored(const Problem& p, Eigen::Ref<Eigen::VectorXd> x) 
   std::fill_n(bound_side_.begin(), n, ActiveSide::Inactive);
   if (m_in > 0) row_scale_.head(m_in) = Ai.rowwise().norm().cwiseMax(1.0).cwiseInverse();
 
+  leading_zeros_ = false;
   for (int c = 0; c < n; ++c) {  // the start factor's leading zeros (none for L^-T; a lower-triangular F has them)
     const double* column = J_.col(c).data();
     int first = 0;
     while (first < n && column[first] == 0.0) ++first;
     top_[c] = first;
+    leading_zeros_ = leading_zeros_ || first > 0;
   }
 
   int iterations = 0;

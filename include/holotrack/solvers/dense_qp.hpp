@@ -91,6 +91,10 @@ class DenseQp {
   // any F with F' H F = I (e.g. L^-T for H = L L'; G-I starts from J = F). For callers that keep such a factor
   // up to date more cheaply than O(n^3), e.g. under quasi-Newton updates of H. H is read for the residuals only.
   // InvalidInput also when F is not n x n or not finite; NonConvex is never reported.
+  // The products J'n skip a row's trailing zeros and the columns of J that are zero in the rows left (their
+  // leading zeros are tracked through the rotations), and adding a constraint rotates only where J'n is nonzero:
+  // with a lower-triangular F (solvers::LowerInverseFactor) and staircase rows (row i reaching the first
+  // variables only, as in a condensed multi-stage program) the rows cost a fraction of the dense case.
   QpInfo solve_with_inverse_factor(const Eigen::Ref<const Eigen::MatrixXd>& inverse_factor,
                                    const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
                                    const Eigen::Ref<const Eigen::MatrixXd>& Ae, const Eigen::Ref<const Eigen::VectorXd>& be,
@@ -147,6 +151,7 @@ class DenseQp {
   Eigen::VectorXd lambda_eq_, lambda_in_, lambda_b_;
   std::vector<int> active_, guess_;   // constraint ids (see decode) of the active set, in R's order
   std::vector<int> top_;              // top_[c]: rows above it are exactly zero in J's column c
+  bool leading_zeros_ = false;        // the start factor had some (else compute_d takes the plain product)
   std::vector<ActiveSide> row_side_, bound_side_;
 };
 
