@@ -1,6 +1,5 @@
 #include "holotrack/control/horizon_control.hpp"
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -147,7 +146,8 @@ bool HorizonSqpController::qp_step() {
     d_row_lower_ = row_lower_ - row_x_;
     d_row_upper_ = row_upper_ - row_x_;
   }
-  // qp_ does not check for NaN/inf: B_ is finite (bfgs_update) and the rows constant; the model's data here.
+  // qp_ does not check for NaN/inf: B_ is kept finite (bfgs_update), the rows are constant; the program's values
+  // are checked here (a non-finite one fails the step, as DenseQp's InvalidInput did).
   if (!grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) return false;
   if (!factor_current_) {
     factor_current_ = factor_.factorise(B_);
