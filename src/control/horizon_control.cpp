@@ -48,6 +48,7 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       s_(Eigen::VectorXd::Zero(nv_)),
       y_(Eigen::VectorXd::Zero(nv_)),
       Bs_(Eigen::VectorXd::Zero(nv_)),
+      factor_(nv_),
       jac_(Eigen::MatrixXd::Zero(ne_, nv_)),
       jac_trial_(Eigen::MatrixXd::Zero(ne_, nv_)),
       H_elastic_(Eigen::MatrixXd::Zero(nv_, nv_)),
@@ -73,11 +74,15 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       last_command_(Eigen::VectorXd::Zero(problem_.dof())),
       empty_rows_(Eigen::MatrixXd::Zero(0, nv_)),
       empty_vec_(Eigen::VectorXd::Zero(0)) {
+  solvers::DenseQpSettings& qp = qp_.settings();
+  qp.check_finite = false;        // B_ is kept finite (bfgs_update), the rows are constant, qp_step checks the rest
+  qp.compute_residuals = false;   // only the solution, status and multipliers are used
   reset_hessian();
 }
 
 // B_0 = mu I + the exact Hessian of the quadratic terms (positive definite since mu > 0).
 void HorizonSqpController::reset_hessian() noexcept {
+  factor_current_ = false;
   B_ = nlp_.quadratic_hessian();
   B_.diagonal().array() += settings_.horizon_metric;
 }
@@ -85,6 +90,7 @@ void HorizonSqpController::reset_hessian() noexcept {
 // The plan moves one stage on: so does the quasi-Newton model, block (k, j) <- block (k+1, j+1); the last stage
 // keeps its diagonal block and loses its coupling.
 void HorizonSqpController::shift_hessian() noexcept {
+  factor_current_ = false;
   const int n = problem_.dof(), N = nlp_.stages();
   for (int j = 0; j + 1 < N; ++j)
     for (int k = 0; k + 1 < N; ++k) B_.block(k * n, j * n, n, n) = B_.block((k + 1) * n, (j + 1) * n, n, n);
@@ -109,7 +115,11 @@ void HorizonSqpController::bfgs_update() noexcept {
   if (!(sy > 1e-300) || !y_.allFinite()) return;
   const double inv_sy = 1.0 / sy, inv_sBs = 1.0 / sBs;
   for (int j = 0; j < nv_; ++j) B_.col(j) += (y_[j] * inv_sy) * y_ - (Bs_[j] * inv_sBs) * Bs_;
-  if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) reset_hessian();
+  if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) {
+    reset_hessian();
+    return;
+  }
+  if (factor_current_) factor_current_ = factor_.bfgs_update(s_, y_);  // the same (damped) pair
 }
 
 std::string HorizonSqpController::name() const { return "sqp-horizon-" + std::to_string(settings_.horizon); }
@@ -130,13 +140,20 @@ bool HorizonSqpController::qp_step() {
     d_row_lower_ = row_lower_ - row_x_;
     d_row_upper_ = row_upper_ - row_x_;
   }
-  solvers::QpInfo info = qp_.solve(B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
-  result_.qp_iterations += info.iterations;
-  if (info.status == solvers::QpStatus::NonConvex) {  // the quasi-Newton model lost its definiteness numerically
-    reset_hessian();
-    info = qp_.solve(B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
-    result_.qp_iterations += info.iterations;
+  // qp_ does not check for NaN/inf: B_ is kept finite (bfgs_update), the rows are constant; the program's values
+  // are checked here (a non-finite one fails the step, as DenseQp's InvalidInput did).
+  if (!grad_.allFinite() || !c_.allFinite() || !jac_.allFinite()) return false;
+  if (!factor_current_) {
+    factor_current_ = factor_.factorise(B_);
+    if (!factor_current_) {  // the quasi-Newton model lost its definiteness numerically
+      reset_hessian();
+      factor_current_ = factor_.factorise(B_);
+      if (!factor_current_) return false;
+    }
   }
+  solvers::QpInfo info =
+      qp_.solve_with_inverse_factor(factor_.matrix(), B_, grad_, jac_, neg_c_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_, d_);
+  result_.qp_iterations += info.iterations;
   if (info.status == solvers::QpStatus::Solved) {
     elastic_ = false;
     return true;
