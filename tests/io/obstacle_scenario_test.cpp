@@ -5,6 +5,7 @@
 #include "holotrack/error.hpp"
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/kinematics/forward.hpp"
+#include "scenario_files.hpp"
 
 namespace holotrack {
 namespace {
@@ -35,13 +36,7 @@ TEST(ObstacleScenario, LoadsShapesAndBodies) {
 
 void expect_error(const std::vector<std::pair<std::string, std::string>>& overrides, const std::string& key,
                   const std::string& words) {
-  try {
-    io::load_scenario(kExample, overrides);
-    ADD_FAILURE() << "expected an error at " << key;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
-  }
+  test::expect_override_error(kExample, overrides, key, words);
 }
 
 TEST(ObstacleScenario, BadInputIsRefusedWithItsKey) {

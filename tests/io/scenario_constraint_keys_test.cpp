@@ -29,16 +29,7 @@ std::string rcm_scenario(const std::string& rcm = kRcm) {
 }
 
 void expect_error(const std::string& text, const std::string& key, const std::string& needle, const std::string& part) {
-  test::TempFolder dir;
-  const std::string path = dir.write("scenario.yaml", text);
-  try {
-    io::load_scenario(path);
-    ADD_FAILURE() << "loaded without error: " << key;
-  } catch (const Error& e) {
-    EXPECT_EQ(e.where().line, line_of(text, needle)) << e.what();
-    EXPECT_EQ(e.where().key, key) << e.what();
-    EXPECT_NE(e.message().find(part), std::string::npos) << e.what();
-  }
+  test::expect_load_error(text, key, needle, part);
 }
 
 TEST(ScenarioConstraintKeys, FeedbackGainDefaultsToAFifthOfThePeriodsRate) {

@@ -231,19 +231,7 @@ std::string small_scenario(const std::string& start, const std::string& extra_mo
 }
 
 void expect_small_error(const std::string& text, const std::string& key, const std::string& needle, const std::string& part) {
-  SCOPED_TRACE(key);
-  test::TempFolder dir;
-  dir.write("small.urdf", kSmallUrdf);
-  const std::string path = dir.write("s.yaml", text);
-  try {
-    io::load_scenario(path);
-    ADD_FAILURE() << "loaded without error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.where().file, path) << e.what();
-    EXPECT_EQ(e.where().line, line_of(text, needle)) << e.what();
-    EXPECT_EQ(e.where().key, key) << e.what();
-    EXPECT_NE(e.message().find(part), std::string::npos) << e.what();
-  }
+  test::expect_load_error(text, key, needle, part, {{"small.urdf", kSmallUrdf}});
 }
 
 TEST(ScenarioErrors, DegreesAreRefusedForPrismaticJoints) {

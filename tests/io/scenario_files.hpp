@@ -7,7 +7,11 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "holotrack/error.hpp"
+#include "holotrack/io/scenario.hpp"
 #include "support/cli_process.hpp"
 #include "support/models.hpp"
 #include "support/thesis_scenario.hpp"
@@ -49,6 +53,44 @@ inline std::string replace(std::string text, const std::string& from, const std:
     return text;
   }
   return text.replace(at, from.size(), to);
+}
+
+// text loaded from a temporary folder.
+inline io::Scenario load_text(const std::string& text) {
+  TempFolder dir;
+  return io::load_scenario(dir.write("scenario.yaml", text));
+}
+
+// Loading text (written to a temporary folder, with extra_files beside it) throws one holotrack::Error naming that
+// file, the line of the first line holding needle and the dotted key, with part in its message.
+inline void expect_load_error(const std::string& text, const std::string& key, const std::string& needle,
+                              const std::string& part,
+                              const std::vector<std::pair<std::string, std::string>>& extra_files = {}) {
+  SCOPED_TRACE(key);
+  TempFolder dir;
+  for (const auto& [name, content] : extra_files) dir.write(name, content);
+  const std::string path = dir.write("scenario.yaml", text);
+  try {
+    io::load_scenario(path);
+    ADD_FAILURE() << "loaded without error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where().file, path) << e.what();
+    EXPECT_EQ(e.where().line, line_of(text, needle)) << e.what();
+    EXPECT_EQ(e.where().key, key) << e.what();
+    EXPECT_NE(e.message().find(part), std::string::npos) << "'" << part << "' not in: " << e.what();
+  }
+}
+
+// Loading the scenario file at path with overrides throws a holotrack::Error whose text names key and holds words.
+inline void expect_override_error(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides,
+                                  const std::string& key, const std::string& words) {
+  try {
+    io::load_scenario(path, overrides);
+    ADD_FAILURE() << "expected an error at " << key;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace holotrack::test

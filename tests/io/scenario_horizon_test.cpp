@@ -15,25 +15,12 @@ using test::replace;
 
 const std::string kAlpha = "    alpha: 0.9\n";
 
-io::Scenario load(const std::string& text) {
-  test::TempFolder dir;
-  return io::load_scenario(dir.write("scenario.yaml", text));
-}
+io::Scenario load(const std::string& text) { return test::load_text(text); }
 
 void expect_error(const char* name, const std::string& text, const std::string& key, const std::string& needle,
                   const std::string& part) {
   SCOPED_TRACE(name);
-  test::TempFolder dir;
-  const std::string path = dir.write("scenario.yaml", text);
-  try {
-    io::load_scenario(path);
-    ADD_FAILURE() << "loaded without error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.where().file, path) << e.what();
-    EXPECT_EQ(e.where().line, line_of(text, needle)) << e.what();
-    EXPECT_EQ(e.where().key, key) << e.what();
-    EXPECT_NE(e.message().find(part), std::string::npos) << "'" << part << "' not in: " << e.what();
-  }
+  test::expect_load_error(text, key, needle, part);
 }
 
 TEST(ScenarioHorizon, ReadsHorizonAndObjectiveWeights) {
