@@ -2,7 +2,8 @@
 // (the sqp method of each, run with a horizon of N periods instead):
 //  * examples/rcm_trocar.yaml: the tool shaft stays within 1 mm of the trocar (as every one-step method does);
 //  * examples/full_pose.yaml: position and orientation met at the end of every period, as the one-step SQP does;
-//  * the thesis 4.5 study on the noisy kinematic plant: the constraint feedback removes at least half of the drift.
+//  * the thesis 4.5 study on the noisy kinematic plant: the constraint feedback removes at least half of the drift;
+//  * the thesis 4.6 study (rheonomic): the same, and its maximum too, where the one-step SQP's maximum grows.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -117,6 +118,38 @@ TEST(HorizonSqpFeatures, ConstraintFeedbackHalvesTheDriftOnTheNoisyPlant) {
     EXPECT_EQ(m_on.count(control::StepStatus::Solved), m_on.rows);
     EXPECT_EQ(m_on.count(control::StepStatus::Fallback), 0);
   }
+}
+
+TEST(HorizonSqpFeatures, ConstraintFeedbackRemovesTheRheonomicDriftAndItsMaximum) {
+  // 12 s of the thesis 4.6 study on its kinematic plant (lag, latency, encoders, tip offset), sqp_a036 with N = 5,
+  // smoothing 0.01 and tolerance 1e-6 (as examples/horizon_scleronomic.yaml); off: k_c = 0, on: 4 1/s. The one-step
+  // SQP runs theta_3 into its limit at t = 7.2 s, where the feedback's demands raise its maximum drift (docs/methods.md);
+  // the horizon brakes ahead of the limit and solves every step, so the feedback lowers the maximum as well.
+  const auto load = [](const std::string& k_c) {
+    return io::load_scenario(example_path("thesis/rheonomic"), {{"task.constraint_feedback_per_s", k_c},
+                                                                {"methods.sqp_a036.horizon", "5"},
+                                                                {"methods.sqp_a036.smoothing_weight", "0.01"},
+                                                                {"methods.sqp_a036.tolerance", "1e-6"}});
+  };
+  const auto s_off = load("0"), s_on = load("4");
+  const auto method = [](const io::Scenario& s) {
+    for (const auto& m : s.methods)
+      if (m.label == "sqp_a036") return m;
+    throw std::runtime_error("no method sqp_a036");
+  };
+  const auto m_off = run_metrics(s_off, method(s_off)), m_on = run_metrics(s_on, method(s_on));
+  std::printf("[ measured ] 4.6 horizon 5: rms drift %.3g -> %.3g m, final |drift| %.3g -> %.3g m, max |drift| %.3g -> %.3g m, "
+              "max |e| %.3g -> %.3g m\n",
+              m_off.rms_drift, m_on.rms_drift, m_off.final_abs_drift, m_on.final_abs_drift, m_off.max_abs_drift,
+              m_on.max_abs_drift, m_off.max_abs_error_m, m_on.max_abs_error_m);
+  ASSERT_GT(m_off.rms_drift, 5e-5) << "the plant must make the constraint drift for the test to mean anything";
+  // Measured (off -> on): rms 0.126 -> 0.045 mm, final 0.070 -> 0.014 mm, max 0.41 -> 0.28 mm, max |e| 5.0 -> 4.9 mm.
+  EXPECT_LE(m_on.rms_drift, 0.5 * m_off.rms_drift);
+  EXPECT_LE(m_on.final_abs_drift, 0.5 * m_off.final_abs_drift);
+  EXPECT_LT(m_on.max_abs_drift, m_off.max_abs_drift);
+  EXPECT_EQ(m_on.count(control::StepStatus::Solved), m_on.rows);
+  EXPECT_EQ(m_off.count(control::StepStatus::Solved), m_off.rows);
+  EXPECT_LT(m_on.max_abs_error_m, 6e-3);  // Baxter's 5 mm tip offset of the plant, plus 1 mm
 }
 
 }  // namespace
