@@ -70,6 +70,8 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       d_row_lower_(Eigen::VectorXd::Zero(nr_)),
       d_row_upper_(Eigen::VectorXd::Zero(nr_)),
       row_x_(Eigen::VectorXd::Zero(nr_)),
+      row_d_(Eigen::VectorXd::Zero(nr_)),
+      row_trial_(Eigen::VectorXd::Zero(nr_)),
       u_safe_(Eigen::VectorXd::Zero(problem_.dof())),
       last_command_(Eigen::VectorXd::Zero(problem_.dof())),
       empty_rows_(Eigen::MatrixXd::Zero(0, nv_)),
@@ -101,9 +103,9 @@ void HorizonSqpController::shift_hessian() noexcept {
   }
 }
 
-// Powell's damped BFGS (Nocedal & Wright, Procedure 18.2) with s the step and y the change of the Lagrangian's gradient.
+// Powell's damped BFGS (Nocedal & Wright, Procedure 18.2) with s the step and y the change of the Lagrangian's gradient
+// (Bs_ = B s computed by the caller).
 void HorizonSqpController::bfgs_update() noexcept {
-  Bs_.noalias() = B_ * s_;
   const double sBs = s_.dot(Bs_);
   if (!(sBs > 1e-14 * B_.diagonal().maxCoeff() * s_.squaredNorm()) || s_.lpNorm<Eigen::Infinity>() < 1e-13) return;
   double sy = s_.dot(y_);
@@ -132,6 +134,7 @@ void HorizonSqpController::reset() noexcept {
 
 bool HorizonSqpController::qp_step() {
   const Eigen::MatrixXd& rows = nlp_.row_matrix();
+  merit_rows_from_ = 0;
   neg_c_ = -c_;
   d_lower_ = lower_ - x_;
   d_upper_ = upper_ - x_;
@@ -181,9 +184,20 @@ bool HorizonSqpController::qp_step() {
   if (info.status == solvers::QpStatus::Solved) {
     elastic_ = true;
     result_.trust_relaxed = true;
+    merit_rows_from_ = trust;  // the trust rows are not met by d: the merit leaves them out
     return true;
   }
   return false;
+}
+
+// |r(x)|_1: by how much the linear rows (from merit_rows_from_ on) are violated at R x = row_x. The bounds are met
+// by every iterate (the start is clipped into them, a step stays between two points that meet them); the rows are
+// not: the shifted plan may leave them (their sides move with theta and u_prev), and a step shorter than d only
+// goes part of the way.
+double HorizonSqpController::row_violation(const Eigen::Ref<const Eigen::VectorXd>& row_x) const noexcept {
+  double v = 0.0;
+  for (int i = merit_rows_from_; i < nr_; ++i) v += std::max(0.0, std::max(row_lower_[i] - row_x[i], row_x[i] - row_upper_[i]));
+  return v;
 }
 
 void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clock::time_point& start) noexcept {
@@ -191,6 +205,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
   const double tol = settings_.tolerance;
   elastic_ = false;
   penalty_ = 0.0;
+  row_penalty_ = 0.0;
   double f = nlp_.evaluate(x_, grad_, c_, jac_);
   result_.status = S::MaxIterations;
   for (int it = 1; it <= settings_.max_iterations; ++it) {
@@ -208,16 +223,29 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     }
     // Merit: l1 exact penalty f + nu |c|_1 (nu above the multipliers, eqs 3.68-3.69 in one scalar), or in elastic
     // mode the elastic objective f + rho/2 |c|^2 itself. D is the directional derivative along d.
+    // The violated linear rows are in the merit too, nu |r|_1 (x + d meets them, the merit decreases along d
+    // when nu is above their multipliers as well); without them a start outside the rows is left at half steps.
+    // R (x + alpha d) = R x + alpha R d (row_x_ holds R x from qp_step).
     double merit0, slope;
+    const solvers::DenseQp& qp = elastic_ ? elastic_qp_ : qp_;
+    const double row_multiplier = nr_ > 0 ? qp.row_multipliers().lpNorm<Eigen::Infinity>() : 0.0;
+    double rows0 = 0.0;
+    if (nr_ > 0) {
+      row_d_.noalias() = nlp_.row_matrix() * d_;
+      rows0 = row_violation(row_x_);
+    }
     if (!elastic_) {
-      const double lambda_max = ne_ > 0 ? qp_.equality_multipliers().lpNorm<Eigen::Infinity>() : 0.0;
+      const double lambda_max = std::max(ne_ > 0 ? qp_.equality_multipliers().lpNorm<Eigen::Infinity>() : 0.0,
+                                         rows0 > 0.0 ? row_multiplier : 0.0);
       penalty_ = std::max(1.1 * lambda_max, 0.5 * (penalty_ + 1.1 * lambda_max));
-      merit0 = f + penalty_ * c_.lpNorm<1>();
-      slope = grad_.dot(d_) - penalty_ * c_.lpNorm<1>();
+      row_penalty_ = penalty_;
+      merit0 = f + penalty_ * (c_.lpNorm<1>() + rows0);
+      slope = grad_.dot(d_) - penalty_ * (c_.lpNorm<1>() + rows0);
     } else {
-      merit0 = f + 0.5 * elastic_weight * c_.squaredNorm();
+      row_penalty_ = std::max(1.1 * row_multiplier, 0.5 * (row_penalty_ + 1.1 * row_multiplier));
+      merit0 = f + 0.5 * elastic_weight * c_.squaredNorm() + row_penalty_ * rows0;
       neg_c_.noalias() = jac_ * d_;  // J d (neg_c_ is free here)
-      slope = grad_.dot(d_) + elastic_weight * c_.dot(neg_c_);
+      slope = grad_.dot(d_) + elastic_weight * c_.dot(neg_c_) - row_penalty_ * rows0;
     }
     slope = std::min(slope, 0.0);
     double alpha = 1.0, f_trial = 0.0;
@@ -225,8 +253,13 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     for (int ls = 0; ls < 30 && !accepted; ++ls, alpha *= 0.5) {
       x_trial_ = x_ + alpha * d_;
       f_trial = nlp_.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
-      const double merit = elastic_ ? f_trial + 0.5 * elastic_weight * c_trial_.squaredNorm()
-                                    : f_trial + penalty_ * c_trial_.lpNorm<1>();
+      double rows_trial = 0.0;
+      if (rows0 > 0.0) {
+        row_trial_ = row_x_ + alpha * row_d_;
+        rows_trial = row_violation(row_trial_);
+      }
+      const double merit = elastic_ ? f_trial + 0.5 * elastic_weight * c_trial_.squaredNorm() + row_penalty_ * rows_trial
+                                    : f_trial + penalty_ * (c_trial_.lpNorm<1>() + rows_trial);
       accepted = std::isfinite(merit) && merit <= merit0 + 1e-4 * alpha * slope + 1e-15 * std::abs(merit0);
       // Near the solution the merit's change is at rounding level: a tiny full step that does not raise the
       // violation is taken.
@@ -235,12 +268,21 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       if (accepted) break;
     }
     if (!accepted) break;  // no decrease along d: keep x (MaxIterations)
+    bool kkt_point = false;
     // y = grad L(x+) - grad L(x), grad L = grad f - J' lambda with the QP's multipliers (DenseQp's sign convention).
     if (!elastic_) {
       s_ = x_trial_ - x_;
       y_ = grad_trial_ - grad_;
       y_.noalias() -= jac_trial_.transpose() * qp_.equality_multipliers();
       y_.noalias() += jac_.transpose() * qp_.equality_multipliers();
+      Bs_.noalias() = B_ * s_;
+      // KKT at x + d after a full step: the QP's solution has B d + g - J' lambda - A' mu = 0, so y - B s is the
+      // gradient of the Lagrangian at x + d with the QP's multipliers (lambda, mu); the linear rows and bounds hold
+      // there with the QP's active set (complementary, mu of the right signs). Small, with the equalities met: a
+      // first-order point, with no further QP needed to see that its step is short.
+      if (alpha == 1.0 && merit_rows_from_ == 0 && c_trial_.lpNorm<Eigen::Infinity>() <= tol &&
+          (y_ - Bs_).lpNorm<Eigen::Infinity>() <= dual_ratio * tol)
+        kkt_point = true;
       bfgs_update();
     }
     x_.swap(x_trial_);
@@ -248,6 +290,10 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     c_.swap(c_trial_);
     jac_.swap(jac_trial_);
     f = f_trial;
+    if (kkt_point) {
+      result_.status = S::Converged;
+      break;
+    }
     if (budget_us > 0.0 &&
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() > budget_us) {
       result_.status = S::TimeLimit;

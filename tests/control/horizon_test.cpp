@@ -148,9 +148,9 @@ TEST(HorizonSqp, OneStageAgreesWithTheOneStepSqp) {
     horizon.step(theta, k * problem.period_s, u, a);
     one_step.step(theta, k * problem.period_s, u, b);
     if (a.info.status == control::StepStatus::Solved && b.info.status == control::StepStatus::Solved) {
-      // Both converge to |c| <= 1e-10 and a KKT step below 1e-7 rad/s; 1e-6 rad/s covers both.
+      // Both converge to |c| <= 1e-10 and a KKT step below 1e-7 rad/s (the horizon: or a Lagrangian gradient below 5e-9).
       // Compared through the one-step SQP's own program (SqpStepProblem), not the horizon's: the same objective to
-      // 1e-10, never worse than the one-step solver's by more than 1e-12 (both feasible to 1e-10). Not u itself: eq 3.83 is flat along a direction of the feasible set here,
+      // 1e-10, never worse than the one-step solver's by more than 1e-11 (both feasible to 1e-10). Not u itself: eq 3.83 is flat along a direction of the feasible set here,
       // |f_a - f_b| < 1e-15 measured at |u_a - u_b| up to 1.3e-4 rad/s, so u is defined only to ~1e-4 by either
       // solver's stopping test; 1e-3 rad/s bounds that.
       Eigen::VectorXd g(7), cc(4);
@@ -158,7 +158,9 @@ TEST(HorizonSqp, OneStageAgreesWithTheOneStepSqp) {
       const double fa = one_step.step_problem().evaluate(a.u, g, cc, JJ);
       EXPECT_LT(cc.lpNorm<Eigen::Infinity>(), 1e-10);
       const double fb = one_step.step_problem().evaluate(b.u, g, cc, JJ);
-      EXPECT_LE(fa, fb + 1e-12) << "step " << k;  // measured: f_a - f_b in [-1.1e-11, 6e-14]
+      // measured: f_a - f_b in [-1.1e-11, 3e-12]. 1e-11: either point meets the 4 equalities to 1e-10 only, which
+      // moves f by up to |lambda|_inf |c|_1 (~1e-11 here) in either direction.
+      EXPECT_LE(fa, fb + 1e-11) << "step " << k;
       EXPECT_NEAR(fa, fb, 1e-10) << "step " << k;
       EXPECT_LT((a.u - b.u).lpNorm<Eigen::Infinity>(), 1e-3) << "step " << k;
       ++compared;

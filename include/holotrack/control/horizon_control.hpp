@@ -49,14 +49,19 @@ class HorizonSqpController final : public Controller {
   // A feasible iterate (|c|_inf <= tolerance) stops when the QP step |d|_inf is below step_ratio * tolerance
   // (1e-7 rad/s at the default tolerance 1e-10; the BFGS step, not the distance to the optimum).
   static constexpr double step_ratio = 1e3;
+  // Or after a full step when |c|_inf <= tolerance and the Lagrangian's gradient there (with the QP's multipliers)
+  // is below dual_ratio * tolerance: 5e-5 at tolerance 1e-6, about step_ratio * tolerance times the smallest
+  // curvature of B along the equalities seen on the 4.5 study (0.05), i.e. a next step below the step test's.
+  static constexpr double dual_ratio = 50.0;
   static constexpr double elastic_weight = 1e6;  // rho of the elastic QP, 0.5 rho |J d + c|^2
 
  private:
   void solve(double deadline_us, const std::chrono::steady_clock::time_point& start) noexcept;
   bool qp_step();  // d from the QP (or its elastic form); false when both fail
+  double row_violation(const Eigen::Ref<const Eigen::VectorXd>& row_x) const noexcept;  // |r|_1 of the rows
   void reset_hessian() noexcept;
   void shift_hessian() noexcept;
-  void bfgs_update() noexcept;  // from s_, y_
+  void bfgs_update() noexcept;  // from s_, y_ and Bs_ = B s_
 
   task::TrackingProblem problem_;
   SqpSettings settings_;
@@ -72,11 +77,13 @@ class HorizonSqpController final : public Controller {
   bool factor_current_ = false;
   Eigen::MatrixXd jac_, jac_trial_, H_elastic_;
   Eigen::VectorXd x_, x_trial_, d_, grad_, grad_trial_, c_, c_trial_, g_elastic_, neg_c_;
-  Eigen::VectorXd lower_, upper_, row_lower_, row_upper_, d_lower_, d_upper_, d_row_lower_, d_row_upper_, row_x_;
+  Eigen::VectorXd lower_, upper_, row_lower_, row_upper_, d_lower_, d_upper_, d_row_lower_, d_row_upper_, row_x_, row_d_, row_trial_;
   Eigen::VectorXd u_safe_, last_command_;
   Eigen::MatrixXd empty_rows_;
   Eigen::VectorXd empty_vec_;
-  double penalty_ = 0.0;  // nu of the l1 merit f + nu |c|_1
+  double penalty_ = 0.0;  // nu of the l1 merit f + nu (|c|_1 + |r|_1)
+  double row_penalty_ = 0.0;  // of |r|_1 in the elastic merit
+  int merit_rows_from_ = 0;   // the rows the merit counts (the trust rows are left out when the QP dropped them)
   bool have_plan_ = false;
   bool elastic_ = false;
   HorizonResult result_;
