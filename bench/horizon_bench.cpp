@@ -3,10 +3,14 @@
 // horizon_scleronomic.yaml), at N = 5, 10, 20 and tolerances 1e-10 (default) and 1e-6, beside the one-step SQP of eq 3.83 at the same epsilon. Each
 // benchmark cycles through the 400 states of a real 20 s closed loop of the same controller (ideal plant), so the
 // warm start by shifting sees the states it would see in the loop; per-step median_us / p99_us from StepTimer.
+// The kinematic_* cases cycle the states of the same loop on the example's kinematic plant (10 Hz velocity loop,
+// 10 ms latency, 14-bit encoders): the measured angles are not where the plan put them, so the shifted start
+// misses the equalities by ~1e-4 m and a step takes more SQP iterations.
 //   build/bench/horizon_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
 #include "holotrack/control/method.hpp"
+#include "holotrack/sim/kinematic_plant.hpp"
 #include "support/step_timing.hpp"
 #include "support/thesis_states.hpp"
 
@@ -25,11 +29,22 @@ control::MethodSpec sqp(int horizon, double tolerance) {
   return m;
 }
 
-void horizon_step(benchmark::State& state, int horizon, double tolerance) {
+std::vector<LoopState> loop_states(const task::TrackingProblem& problem, const control::MethodSpec& method, bool kinematic) {
+  auto recorder = control::make_controller(problem, method);
+  if (!kinematic) return record_states(*recorder, problem, 400);
+  sim::KinematicPlantSettings plant;  // examples/horizon_scleronomic.yaml
+  plant.bandwidth_hz = 10.0;
+  plant.substeps = 10;
+  plant.latency_s = 0.01;
+  plant.encoder_resolution_rad = 3.835e-4;
+  sim::KinematicPlant arm(problem.robot->limits(), plant, problem.period_s);
+  return record_plant_states(*recorder, problem, arm, 400);
+}
+
+void horizon_step(benchmark::State& state, int horizon, double tolerance, bool kinematic = false) {
   const auto problem = thesis_4_5_problem(0.05);
   const auto method = sqp(horizon, tolerance);
-  auto recorder = control::make_controller(problem, method);
-  const auto states = record_states(*recorder, problem, 400);
+  const auto states = loop_states(problem, method, kinematic);
   auto controller = control::make_controller(problem, method);
   control::Command cmd(problem.dof());
   StepTimer timer(1 << 18);
@@ -59,6 +74,9 @@ BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-6, 1, 1e-6)->Unit(benchmark::
 BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e-6, 5, 1e-6)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e-6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_5_tol1e-6, 5, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6, 10, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6, 20, 1e-6, true)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace holotrack::bench

@@ -46,6 +46,25 @@ std::vector<LoopState> record_loop(control::Controller& controller, const task::
   return states;
 }
 
+std::vector<LoopState> record_plant_states(control::Controller& controller, const task::TrackingProblem& problem,
+                                           sim::Plant& plant, int steps) {
+  using std::numbers::pi;
+  Eigen::VectorXd start(7);
+  start << pi / 6, -pi / 6, pi / 3, pi / 4, -pi / 3, pi / 4, 0.0;  // Table 4.2
+  plant.reset(start);
+  std::vector<LoopState> states;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(problem.dof());
+  control::Command cmd(problem.dof());
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * problem.period_s;
+    states.push_back({plant.measured_theta(), t, u});
+    controller.step(plant.measured_theta(), t, u, cmd);
+    u = cmd.u;
+    plant.apply(u, problem.period_s);
+  }
+  return states;
+}
+
 std::vector<LoopState> record_states(control::Controller& controller, const task::TrackingProblem& problem, int steps) {
   using std::numbers::pi;
   Eigen::VectorXd start(7);

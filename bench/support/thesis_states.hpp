@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "holotrack/control/controller.hpp"
+#include "holotrack/sim/plant.hpp"
 #include "holotrack/task/problem.hpp"
 
 namespace holotrack::bench {
@@ -19,6 +20,9 @@ struct LoopState {
 task::TrackingProblem thesis_4_5_problem(double period_s = 0.05);
 // Runs `controller` for `steps` periods in the ideal plant from Table 4.2's start.
 std::vector<LoopState> record_states(control::Controller& controller, const task::TrackingProblem& problem, int steps);
+// The same in `plant` (reset to Table 4.2's start): theta is the plant's measured angles.
+std::vector<LoopState> record_plant_states(control::Controller& controller, const task::TrackingProblem& problem,
+                                           sim::Plant& plant, int steps);
 // The states (theta, t, u_prev) of `steps` periods of `controller` in the ideal plant (theta += u T) from `start`.
 std::vector<LoopState> record_loop(control::Controller& controller, const task::TrackingProblem& problem,
                                    const Eigen::VectorXd& start, int steps);
