@@ -49,9 +49,10 @@ class HorizonSqpController final : public Controller {
   // A feasible iterate (|c|_inf <= tolerance) stops when the QP step |d|_inf is below step_ratio * tolerance
   // (1e-7 rad/s at the default tolerance 1e-10; the BFGS step, not the distance to the optimum).
   static constexpr double step_ratio = 1e3;
-  // Or after a full step when |c|_inf <= tolerance and the Lagrangian's gradient there (with the QP's multipliers)
-  // is below dual_ratio * tolerance: 5e-5 at tolerance 1e-6, about step_ratio * tolerance times the smallest
-  // curvature of B along the equalities seen on the 4.5 study (0.05), i.e. a next step below the step test's.
+  // Or, without another QP, after a full step that leaves |c|_inf <= tolerance and the Lagrangian's gradient (with
+  // the QP's multipliers) below dual_ratio * tolerance: 5e-5 at tolerance 1e-6, 5e-9 at 1e-10. A first-order test,
+  // not the step test in other units: B is flat along some directions of the equalities' null space (down to mu),
+  // where the next BFGS step would be 3-500x the gradient (measured on the 4.5 study; docs/performance.md).
   static constexpr double dual_ratio = 50.0;
   static constexpr double elastic_weight = 1e6;  // rho of the elastic QP, 0.5 rho |J d + c|^2
 
