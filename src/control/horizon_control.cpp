@@ -60,6 +60,7 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       c_(Eigen::VectorXd::Zero(ne_)),
       c_trial_(Eigen::VectorXd::Zero(ne_)),
       g_elastic_(Eigen::VectorXd::Zero(nv_)),
+      lambda_elastic_(Eigen::VectorXd::Zero(ne_)),
       neg_c_(Eigen::VectorXd::Zero(ne_)),
       lower_(Eigen::VectorXd::Zero(nv_)),
       upper_(Eigen::VectorXd::Zero(nv_)),
@@ -227,6 +228,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     // when nu is above their multipliers as well); without them a start outside the rows is left at half steps.
     // R (x + alpha d) = R x + alpha R d (row_x_ holds R x from qp_step).
     double merit0, slope;
+    bool elastic_update = false;
     const solvers::DenseQp& qp = elastic_ ? elastic_qp_ : qp_;
     const double row_multiplier = nr_ > 0 ? qp.row_multipliers().lpNorm<Eigen::Infinity>() : 0.0;
     double rows0 = 0.0;
@@ -245,6 +247,12 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       row_penalty_ = std::max(1.1 * row_multiplier, 0.5 * (row_penalty_ + 1.1 * row_multiplier));
       merit0 = f + 0.5 * elastic_weight * c_.squaredNorm() + row_penalty_ * rows0;
       neg_c_.noalias() = jac_ * d_;  // J d (neg_c_ is free here)
+      // The elastic QP's B d + g + rho J' (J d + c) = A' mu is the QP's with lambda = -rho (J d + c): the
+      // multipliers of the equalities for the BFGS update below, when d nearly meets the linearised equalities
+      // (|J d + c|_inf <= 1e3 tolerance, where an elastic end counts Inaccurate, not Infeasible). Farther off, lambda
+      // measures rho rather than the program, and B is left as it is.
+      lambda_elastic_ = -elastic_weight * (neg_c_ + c_);
+      elastic_update = lambda_elastic_.lpNorm<Eigen::Infinity>() <= elastic_weight * 1e3 * tol;
       slope = grad_.dot(d_) + elastic_weight * c_.dot(neg_c_) - row_penalty_ * rows0;
     }
     slope = std::min(slope, 0.0);
@@ -270,17 +278,19 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     if (!accepted) break;  // no decrease along d: keep x (MaxIterations)
     bool kkt_point = false;
     // y = grad L(x+) - grad L(x), grad L = grad f - J' lambda with the QP's multipliers (DenseQp's sign convention).
-    if (!elastic_) {
+    if (!elastic_ || elastic_update) {
+      const Eigen::Ref<const Eigen::VectorXd> lambda = elastic_ ? Eigen::Ref<const Eigen::VectorXd>(lambda_elastic_)
+                                                                : qp_.equality_multipliers();
       s_ = x_trial_ - x_;
       y_ = grad_trial_ - grad_;
-      y_.noalias() -= jac_trial_.transpose() * qp_.equality_multipliers();
-      y_.noalias() += jac_.transpose() * qp_.equality_multipliers();
+      y_.noalias() -= jac_trial_.transpose() * lambda;
+      y_.noalias() += jac_.transpose() * lambda;
       Bs_.noalias() = B_ * s_;
       // KKT at x + d after a full step: the QP's solution has B d + g - J' lambda - A' mu = 0, so y - B s is the
       // gradient of the Lagrangian at x + d with the QP's multipliers (lambda, mu); the linear rows and bounds hold
       // there with the QP's active set (complementary, mu of the right signs). Small, with the equalities met: a
       // first-order point, with no further QP needed to see that its step is short.
-      if (alpha == 1.0 && merit_rows_from_ == 0 && c_trial_.lpNorm<Eigen::Infinity>() <= tol &&
+      if (!elastic_ && alpha == 1.0 && merit_rows_from_ == 0 && c_trial_.lpNorm<Eigen::Infinity>() <= tol &&
           (y_ - Bs_).lpNorm<Eigen::Infinity>() <= dual_ratio * tol)
         kkt_point = true;
       bfgs_update();

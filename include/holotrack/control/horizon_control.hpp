@@ -77,7 +77,7 @@ class HorizonSqpController final : public Controller {
   solvers::LowerInverseFactor factor_;
   bool factor_current_ = false;
   Eigen::MatrixXd jac_, jac_trial_, H_elastic_;
-  Eigen::VectorXd x_, x_trial_, d_, grad_, grad_trial_, c_, c_trial_, g_elastic_, neg_c_;
+  Eigen::VectorXd x_, x_trial_, d_, grad_, grad_trial_, c_, c_trial_, g_elastic_, lambda_elastic_, neg_c_;
   Eigen::VectorXd lower_, upper_, row_lower_, row_upper_, d_lower_, d_upper_, d_row_lower_, d_row_upper_, row_x_, row_d_, row_trial_;
   Eigen::VectorXd u_safe_, last_command_;
   Eigen::MatrixXd empty_rows_;
