@@ -52,7 +52,7 @@ TEST(HorizonSqp, RemovesTheInfeasibleStepsOfTheOneStepSqpOnTheIdealArm) {
   for (const std::string label : {"horizon10_eps01", "horizon10_eps02"}) {
     SCOPED_TRACE(label);
     EXPECT_EQ(r[label].infeasible, 0);
-    EXPECT_LE(r[label].not_solved, 4);  // measured: 0 and 4 (iteration cap at |c| ~ 1e-9 m)
+    EXPECT_EQ(r[label].not_solved, 0);
     // p_d(t + T) = FK(theta + u T) each solved step and the ideal arm moves exactly so: the error is within the
     // example's equality tolerance (1e-6 m; measured ~1e-10 m).
     EXPECT_LT(r[label].max_error_m, 1e-6);
