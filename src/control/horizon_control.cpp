@@ -12,11 +12,6 @@ namespace holotrack::control {
 namespace {
 
 const task::TrackingProblem& checked(const task::TrackingProblem& problem, const SqpSettings& settings) {
-  // docs/methods.md, feature x method: the N-stage program has equalities, bounds and linear rows, no distance rows.
-  if (problem.obstacles.constrains())
-    throw Error({"", 0, "obstacles"},
-                "the receding-horizon SQP and the SQP objectives keep no distances to obstacles: expected no enforced "
-                "obstacles (use qp, or the one-step sqp with backend nlopt_slsqp)");
   settings.validate("", "sqp");
   return problem;
 }
@@ -42,8 +37,8 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       nv_(nlp_.variables()),
       ne_(nlp_.equalities()),
       nr_(nlp_.rows()),
-      qp_(nv_, ne_, std::max(nr_, 1)),
-      elastic_qp_(nv_, 1, std::max(nr_, 1)),
+      qp_(nv_, ne_, std::max(nr_ + nlp_.inequalities(), 1)),
+      elastic_qp_(nv_, 1, std::max(nr_ + nlp_.inequalities(), 1)),
       B_(Eigen::MatrixXd::Zero(nv_, nv_)),
       s_(Eigen::VectorXd::Zero(nv_)),
       y_(Eigen::VectorXd::Zero(nv_)),
@@ -67,13 +62,21 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       row_upper_(Eigen::VectorXd::Zero(nr_)),
       d_lower_(Eigen::VectorXd::Zero(nv_)),
       d_upper_(Eigen::VectorXd::Zero(nv_)),
-      d_row_lower_(Eigen::VectorXd::Zero(nr_)),
-      d_row_upper_(Eigen::VectorXd::Zero(nr_)),
+      d_row_lower_(Eigen::VectorXd::Zero(nr_ + nlp_.inequalities())),
+      d_row_upper_(Eigen::VectorXd::Zero(nr_ + nlp_.inequalities())),
       row_x_(Eigen::VectorXd::Zero(nr_)),
       u_safe_(Eigen::VectorXd::Zero(problem_.dof())),
       last_command_(Eigen::VectorXd::Zero(problem_.dof())),
       empty_rows_(Eigen::MatrixXd::Zero(0, nv_)),
-      empty_vec_(Eigen::VectorXd::Zero(0)) {
+      empty_vec_(Eigen::VectorXd::Zero(0)),
+      ni_(nlp_.inequalities()),
+      h_(Eigen::VectorXd::Zero(ni_)),
+      h_trial_(Eigen::VectorXd::Zero(ni_)),
+      best_x_(Eigen::VectorXd::Zero(nv_)),
+      h_jac_(Eigen::MatrixXd::Zero(ni_, nv_)),
+      h_jac_trial_(Eigen::MatrixXd::Zero(ni_, nv_)),
+      qp_rows_(Eigen::MatrixXd::Zero(nr_ + ni_, nv_)) {
+  qp_rows_.topRows(nr_) = nlp_.row_matrix();
   solvers::DenseQpSettings& qp = qp_.settings();
   qp.check_finite = false;        // B_ is kept finite (bfgs_update), the rows are constant, qp_step checks the rest
   qp.compute_residuals = false;   // only the solution, status and multipliers are used
@@ -131,14 +134,19 @@ void HorizonSqpController::reset() noexcept {
 }
 
 bool HorizonSqpController::qp_step() {
-  const Eigen::MatrixXd& rows = nlp_.row_matrix();
+  // With distance inequalities the QP's rows are the constant ones, then h + H d >= 0 (inequality_rows).
+  const Eigen::MatrixXd& rows = ni_ > 0 ? qp_rows_ : nlp_.row_matrix();
   neg_c_ = -c_;
   d_lower_ = lower_ - x_;
   d_upper_ = upper_ - x_;
   if (nr_ > 0) {
-    row_x_.noalias() = rows * x_;
-    d_row_lower_ = row_lower_ - row_x_;
-    d_row_upper_ = row_upper_ - row_x_;
+    row_x_.noalias() = nlp_.row_matrix() * x_;
+    d_row_lower_.head(nr_) = row_lower_ - row_x_;
+    d_row_upper_.head(nr_) = row_upper_ - row_x_;
+  }
+  if (ni_ > 0) {
+    if (!h_.allFinite() || !h_jac_.allFinite()) return false;
+    inequality_rows();
   }
   // qp_ does not check for NaN/inf: B_ is kept finite (bfgs_update), the rows are constant; the program's values
   // are checked here (a non-finite one fails the step, as DenseQp's InvalidInput did).
@@ -170,9 +178,21 @@ bool HorizonSqpController::qp_step() {
     elastic_ = true;
     return true;
   }
+  // The distance inequalities cannot be met inside the bounds and rows either: they may only not get worse, the
+  // violated ones pulled back (relax_inequality_rows).
+  if (ni_ > 0 && relax_inequality_rows()) {
+    info = elastic_qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, rows, d_row_lower_, d_row_upper_, d_lower_,
+                             d_upper_, d_);
+    result_.qp_iterations += info.iterations;
+    if (info.status == solvers::QpStatus::Solved) {
+      elastic_ = true;
+      return true;
+    }
+  }
   // The rows themselves cannot be met: a joint runs towards its limit faster than the trust box between stages
   // lets it brake. The physical limits win: drop the trust rows (k >= 1) and keep the joint-limit rows.
   const int trust = nlp_.trust_rows();
+  if (ni_ > 0 && !ineq_relaxed_) relax_inequality_rows();
   d_row_lower_.head(trust).setConstant(-std::numeric_limits<double>::infinity());
   d_row_upper_.head(trust).setConstant(std::numeric_limits<double>::infinity());
   info = elastic_qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_,
@@ -186,12 +206,93 @@ bool HorizonSqpController::qp_step() {
   return false;
 }
 
+// ---- Distance inequalities (HorizonProblem::inequalities; none without enforced obstacles) ----
+
+double HorizonSqpController::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Eigen::VectorXd& c, Eigen::MatrixXd& jac,
+                                      Eigen::VectorXd& h, Eigen::MatrixXd& h_jac) noexcept {
+  return ni_ > 0 ? nlp_.evaluate(x, grad, c, jac, h, h_jac) : nlp_.evaluate(x, grad, c, jac);
+}
+
+double HorizonSqpController::inequality_violation(const Eigen::VectorXd& h) const noexcept {
+  return ni_ > 0 ? std::max(0.0, -h.minCoeff()) : 0.0;
+}
+
+double HorizonSqpController::inequality_violation_sum(const Eigen::VectorXd& h) const noexcept {
+  return ni_ > 0 ? (-h).cwiseMax(0.0).sum() : 0.0;
+}
+
+void HorizonSqpController::inequality_rows() noexcept {
+  ineq_relaxed_ = false;
+  qp_rows_.bottomRows(ni_) = h_jac_;
+  d_row_lower_.tail(ni_) = -h_;
+  d_row_upper_.tail(ni_).setConstant(std::numeric_limits<double>::infinity());
+}
+
+// As solvers::SqpSolver: h + H d >= min(h, 0) (d = 0 meets it), and 0.5 rho_h (h_i + H_i d)^2, rho_h = 1e3 rho, for
+// every violated h_i in the elastic QP's objective (H_elastic_, g_elastic_), ahead of the equalities.
+bool HorizonSqpController::relax_inequality_rows() noexcept {
+  if (!(h_.minCoeff() < 0.0)) return false;
+  const double rho_h = 1e3 * elastic_weight;
+  for (int i = 0; i < ni_; ++i) {
+    if (h_[i] >= 0.0) continue;
+    H_elastic_.noalias() += rho_h * h_jac_.row(i).transpose() * h_jac_.row(i);
+    g_elastic_.noalias() += (rho_h * h_[i]) * h_jac_.row(i).transpose();
+  }
+  d_row_lower_.tail(ni_) = -h_.cwiseMax(0.0);
+  ineq_relaxed_ = true;
+  return true;
+}
+
+// pi sum max(0, -h_i), pi = max(1.1 |mu|_inf, (pi + 1.1 |mu|_inf) / 2) from the rows' multipliers (at least rho_h
+// once relaxed, the pull's weight); the derivative along d is the linearised violation after the step minus today's.
+void HorizonSqpController::add_inequality_merit(double& merit, double& slope) noexcept {
+  const solvers::DenseQp& qp = elastic_ ? elastic_qp_ : qp_;
+  const double mu_max = qp.row_multipliers().tail(ni_).lpNorm<Eigen::Infinity>();
+  ineq_penalty_ = std::max(1.1 * mu_max, 0.5 * (ineq_penalty_ + 1.1 * mu_max));
+  if (ineq_relaxed_) ineq_penalty_ = std::max(ineq_penalty_, 1e3 * elastic_weight);
+  double now = 0.0, after = 0.0;
+  for (int i = 0; i < ni_; ++i) {
+    const double hd = h_jac_.row(i).dot(d_);
+    now += std::max(0.0, -h_[i]);
+    after += std::max(0.0, -(h_[i] + hd));
+  }
+  merit += ineq_penalty_ * now;
+  slope += ineq_penalty_ * (after - now);
+}
+
+// The inequality rows' share of grad L = grad f - J' lambda - H' mu (DenseQp's signs; qp_ holds the multipliers).
+void HorizonSqpController::inequality_lagrangian_change() noexcept {
+  const auto mu = qp_.row_multipliers().tail(ni_);
+  y_.noalias() -= h_jac_trial_.transpose() * mu;
+  y_.noalias() += h_jac_.transpose() * mu;
+}
+
+// The inequalities are hard: an iterate that violates them less than the best so far (within the tolerance: ties
+// go to the later one) becomes the best.
+void HorizonSqpController::keep_best() noexcept {
+  const double tol = settings_.tolerance, ineq = inequality_violation(h_);
+  if (std::max(ineq, tol) <= std::max(best_ineq_, tol)) {
+    best_x_ = x_;
+    best_ineq_ = ineq;
+  }
+}
+
+void HorizonSqpController::restore_best(double& f) noexcept {
+  const double tol = settings_.tolerance;
+  if (std::max(best_ineq_, tol) >= std::max(inequality_violation(h_), tol)) return;
+  x_ = best_x_;
+  f = evaluate(x_, grad_, c_, jac_, h_, h_jac_);
+}
+
 void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clock::time_point& start) noexcept {
   using S = HorizonResult::Status;
   const double tol = settings_.tolerance;
   elastic_ = false;
   penalty_ = 0.0;
-  double f = nlp_.evaluate(x_, grad_, c_, jac_);
+  double f = evaluate(x_, grad_, c_, jac_, h_, h_jac_);  // with the distance inequalities
+  ineq_penalty_ = 0.0;                                   // distance inequalities: the merit's pi and the best point
+  best_x_ = x_;
+  best_ineq_ = inequality_violation(h_);
   result_.status = S::MaxIterations;
   for (int it = 1; it <= settings_.max_iterations; ++it) {
     if (!qp_step()) {
@@ -200,7 +301,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     }
     result_.iterations = it;
     const double step = d_.lpNorm<Eigen::Infinity>();
-    const double violation = c_.lpNorm<Eigen::Infinity>();
+    const double violation = std::max(c_.lpNorm<Eigen::Infinity>(), inequality_violation(h_));  // with h >= 0
     result_.last_step = step;
     if (step <= step_ratio * tol && (violation <= tol || elastic_)) {  // KKT: a null step of a feasible point
       result_.status = violation <= tol ? S::Converged : S::Infeasible;
@@ -219,19 +320,22 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       neg_c_.noalias() = jac_ * d_;  // J d (neg_c_ is free here)
       slope = grad_.dot(d_) + elastic_weight * c_.dot(neg_c_);
     }
+    if (ni_ > 0) add_inequality_merit(merit0, slope);  // + pi sum max(0, -h)
     slope = std::min(slope, 0.0);
     double alpha = 1.0, f_trial = 0.0;
     bool accepted = false;
     for (int ls = 0; ls < 30 && !accepted; ++ls, alpha *= 0.5) {
       x_trial_ = x_ + alpha * d_;
-      f_trial = nlp_.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
-      const double merit = elastic_ ? f_trial + 0.5 * elastic_weight * c_trial_.squaredNorm()
-                                    : f_trial + penalty_ * c_trial_.lpNorm<1>();
+      f_trial = evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, h_jac_trial_);
+      const double merit = (elastic_ ? f_trial + 0.5 * elastic_weight * c_trial_.squaredNorm()
+                                     : f_trial + penalty_ * c_trial_.lpNorm<1>()) +
+                           ineq_penalty_ * inequality_violation_sum(h_trial_);
       accepted = std::isfinite(merit) && merit <= merit0 + 1e-4 * alpha * slope + 1e-15 * std::abs(merit0);
       // Near the solution the merit's change is at rounding level: a tiny full step that does not raise the
       // violation is taken.
       if (!accepted && ls == 0 && step <= std::max(1e-6, step_ratio * tol))
-        accepted = std::isfinite(merit) && c_trial_.lpNorm<Eigen::Infinity>() <= std::max(violation, tol);
+        accepted = std::isfinite(merit) &&
+                   std::max(c_trial_.lpNorm<Eigen::Infinity>(), inequality_violation(h_trial_)) <= std::max(violation, tol);
       if (accepted) break;
     }
     if (!accepted) break;  // no decrease along d: keep x (MaxIterations)
@@ -241,12 +345,18 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       y_ = grad_trial_ - grad_;
       y_.noalias() -= jac_trial_.transpose() * qp_.equality_multipliers();
       y_.noalias() += jac_.transpose() * qp_.equality_multipliers();
+      if (ni_ > 0) inequality_lagrangian_change();
       bfgs_update();
     }
     x_.swap(x_trial_);
     grad_.swap(grad_trial_);
     c_.swap(c_trial_);
     jac_.swap(jac_trial_);
+    if (ni_ > 0) {  // distance inequalities
+      h_.swap(h_trial_);
+      h_jac_.swap(h_jac_trial_);
+      keep_best();
+    }
     f = f_trial;
     if (budget_us > 0.0 &&
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() > budget_us) {
@@ -254,8 +364,9 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       break;
     }
   }
+  if (ni_ > 0 && result_.status != S::Converged) restore_best(f);  // distance inequalities: the least violation seen
   result_.objective = f;
-  result_.constraint_violation = c_.lpNorm<Eigen::Infinity>();
+  result_.constraint_violation = std::max(c_.lpNorm<Eigen::Infinity>(), inequality_violation(h_));
   result_.elastic = elastic_;
   if (result_.status != S::Converged && result_.status != S::Failed && elastic_ && result_.constraint_violation > tol)
     result_.status = S::Infeasible;

@@ -44,6 +44,9 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       rpy_d_(Eigen::Matrix3Xd::Zero(3, N_)),
       drift_(problem),
       orientation_(problem),
+      distances_(problem, problem.obstacles.constrains()),
+      no_h_(Eigen::VectorXd::Zero(0)),
+      no_h_jacobian_(Eigen::MatrixXd::Zero(0, N_ * n_)),
       analytic_J_(kinematics::Matrix6X::Zero(6, n_)),
       vd_integral_(Eigen::VectorXd::Zero(rows_constraints_)),
       drift_ahead_(Eigen::VectorXd::Zero(rows_constraints_)),
@@ -224,7 +227,16 @@ double HorizonProblem::stage_objective(const Eigen::Ref<const Eigen::VectorXd>& 
 
 double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad,
                                 Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  return evaluate(U, grad, c, jacobian, no_h_, no_h_jacobian_);
+}
+
+double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad,
+                                Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian, Eigen::Ref<Eigen::VectorXd> h,
+                                Eigen::Ref<Eigen::MatrixXd> h_jacobian) {
   const double T = period_s_;
+  const int pairs = distances_.pairs();
+  const bool with_h = pairs > 0 && h.size() > 0;
+  if (with_h) h_jacobian.setZero();
   const int me = stage_equalities();
   const double ws = settings_.smoothing_weight;
   double f = 0.0;
@@ -263,6 +275,11 @@ double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eige
       stage_block_.middleRows(row, rows_rcm_) = T * rcm_rows_->jacobian();
     }
     for (int j = 0; j <= k; ++j) jacobian.block(k * me, j * n_, me, n_) = stage_block_;
+    if (with_h) {  // d_i(theta_k+1) - d_s >= 0; d/du_j = T grad_theta d_i(theta_k+1) for j <= k
+      distances_.compute(ws_, true);
+      h.segment(k * pairs, pairs) = distances_.distances().array() - problem_.obstacles.min_distance_m;
+      for (int j = 0; j <= k; ++j) h_jacobian.block(k * pairs, j * n_, pairs, n_) = T * distances_.rows();
+    }
     row = rows_track_;
     for (const auto& cj : constrained_) {
       jacobian.block(k * me + row, k * n_, cj.m(), cj.b()) += cj.constraint_rows();

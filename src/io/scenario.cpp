@@ -102,19 +102,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   validate_problem(s, root);
   check_method_support(s, root);
   const auto methods = root.find("methods");
-  if (s.problem.obstacles.constrains() && methods && !methods->is_null()) {  // docs/methods.md: kc and the horizon SQP refuse them
+  if (s.problem.obstacles.constrains() && methods && !methods->is_null()) {  // docs/methods.md: kc refuses them
     const auto items = methods->named_items();
-    for (std::size_t i = 0; i < s.methods.size() && i < items.size(); ++i) {
-      const auto& method = s.methods[i];
-      if (method.kind == control::MethodKind::Kc)
+    for (std::size_t i = 0; i < s.methods.size() && i < items.size(); ++i)
+      if (s.methods[i].kind == control::MethodKind::Kc)
         items[i].child("type").fail("expected qp or sqp with obstacles: kc has no inequality constraints");
-      if (method.kind == control::MethodKind::Sqp && (method.sqp.horizon > 1 || !method.sqp.objective.is_thesis())) {
-        const auto key = items[i].find(method.sqp.horizon > 1 ? "horizon" : "objective");
-        (key ? *key : items[i].child("type"))
-            .fail("expected qp, or sqp with horizon 1 and the thesis objective, with obstacles: the receding-horizon SQP "
-                  "keeps no distances to obstacles (the objectives run on it)");
-      }
-    }
   }
   return s;
 }

@@ -376,10 +376,9 @@ TEST(HorizonSqp, GuardsItsOutputWhateverTheInput) {
   EXPECT_THROW(control::make_controller(problem, m), Error);
 }
 
-TEST(HorizonSqp, RefusesWhatTheProgramDoesNotModel) {
-  // The N-stage program has equalities, bounds and linear rows but no distance rows: enforced obstacles are refused
-  // naming their key, while the one-step SQP with the NLopt backend takes the same problem. Full pose, the remote
-  // centre and the constraint feedback are taken (every_row_problem has all three).
+TEST(HorizonSqp, TakesEveryRowAndObstacles) {
+  // Full pose, the remote centre and the constraint feedback (every_row_problem has all three), and enforced
+  // obstacles (the distance inequalities of every stage) are all taken.
   control::MethodSpec m;
   m.kind = control::MethodKind::Sqp;
   m.sqp = horizon_settings(5, 0.2);
@@ -388,16 +387,9 @@ TEST(HorizonSqp, RefusesWhatTheProgramDoesNotModel) {
   obstacles.obstacles.obstacles.push_back({"ball", geometry::Sphere{Eigen::Vector3d(0.9, -0.2, 0.4), 0.05}});
   obstacles.obstacles.bodies.push_back({"tool", obstacles.tip, obstacles.tip, 0.02});
   ASSERT_TRUE(obstacles.obstacles.constrains());
-  try {
-    control::make_controller(obstacles, m);
-    ADD_FAILURE() << "accepted a problem with obstacles";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.where().key, "obstacles");
-  }
-  control::MethodSpec one_step = m;
-  one_step.sqp.horizon = 1;
-  one_step.sqp.backend = control::SqpBackend::NloptSlsqp;
-  EXPECT_NO_THROW(control::make_controller(obstacles, one_step));
+  EXPECT_NO_THROW(control::make_controller(obstacles, m));
+  control::HorizonProblem nlp(obstacles, m.sqp);
+  EXPECT_EQ(nlp.inequalities(), 5);
 }
 
 }  // namespace

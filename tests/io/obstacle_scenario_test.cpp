@@ -47,8 +47,8 @@ TEST(ObstacleScenario, BadInputIsRefusedWithItsKey) {
   expect_error({{"obstacles.bodies", "[{name: b, from: {link: no_such_link}, radius_m: 0.1}]"}}, "obstacles.bodies", "no_such_link");
   expect_error({{"obstacles.bodies", "[{name: ball, from: {link: right_wrist}, radius_m: 0.1}]"}}, "name", "unique");
   expect_error({{"obstacles.shapes", "[{name: s, sphere: {center_m: [0, 0, 0], radius_m: -1}}]"}}, "sphere", "radius >= 0");
-  // The receding-horizon SQP has no distance rows: refused at its horizon key, saying why and what takes obstacles.
-  expect_error({{"methods", "[{name: m, type: sqp, horizon: 5}]"}}, "methods.m.horizon", "receding-horizon SQP keeps no distances");
+  // kc has no inequality constraints: refused at its type key.
+  expect_error({{"methods", "[{name: m, type: kc}]"}}, "methods.m.type", "kc has no inequality constraints");
 }
 
 }  // namespace

@@ -72,10 +72,9 @@ TEST(ObstacleExample, LoggedDistancesAgreeWithFcl) {
   EXPECT_GT(compared, 100);
 }
 
-TEST(ObstacleExample, KcAndTheHorizonSqpRefuseEnforcedDistancesWithTheirReason) {
+TEST(ObstacleExample, KcRefusesEnforcedDistancesWithItsReason) {
   const std::vector<std::pair<std::string, std::string>> refused = {
-      {"{name: m, type: kc}", "expected qp or sqp with obstacles: kc has no inequality constraints"},
-      {"{name: m, type: sqp, horizon: 5}", "expected qp, or sqp with horizon 1 and the thesis objective, with obstacles"}};
+      {"{name: m, type: kc}", "expected qp or sqp with obstacles: kc has no inequality constraints"}};
   for (const auto& [method, reason] : refused) {
     try {
       io::load_scenario(kExample, {{"methods", "[" + method + "]"}});
@@ -84,9 +83,10 @@ TEST(ObstacleExample, KcAndTheHorizonSqpRefuseEnforcedDistancesWithTheirReason) 
       EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
     }
   }
-  // sqp with one period is accepted with both backends.
+  // sqp with one period is accepted with both backends, and so are the receding horizon and the other objectives.
   for (const std::string backend : {"own", "nlopt_slsqp"})
     EXPECT_NO_THROW(io::load_scenario(kExample, {{"methods", "[{name: m, type: sqp, backend: " + backend + "}]"}})) << backend;
+  EXPECT_NO_THROW(io::load_scenario(kExample, {{"methods", "[{name: m, type: sqp, horizon: 5}]"}}));
   // Monitoring only: every method runs and logs the distances.
   const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}, {"methods", "[{name: m, type: kc}]"}});
   EXPECT_EQ(run_qp(s).distance_m.rows(), 4);

@@ -3,7 +3,13 @@
 // HorizonProblem is solved by an SQP on DenseQp with a damped-BFGS Hessian of the Lagrangian (started from
 // mu I + the exact Hessian of the quadratic terms, kept from step to step and shifted by one stage with the plan),
 // the l1 merit function and a backtracking line search, an elastic mode when the linearised equalities cannot all be met, and a warm start from the previous
-// solution shifted by one stage. The first command u_0 is applied. With N = 1 it is the one-step SQP of eq 3.83
+// solution shifted by one stage. The first command u_0 is applied.
+// Enforced obstacles: the distance inequalities h(U) >= 0 of every stage (HorizonProblem) are linearised as QP rows
+// h + H d >= 0 beside the constant rows, enter the Lagrangian of the BFGS update (multipliers mu) and the l1 merit
+// (pi sum max(0, -h_i)), and stay hard in the elastic mode; where even they cannot be met they may only not get
+// worse (h + H d >= min(h, 0)) and the violated ones are pulled back by 0.5 rho_h (h_i + H_i d)^2, as in
+// solvers::SqpSolver. When the iterations stop short of convergence the plan returned is the last accepted one
+// unless an earlier iterate violated the distances less. With N = 1 it is the one-step SQP of eq 3.83
 // (used for the objectives other than eq 3.83's, SqpObjectiveWeights).
 #include <Eigen/Core>
 #include <chrono>
@@ -31,7 +37,7 @@ struct HorizonResult {
 
 class HorizonSqpController final : public Controller {
  public:
-  // Throws holotrack::Error when the problem has enforced obstacles or the settings are invalid.
+  // Throws holotrack::Error when the settings are invalid.
   HorizonSqpController(task::TrackingProblem problem, SqpSettings settings);
 
   std::string name() const override;
@@ -57,6 +63,18 @@ class HorizonSqpController final : public Controller {
   void reset_hessian() noexcept;
   void shift_hessian() noexcept;
   void bfgs_update() noexcept;  // from s_, y_
+  // The distance inequalities (none without enforced obstacles):
+  double evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Eigen::VectorXd& c, Eigen::MatrixXd& jac, Eigen::VectorXd& h,
+                  Eigen::MatrixXd& h_jac) noexcept;
+  double inequality_violation(const Eigen::VectorXd& h) const noexcept;  // max(0, -min h), 0 without inequalities
+  double inequality_violation_sum(const Eigen::VectorXd& h) const noexcept;  // sum max(0, -h_i)
+  void inequality_rows() noexcept;        // the QP's rows h + H d >= 0 below the constant rows (qp_step)
+  bool relax_inequality_rows() noexcept;  // "no worse than now" and the pull (elastic mode); false: none violated
+  // Adds pi sum max(0, -h) to the merit at x and its directional derivative along d_ (pi from the multipliers).
+  void add_inequality_merit(double& merit, double& slope) noexcept;
+  void inequality_lagrangian_change() noexcept;  // y_ -= (H(x+) - H(x))' mu
+  void keep_best() noexcept;                     // after an accepted step: the least distance violation so far
+  void restore_best(double& f) noexcept;          // at the end of an unconverged solve (x_, f and the values)
 
   task::TrackingProblem problem_;
   SqpSettings settings_;
@@ -77,6 +95,13 @@ class HorizonSqpController final : public Controller {
   Eigen::MatrixXd empty_rows_;
   Eigen::VectorXd empty_vec_;
   double penalty_ = 0.0;  // nu of the l1 merit f + nu |c|_1
+  // Distance inequalities: their count, h and H at x and at the trial point, the QP's rows (the constant rows, then
+  // H), the merit's penalty pi, whether the elastic QP relaxed them, and the best iterate for them.
+  int ni_ = 0;
+  Eigen::VectorXd h_, h_trial_, best_x_;
+  Eigen::MatrixXd h_jac_, h_jac_trial_, qp_rows_;
+  double ineq_penalty_ = 0.0, best_ineq_ = 0.0;
+  bool ineq_relaxed_ = false;
   bool have_plan_ = false;
   bool elastic_ = false;
   HorizonResult result_;

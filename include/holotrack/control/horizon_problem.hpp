@@ -26,12 +26,17 @@
 // [-T J_v; -T E^-1 J_omega; T (dA/dq) u_k; T J_rcm] at theta_k+1 (+ [0; 0; A; 0] on the diagonal), i.e. one forward
 // kinematics, Jacobian and index gradient per stage fill all of it; the objective gradient is a suffix sum over the
 // stages. The rows are constant (built once). The objective's indexes use the position rows of the tip task (S = [I 0])
-// also for a full pose. Obstacles are not modelled (the constructor of HorizonSqpController refuses them).
+// also for a full pose.
+// Enforced obstacles (docs/obstacles.md) add the inequalities of the one-step SQP at every stage,
+//   h_k,i = d_i(theta_k+1) - d_s >= 0        for every stage k and (body, obstacle) pair i,
+// with block (k, j <= k) of their Jacobian T grad_theta d_i(theta_k+1) (DistanceConstraints), from the same forward
+// kinematics as the stage's equalities; they too are lower block-triangular, in stage order.
 #include <Eigen/Core>
 #include <optional>
 #include <vector>
 
 #include "holotrack/control/constraint_feedback.hpp"
+#include "holotrack/control/distance_constraints.hpp"
 #include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/control/remote_centre_rows.hpp"
 #include "holotrack/control/index_objectives.hpp"
@@ -57,6 +62,9 @@ class HorizonProblem {
   // Trust rows (k = 1..N-1), joint-limit rows (k = 1..N-1), then the terminal braking rows (N > 1 only).
   int rows() const { return N_ > 1 ? (2 * N_ - 1) * n_ : 0; }
   int trust_rows() const { return (N_ - 1) * n_; }
+  // Distance inequalities h >= 0 (header): pairs per stage, N times that in all (0 without enforced obstacles).
+  int stage_inequalities() const { return distances_.pairs(); }
+  int inequalities() const { return N_ * distances_.pairs(); }
 
   // Fixes theta, t and u_prev; writes the bounds on U (variables()) and the sides of the rows (rows()).
   void set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
@@ -70,6 +78,10 @@ class HorizonProblem {
   // F(U); fills grad (variables()), c (equalities()) and the Jacobian (equalities() x variables()). No allocation.
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
                   Eigen::Ref<Eigen::MatrixXd> jacobian);
+  // The same, and the distance inequalities h (inequalities(), stage-major: h[k * pairs + i]) with their Jacobian
+  // (inequalities() x variables()) from the same stage kinematics. No allocation.
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
+                  Eigen::Ref<Eigen::MatrixXd> jacobian, Eigen::Ref<Eigen::VectorXd> h, Eigen::Ref<Eigen::MatrixXd> h_jacobian);
   // A new run: the drift reference restarts and a held orientation is latched again at the next set_step.
   void reset() {
     drift_.reset();
@@ -109,6 +121,9 @@ class HorizonProblem {
   ConstraintDrift drift_;
   OrientationReference orientation_;
   std::optional<RemoteCentreRows> rcm_rows_;
+  DistanceConstraints distances_;  // the enforced (body, obstacle) pairs, none without enforced obstacles
+  Eigen::VectorXd no_h_;           // size 0: evaluate() without the inequalities
+  Eigen::MatrixXd no_h_jacobian_;
   kinematics::Matrix6X analytic_J_;
   Eigen::VectorXd vd_integral_, drift_ahead_;
   Eigen::MatrixXd angle_grad_;  // n x N: T df_k/dtheta_k+1
