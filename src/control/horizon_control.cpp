@@ -75,7 +75,9 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       best_x_(Eigen::VectorXd::Zero(nv_)),
       h_jac_(Eigen::MatrixXd::Zero(ni_, nv_)),
       h_jac_trial_(Eigen::MatrixXd::Zero(ni_, nv_)),
-      qp_rows_(Eigen::MatrixXd::Zero(nr_ + ni_, nv_)) {
+      qp_rows_(Eigen::MatrixXd::Zero(nr_ + ni_, nv_)),
+      lambda_elastic_(Eigen::VectorXd::Zero(ne_)),
+      mu_elastic_(Eigen::VectorXd::Zero(ni_)) {
   qp_rows_.topRows(nr_) = nlp_.row_matrix();
   solvers::DenseQpSettings& qp = qp_.settings();
   qp.check_finite = false;        // B_ is kept finite (bfgs_update), the rows are constant, qp_step checks the rest
@@ -176,7 +178,7 @@ bool HorizonSqpController::qp_step() {
   result_.qp_iterations += info.iterations;
   if (info.status == solvers::QpStatus::Solved) {
     elastic_ = true;
-    return true;
+    return restart_for_elastic() ? qp_step() : true;
   }
   // The distance inequalities cannot be met inside the bounds and rows either: they may only not get worse, the
   // violated ones pulled back (relax_inequality_rows).
@@ -186,7 +188,7 @@ bool HorizonSqpController::qp_step() {
     result_.qp_iterations += info.iterations;
     if (info.status == solvers::QpStatus::Solved) {
       elastic_ = true;
-      return true;
+      return restart_for_elastic() ? qp_step() : true;
     }
   }
   // The rows themselves cannot be met: a joint runs towards its limit faster than the trust box between stages
@@ -201,7 +203,14 @@ bool HorizonSqpController::qp_step() {
   if (info.status == solvers::QpStatus::Solved) {
     elastic_ = true;
     result_.trust_relaxed = true;
-    return true;
+    return restart_for_elastic() ? qp_step() : true;
+  }
+  if (ni_ > 0 && !qp_retried_) {  // B grown ill-conditioned under the elastic multipliers (NonConvex): restart it once
+    qp_retried_ = true;
+    reset_hessian();
+    const bool solved = qp_step();
+    qp_retried_ = false;
+    return solved;
   }
   return false;
 }
@@ -267,6 +276,37 @@ void HorizonSqpController::inequality_lagrangian_change() noexcept {
   y_.noalias() += h_jac_.transpose() * mu;
 }
 
+// In the elastic mode the Lagrangian of f + rho/2 |c|^2 with the rows: lambda = -rho (J d + c) for the equalities and
+// the elastic QP's row multipliers (with the pull's share, -rho_h (h_i + H_i d), for a relaxed row) for h. Its
+// curvature (rho c_i grad^2 c_i - mu_i grad^2 h_i) is what B + rho J'J lacks where the obstacle blocks the path:
+// without the update the iterations zigzag along the active distance (100 iterations a step on examples/obstacle.yaml).
+void HorizonSqpController::elastic_bfgs_update() noexcept {
+  lambda_elastic_.noalias() = jac_ * d_;
+  lambda_elastic_ += c_;
+  lambda_elastic_ *= -elastic_weight;
+  mu_elastic_ = elastic_qp_.row_multipliers().tail(ni_);
+  if (ineq_relaxed_)
+    for (int i = 0; i < ni_; ++i)
+      if (h_[i] < 0.0) mu_elastic_[i] -= 1e3 * elastic_weight * (h_[i] + h_jac_.row(i).dot(d_));
+  s_ = x_trial_ - x_;
+  y_ = grad_trial_ - grad_;
+  y_.noalias() -= jac_trial_.transpose() * lambda_elastic_;
+  y_.noalias() += jac_.transpose() * lambda_elastic_;
+  y_.noalias() -= h_jac_trial_.transpose() * mu_elastic_;
+  y_.noalias() += h_jac_.transpose() * mu_elastic_;
+  bfgs_update();
+}
+
+// As solvers::SqpSolver: with distance inequalities the first elastic iteration of a step restarts the quasi-Newton
+// model, which then learns the elastic Lagrangian (elastic_bfgs_update) instead of carrying O(1) multipliers' curvature
+// into it. True when the QP must be solved again with the fresh B.
+bool HorizonSqpController::restart_for_elastic() noexcept {
+  if (ni_ == 0 || elastic_restarted_) return false;
+  elastic_restarted_ = true;
+  reset_hessian();
+  return true;
+}
+
 // The inequalities are hard: an iterate that violates them less than the best so far (within the tolerance: ties
 // go to the later one) becomes the best.
 void HorizonSqpController::keep_best() noexcept {
@@ -290,7 +330,8 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
   elastic_ = false;
   penalty_ = 0.0;
   double f = evaluate(x_, grad_, c_, jac_, h_, h_jac_);  // with the distance inequalities
-  ineq_penalty_ = 0.0;                                   // distance inequalities: the merit's pi and the best point
+  ineq_penalty_ = 0.0;  // distance inequalities: the merit's pi, the elastic restart and the best point
+  elastic_restarted_ = false;
   best_x_ = x_;
   best_ineq_ = inequality_violation(h_);
   result_.status = S::MaxIterations;
@@ -347,6 +388,8 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       y_.noalias() += jac_.transpose() * qp_.equality_multipliers();
       if (ni_ > 0) inequality_lagrangian_change();
       bfgs_update();
+    } else if (ni_ > 0) {
+      elastic_bfgs_update();  // with distance inequalities the elastic iterations update B too
     }
     x_.swap(x_trial_);
     grad_.swap(grad_trial_);

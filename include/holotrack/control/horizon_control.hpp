@@ -73,6 +73,8 @@ class HorizonSqpController final : public Controller {
   // Adds pi sum max(0, -h) to the merit at x and its directional derivative along d_ (pi from the multipliers).
   void add_inequality_merit(double& merit, double& slope) noexcept;
   void inequality_lagrangian_change() noexcept;  // y_ -= (H(x+) - H(x))' mu
+  void elastic_bfgs_update() noexcept;           // the elastic iterations' BFGS pair, from x_ to x_trial_
+  bool restart_for_elastic() noexcept;           // B reset at a step's first elastic iteration (true: solve again)
   void keep_best() noexcept;                     // after an accepted step: the least distance violation so far
   void restore_best(double& f) noexcept;          // at the end of an unconverged solve (x_, f and the values)
 
@@ -100,8 +102,9 @@ class HorizonSqpController final : public Controller {
   int ni_ = 0;
   Eigen::VectorXd h_, h_trial_, best_x_;
   Eigen::MatrixXd h_jac_, h_jac_trial_, qp_rows_;
+  Eigen::VectorXd lambda_elastic_, mu_elastic_;
   double ineq_penalty_ = 0.0, best_ineq_ = 0.0;
-  bool ineq_relaxed_ = false;
+  bool ineq_relaxed_ = false, elastic_restarted_ = false, qp_retried_ = false;
   bool have_plan_ = false;
   bool elastic_ = false;
   HorizonResult result_;
