@@ -247,14 +247,14 @@ std::vector<Case> cases() {
     set.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), tip.z() - 0.04}});
     set.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
     set.bodies.push_back({"forearm", problem.robot->point_on_frame("f5", 5, Eigen::Vector3d::Zero()), problem.tip, 0.02});
-    for (const auto& m : method_cases(3))
-      if (m.kind == control::MethodKind::Qp || (m.kind == control::MethodKind::Sqp && m.sqp.horizon == 1 && m.sqp.objective.is_thesis()))
-        all.push_back({m.label + ", obstacles", problem, m, start});
+    for (const auto& m : method_cases(3))  // every method but kc (no inequalities), the horizon SQP's stages included
+      if (m.kind != control::MethodKind::Kc) all.push_back({m.label + ", obstacles", problem, m, start});
     // The own SQP's elastic modes with the inequalities: the tool starts 20 mm inside the ball, which it cannot leave
     // in one period (the inequalities relaxed too), then cannot track (the equalities relaxed).
     auto inside = problem;
     inside.obstacles.obstacles.front() = {"ball", geometry::Sphere{tip + Eigen::Vector3d(0.0, 0.0, 0.03), 0.03}};
     all.push_back({"sqp, start inside an obstacle", inside, sqp("sqp", 0.5), start});
+    all.push_back({"sqp horizon 5, start inside an obstacle", inside, sqp_horizon("sqp horizon 5", 5, {1.0, 0.0, 0.0, 0.0}, 0.1), start});
   }
   return all;
 }

@@ -15,6 +15,7 @@
 #include "holotrack/control/orientation_reference.hpp"
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/error.hpp"
+#include "holotrack/geometry/fcl_distance.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
 #include "holotrack/manipulability/indexes.hpp"
@@ -88,6 +89,91 @@ TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
       for (int r = 0; r < ne; ++r) EXPECT_NEAR(J(r, j), dc[r], 1e-8) << "row " << r << " variable " << j;
     }
   }
+}
+
+// The 4.5 problem with distance constraints (as tests/control/allocation_test.cpp): a ball above the tip's start and
+// a table below it, a tool sphere and a forearm capsule (4 pairs per stage).
+task::TrackingProblem obstacle_problem() {
+  auto problem = test::thesis_4_5_problem(0.05, true);
+  kinematics::Workspace ws(*problem.robot);
+  kinematics::compute_forward(*problem.robot, test::table_4_2_start(), ws);
+  const Eigen::Vector3d tip = kinematics::point_position_m(ws, problem.tip);
+  auto& set = problem.obstacles;
+  set.min_distance_m = 0.01;
+  set.influence_distance_m = 0.06;
+  set.obstacles.push_back({"ball", geometry::Sphere{tip + Eigen::Vector3d(0.0, 0.03, 0.06), 0.03}});
+  set.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), tip.z() - 0.04}});
+  set.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
+  set.bodies.push_back({"forearm", problem.robot->point_on_frame("f5", 5, Eigen::Vector3d::Zero()), problem.tip, 0.02});
+  return problem;
+}
+
+// The stage inequalities h_k,i = d_i(theta_k+1) - d_s: values against FCL's distance at theta_k+1 (a second library),
+// the Jacobian (lower block-triangular, zero above) against central differences, and the equality part unchanged.
+TEST(HorizonProblem, DistanceInequalitiesMatchFclAndCentralDifferences) {
+  const auto problem = obstacle_problem();
+  const auto& set = problem.obstacles;
+  control::HorizonProblem nlp(problem, horizon_settings(4, 0.5));
+  const int nv = nlp.variables(), ne = nlp.equalities(), ni = nlp.inequalities(), pairs = set.pairs();
+  ASSERT_EQ(nlp.stage_inequalities(), 4);
+  ASSERT_EQ(ni, 4 * 4);
+  Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uniform(-0.4, 0.4);
+  const Eigen::VectorXd u_prev = Eigen::VectorXd::Zero(7);
+  const Eigen::VectorXd theta = test::table_4_2_start();
+  nlp.set_step(theta, 0.3, u_prev, lower, upper, rl, ru);
+  Eigen::VectorXd U(nv);
+  for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
+  Eigen::VectorXd grad(nv), c(ne), h(ni), gp(nv), cp(ne), hp(ni), hm(ni), grad0(nv), c0(ne);
+  Eigen::MatrixXd J(ne, nv), Jp(ne, nv), H(ni, nv), Hp(ni, nv), J0(ne, nv);
+  const double f = nlp.evaluate(U, grad, c, J, h, H);
+  const double f0 = nlp.evaluate(U, grad0, c0, J0);  // the equality part is the same with or without h
+  EXPECT_EQ(f, f0);
+  EXPECT_EQ((grad - grad0).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ((c - c0).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ((J - J0).lpNorm<Eigen::Infinity>(), 0.0);
+  // Values: FCL's distance of each body to each obstacle at theta_k+1 = theta + T (u_0 + ... + u_k).
+  kinematics::Workspace ws(*problem.robot);
+  Eigen::VectorXd theta_next = theta;
+  double max_value_err = 0.0;
+  int compared = 0;
+  for (int k = 0; k < nlp.stages(); ++k) {
+    theta_next += problem.period_s * U.segment(k * 7, 7);
+    kinematics::compute_forward(*problem.robot, theta_next, ws);
+    for (int i = 0; i < pairs; ++i) {
+      const double d = h[k * pairs + i] + set.min_distance_m;
+      ASSERT_TRUE(std::isfinite(d));
+      if (d <= 1e-3) continue;  // FCL answers for separated shapes only (geometry/fcl_distance.hpp)
+      ++compared;
+      const auto& body = set.bodies[static_cast<std::size_t>(i) / set.obstacles.size()];
+      const auto& obstacle = set.obstacles[static_cast<std::size_t>(i) % set.obstacles.size()];
+      const double fcl = geometry::fcl_body_distance(kinematics::point_position_m(ws, body.from),
+                                                     kinematics::point_position_m(ws, body.to), body.radius_m, obstacle.shape);
+      max_value_err = std::max(max_value_err, std::abs(h[k * pairs + i] - (fcl - set.min_distance_m)));
+    }
+  }
+  EXPECT_GE(compared, 8);
+  EXPECT_LT(max_value_err, 1e-6);  // FCL's own accuracy, as in tests/geometry
+  // Jacobian: a step of 1e-6 rad/s moves theta by 5e-8 rad; truncation ~ step^2 |d'''| ~ 1e-12, rounding
+  // eps |d| / step ~ 1e-10 (|d| ~ 0.1 m): 1e-8 leaves a margin of 100.
+  const double step = 1e-6;
+  double max_jac_err = 0.0, max_upper = 0.0;
+  for (int j = 0; j < nv; ++j) {
+    Eigen::VectorXd Up = U, Um = U;
+    Up[j] += step, Um[j] -= step;
+    nlp.evaluate(Up, gp, cp, Jp, hp, Hp);
+    nlp.evaluate(Um, gp, cp, Jp, hm, Hp);
+    const Eigen::VectorXd dh = (hp - hm) / (2 * step);
+    for (int r = 0; r < ni; ++r) {
+      EXPECT_NEAR(H(r, j), dh[r], 1e-8) << "row " << r << " variable " << j;
+      max_jac_err = std::max(max_jac_err, std::abs(H(r, j) - dh[r]));
+      if (j / 7 > r / pairs) max_upper = std::max(max_upper, std::abs(H(r, j)));  // stage k reaches u_0..u_k only
+    }
+  }
+  EXPECT_EQ(max_upper, 0.0);
+  std::printf("[ max err  ] horizon distance rows: values vs FCL %g m (%d of %d separated), Jacobian vs central differences "
+              "%g m/(rad/s)\n", max_value_err, compared, ni, max_jac_err);
 }
 
 // Each objective term alone, against central differences of the stage objective in theta and u.
