@@ -1,7 +1,8 @@
 # Distance constraints: the tip follows eq 4.9 (thesis 4.2 start, 20 s), which drives the hand into a ball at
 # t ~ 5 s and through a table top at t ~ 15 s. The QP keeps the tool (a sphere at the end effector) and the wrist
 # (a capsule from the wrist to the end effector) 10 mm from both, with velocity dampers (docs/obstacles.md),
-# tracking as closely as the obstacles allow; the SQP keeps d(theta + uT) >= 10 mm as nonlinear inequalities.
+# tracking as closely as the obstacles allow; the SQP keeps d(theta + uT) >= 10 mm as nonlinear inequalities, and the
+# receding-horizon SQP (sqp_horizon, 5 periods) keeps d(theta_k+1) >= 10 mm at every stage of its plan.
 # Set obstacles.enforce: false to see the collisions.
 name: obstacle
 description: "Distance constraints: eq 4.9 from Table 4.2 runs into a ball and a table; the QP's velocity dampers keep 10 mm."
@@ -48,6 +49,13 @@ methods:
   - name: sqp_nlopt
     type: sqp                    # the same program with NLopt's SLSQP
     backend: nlopt_slsqp
+    alpha: 0.5
+    epsilon_radps: 0.5
+    smoothing_weight: 0.1
+    tolerance: 1e-8
+  - name: sqp_horizon
+    type: sqp                    # the receding-horizon SQP: d(theta_k+1) >= d_s at every stage of 5 periods (docs/methods.md)
+    horizon: 5
     alpha: 0.5
     epsilon_radps: 0.5
     smoothing_weight: 0.1

@@ -130,6 +130,32 @@ TEST(ObstacleExample, OwnSqpKeepsTheDistanceAtTheEndOfEachPeriod) {
   EXPECT_NEAR(m.max_abs_error_m, m_ref.max_abs_error_m, 1e-3);
 }
 
+// The receding-horizon SQP keeps d(theta_k+1) >= d_s at every stage of its plan; the first stage is the one-step
+// program's inequality, and in the ideal plant theta_1 = theta + u_0 T is the next sample, so no logged distance is
+// below d_s by more than the solver's tolerance (1e-8 m; 1e-6 m as for the one-step SQP, for steps that end Infeasible
+// at their best point). Where the path is blocked the tracking error is the obstacles' (28.84 mm at N = 5 and 10,
+// 28.76 mm one step ahead, measured): 1 mm allowed, as between the two one-step backends.
+TEST(ObstacleExample, HorizonSqpKeepsTheDistanceAtEveryStage) {
+  const std::string settings = "alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8";
+  const io::Scenario one = io::load_scenario(kExample, {{"methods", "[{name: sqp, type: sqp, " + settings + "}]"}});
+  const analysis::Metrics m_one = analysis::compute_metrics(run_qp(one));
+  for (const int N : {5, 10}) {
+    SCOPED_TRACE(N);
+    const io::Scenario s = io::load_scenario(
+        kExample, {{"methods", "[{name: h, type: sqp, horizon: " + std::to_string(N) + ", " + settings + "}]"}});
+    ASSERT_EQ(s.methods.front().sqp.horizon, N);
+    const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
+    std::printf("[ measured ] sqp horizon %d: min distance %.8g m, max |e_p| %.5g m (one step %.5g m), solved %d infeasible %d "
+                "fallback %d\n",
+                N, m.obstacles.min_over_pairs_m, m.max_abs_error_m, m_one.max_abs_error_m, m.count(control::StepStatus::Solved),
+                m.count(control::StepStatus::Infeasible), m.count(control::StepStatus::Fallback));
+    EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
+    EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
+    EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
+    EXPECT_NEAR(m.max_abs_error_m, m_one.max_abs_error_m, 1e-3);
+  }
+}
+
 // The counter-check: the same own SQP without the inequalities (obstacles.enforce: false) tracks the path through the
 // ball and the table.
 TEST(ObstacleExample, OwnSqpWithoutTheConstraintPenetrates) {
