@@ -8,8 +8,9 @@
 // h + H d >= 0 beside the constant rows, enter the Lagrangian of the BFGS update (multipliers mu) and the l1 merit
 // (pi sum max(0, -h_i)), and stay hard in the elastic mode; where even they cannot be met they may only not get
 // worse (h + H d >= min(h, 0)) and the violated ones are pulled back by 0.5 rho_h (h_i + H_i d)^2, as in
-// solvers::SqpSolver. When the iterations stop short of convergence the plan returned is the last accepted one
-// unless an earlier iterate violated the distances less. With N = 1 it is the one-step SQP of eq 3.83
+// solvers::SqpSolver. With them the elastic iterations update B too (on the elastic Lagrangian; B restarted at a
+// step's first elastic iteration and when the elastic QP fails, docs/methods.md says why). When the iterations stop
+// short of convergence the plan returned is the last accepted one unless an earlier iterate violated the distances less. With N = 1 it is the one-step SQP of eq 3.83
 // (used for the objectives other than eq 3.83's, SqpObjectiveWeights).
 #include <Eigen/Core>
 #include <chrono>
