@@ -132,8 +132,9 @@ TEST(ObstacleExample, OwnSqpKeepsTheDistanceAtTheEndOfEachPeriod) {
 
 // The receding-horizon SQP keeps d(theta_k+1) >= d_s at every stage of its plan; the first stage is the one-step
 // program's inequality, and in the ideal plant theta_1 = theta + u_0 T is the next sample, so no logged distance is
-// below d_s by more than the solver's tolerance (1e-8 m; 1e-6 m as for the one-step SQP, for steps that end Infeasible
-// at their best point). Where the path is blocked the tracking error is the obstacles' (28.84 mm at N = 5 and 10,
+// below d_s by more than the solver's tolerance (1e-8 m), except after steps that run out of iterations in the elastic
+// mode and return their best point (measured: 1e-9 m below at N = 5, 3.4e-7 m at N = 10, a step ended after 100
+// iterations); 1e-6 m as for the one-step SQP. Where the path is blocked the tracking error is the obstacles' (28.84 mm at N = 5 and 10,
 // 28.76 mm one step ahead, measured): 1 mm allowed, as between the two one-step backends.
 TEST(ObstacleExample, HorizonSqpKeepsTheDistanceAtEveryStage) {
   const std::string settings = "alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8";
