@@ -72,13 +72,13 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       ni_(nlp_.inequalities()),
       h_(Eigen::VectorXd::Zero(ni_)),
       h_trial_(Eigen::VectorXd::Zero(ni_)),
-      best_x_(Eigen::VectorXd::Zero(nv_)),
+      best_x_(Eigen::VectorXd::Zero(ni_ > 0 ? nv_ : 0)),
       h_jac_(Eigen::MatrixXd::Zero(ni_, nv_)),
       h_jac_trial_(Eigen::MatrixXd::Zero(ni_, nv_)),
-      qp_rows_(Eigen::MatrixXd::Zero(nr_ + ni_, nv_)),
+      qp_rows_(Eigen::MatrixXd::Zero(ni_ > 0 ? nr_ + ni_ : 0, nv_)),
       lambda_elastic_(Eigen::VectorXd::Zero(ne_)),
       mu_elastic_(Eigen::VectorXd::Zero(ni_)) {
-  qp_rows_.topRows(nr_) = nlp_.row_matrix();
+  if (ni_ > 0) qp_rows_.topRows(nr_) = nlp_.row_matrix();
   solvers::DenseQpSettings& qp = qp_.settings();
   qp.check_finite = false;        // B_ is kept finite (bfgs_update), the rows are constant, qp_step checks the rest
   qp.compute_residuals = false;   // only the solution, status and multipliers are used
@@ -332,7 +332,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
   double f = evaluate(x_, grad_, c_, jac_, h_, h_jac_);  // with the distance inequalities
   ineq_penalty_ = 0.0;  // distance inequalities: the merit's pi, the elastic restart and the best point
   elastic_restarted_ = false;
-  best_x_ = x_;
+  if (ni_ > 0) best_x_ = x_;
   best_ineq_ = inequality_violation(h_);
   result_.status = S::MaxIterations;
   for (int it = 1; it <= settings_.max_iterations; ++it) {

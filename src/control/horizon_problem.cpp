@@ -44,9 +44,6 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       rpy_d_(Eigen::Matrix3Xd::Zero(3, N_)),
       drift_(problem),
       orientation_(problem),
-      distances_(problem, problem.obstacles.constrains()),
-      no_h_(Eigen::VectorXd::Zero(0)),
-      no_h_jacobian_(Eigen::MatrixXd::Zero(0, N_ * n_)),
       analytic_J_(kinematics::Matrix6X::Zero(6, n_)),
       vd_integral_(Eigen::VectorXd::Zero(rows_constraints_)),
       drift_ahead_(Eigen::VectorXd::Zero(rows_constraints_)),
@@ -60,7 +57,10 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       residual_(Eigen::VectorXd::Zero(max_constraint_rows(problem))),
       work_n_(Eigen::VectorXd::Zero(n_)),
       stage_block_(Eigen::MatrixXd::Zero(rows_track_ + rows_constraints_ + rows_rcm_, n_)),
-      rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)) {
+      rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)),
+      distances_(problem, problem.obstacles.constrains()),
+      no_h_(Eigen::VectorXd::Zero(0)),
+      no_h_jacobian_(Eigen::MatrixXd::Zero(0, N_ * n_)) {
   constrained_.reserve(problem.constraints.size());
   for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, true);
   if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);

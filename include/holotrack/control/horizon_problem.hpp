@@ -121,14 +121,14 @@ class HorizonProblem {
   ConstraintDrift drift_;
   OrientationReference orientation_;
   std::optional<RemoteCentreRows> rcm_rows_;
-  DistanceConstraints distances_;  // the enforced (body, obstacle) pairs, none without enforced obstacles
-  Eigen::VectorXd no_h_;           // size 0: evaluate() without the inequalities
-  Eigen::MatrixXd no_h_jacobian_;
   kinematics::Matrix6X analytic_J_;
   Eigen::VectorXd vd_integral_, drift_ahead_;
   Eigen::MatrixXd angle_grad_;  // n x N: T df_k/dtheta_k+1
   Eigen::VectorXd theta_, u_prev_, theta_next_, grad_theta_, grad_u_, suffix_, residual_, work_n_;
   Eigen::MatrixXd stage_block_, rows_derivative_;
+  DistanceConstraints distances_;  // the enforced (body, obstacle) pairs, none without enforced obstacles
+  Eigen::VectorXd no_h_;           // size 0: evaluate() without the inequalities
+  Eigen::MatrixXd no_h_jacobian_;
 };
 
 }  // namespace holotrack::control
