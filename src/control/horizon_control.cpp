@@ -12,11 +12,6 @@ namespace holotrack::control {
 namespace {
 
 const task::TrackingProblem& checked(const task::TrackingProblem& problem, const SqpSettings& settings) {
-  // docs/methods.md, feature x method: the N-stage program has equalities, bounds and linear rows, no distance rows.
-  if (problem.obstacles.constrains())
-    throw Error({"", 0, "obstacles"},
-                "the receding-horizon SQP and the SQP objectives keep no distances to obstacles: expected no enforced "
-                "obstacles (use qp, or the one-step sqp with backend nlopt_slsqp)");
   settings.validate("", "sqp");
   return problem;
 }
@@ -42,8 +37,8 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       nv_(nlp_.variables()),
       ne_(nlp_.equalities()),
       nr_(nlp_.rows()),
-      qp_(nv_, ne_, std::max(nr_, 1)),
-      elastic_qp_(nv_, 1, std::max(nr_, 1)),
+      qp_(nv_, ne_, std::max(nr_ + nlp_.inequalities(), 1)),
+      elastic_qp_(nv_, 1, std::max(nr_ + nlp_.inequalities(), 1)),
       B_(Eigen::MatrixXd::Zero(nv_, nv_)),
       s_(Eigen::VectorXd::Zero(nv_)),
       y_(Eigen::VectorXd::Zero(nv_)),
@@ -68,15 +63,24 @@ HorizonSqpController::HorizonSqpController(task::TrackingProblem problem, SqpSet
       row_upper_(Eigen::VectorXd::Zero(nr_)),
       d_lower_(Eigen::VectorXd::Zero(nv_)),
       d_upper_(Eigen::VectorXd::Zero(nv_)),
-      d_row_lower_(Eigen::VectorXd::Zero(nr_)),
-      d_row_upper_(Eigen::VectorXd::Zero(nr_)),
+      d_row_lower_(Eigen::VectorXd::Zero(nr_ + nlp_.inequalities())),
+      d_row_upper_(Eigen::VectorXd::Zero(nr_ + nlp_.inequalities())),
       row_x_(Eigen::VectorXd::Zero(nr_)),
       row_d_(Eigen::VectorXd::Zero(nr_)),
       row_trial_(Eigen::VectorXd::Zero(nr_)),
       u_safe_(Eigen::VectorXd::Zero(problem_.dof())),
       last_command_(Eigen::VectorXd::Zero(problem_.dof())),
       empty_rows_(Eigen::MatrixXd::Zero(0, nv_)),
-      empty_vec_(Eigen::VectorXd::Zero(0)) {
+      empty_vec_(Eigen::VectorXd::Zero(0)),
+      ni_(nlp_.inequalities()),
+      h_(Eigen::VectorXd::Zero(ni_)),
+      h_trial_(Eigen::VectorXd::Zero(ni_)),
+      best_x_(Eigen::VectorXd::Zero(ni_ > 0 ? nv_ : 0)),
+      h_jac_(Eigen::MatrixXd::Zero(ni_, nv_)),
+      h_jac_trial_(Eigen::MatrixXd::Zero(ni_, nv_)),
+      qp_rows_(Eigen::MatrixXd::Zero(ni_ > 0 ? nr_ + ni_ : 0, nv_)),
+      mu_elastic_(Eigen::VectorXd::Zero(ni_)) {
+  if (ni_ > 0) qp_rows_.topRows(nr_) = nlp_.row_matrix();
   solvers::DenseQpSettings& qp = qp_.settings();
   qp.check_finite = false;        // B_ is kept finite (bfgs_update), the rows are constant, qp_step checks the rest
   qp.compute_residuals = false;   // only the solution, status and multipliers are used
@@ -134,15 +138,20 @@ void HorizonSqpController::reset() noexcept {
 }
 
 bool HorizonSqpController::qp_step() {
-  const Eigen::MatrixXd& rows = nlp_.row_matrix();
+  // With distance inequalities the QP's rows are the constant ones, then h + H d >= 0 (inequality_rows).
+  const Eigen::MatrixXd& rows = ni_ > 0 ? qp_rows_ : nlp_.row_matrix();
   merit_rows_from_ = 0;
   neg_c_ = -c_;
   d_lower_ = lower_ - x_;
   d_upper_ = upper_ - x_;
   if (nr_ > 0) {
-    row_x_.noalias() = rows * x_;
-    d_row_lower_ = row_lower_ - row_x_;
-    d_row_upper_ = row_upper_ - row_x_;
+    row_x_.noalias() = nlp_.row_matrix() * x_;
+    d_row_lower_.head(nr_) = row_lower_ - row_x_;
+    d_row_upper_.head(nr_) = row_upper_ - row_x_;
+  }
+  if (ni_ > 0) {
+    if (!h_.allFinite() || !h_jac_.allFinite()) return false;
+    inequality_rows();
   }
   // qp_ does not check for NaN/inf: B_ is kept finite (bfgs_update), the rows are constant; the program's values
   // are checked here (a non-finite one fails the step, as DenseQp's InvalidInput did).
@@ -172,11 +181,23 @@ bool HorizonSqpController::qp_step() {
   result_.qp_iterations += info.iterations;
   if (info.status == solvers::QpStatus::Solved) {
     elastic_ = true;
-    return true;
+    return restart_for_elastic() ? qp_step() : true;
+  }
+  // The distance inequalities cannot be met inside the bounds and rows either: they may only not get worse, the
+  // violated ones pulled back (relax_inequality_rows).
+  if (ni_ > 0 && relax_inequality_rows()) {
+    info = elastic_qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, rows, d_row_lower_, d_row_upper_, d_lower_,
+                             d_upper_, d_);
+    result_.qp_iterations += info.iterations;
+    if (info.status == solvers::QpStatus::Solved) {
+      elastic_ = true;
+      return restart_for_elastic() ? qp_step() : true;
+    }
   }
   // The rows themselves cannot be met: a joint runs towards its limit faster than the trust box between stages
   // lets it brake. The physical limits win: drop the trust rows (k >= 1) and keep the joint-limit rows.
   const int trust = nlp_.trust_rows();
+  if (ni_ > 0 && !ineq_relaxed_) relax_inequality_rows();
   d_row_lower_.head(trust).setConstant(-std::numeric_limits<double>::infinity());
   d_row_upper_.head(trust).setConstant(std::numeric_limits<double>::infinity());
   info = elastic_qp_.solve(H_elastic_, g_elastic_, empty_rows_, empty_vec_, rows, d_row_lower_, d_row_upper_, d_lower_, d_upper_,
@@ -186,7 +207,14 @@ bool HorizonSqpController::qp_step() {
     elastic_ = true;
     result_.trust_relaxed = true;
     merit_rows_from_ = trust;  // the trust rows are not met by d: the merit leaves them out
-    return true;
+    return restart_for_elastic() ? qp_step() : true;
+  }
+  if (ni_ > 0 && !qp_retried_) {  // B grown ill-conditioned under the elastic multipliers (NonConvex): restart it once
+    qp_retried_ = true;
+    reset_hessian();
+    const bool solved = qp_step();
+    qp_retried_ = false;
+    return solved;
   }
   return false;
 }
@@ -201,13 +229,127 @@ double HorizonSqpController::row_violation(const Eigen::Ref<const Eigen::VectorX
   return v;
 }
 
+// ---- Distance inequalities (HorizonProblem::inequalities; none without enforced obstacles) ----
+
+double HorizonSqpController::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Eigen::VectorXd& c, Eigen::MatrixXd& jac,
+                                      Eigen::VectorXd& h, Eigen::MatrixXd& h_jac) noexcept {
+  return ni_ > 0 ? nlp_.evaluate(x, grad, c, jac, h, h_jac) : nlp_.evaluate(x, grad, c, jac);
+}
+
+double HorizonSqpController::inequality_violation(const Eigen::VectorXd& h) const noexcept {
+  return ni_ > 0 ? std::max(0.0, -h.minCoeff()) : 0.0;
+}
+
+double HorizonSqpController::inequality_violation_sum(const Eigen::VectorXd& h) const noexcept {
+  return ni_ > 0 ? (-h).cwiseMax(0.0).sum() : 0.0;
+}
+
+void HorizonSqpController::inequality_rows() noexcept {
+  ineq_relaxed_ = false;
+  qp_rows_.bottomRows(ni_) = h_jac_;
+  d_row_lower_.tail(ni_) = -h_;
+  d_row_upper_.tail(ni_).setConstant(std::numeric_limits<double>::infinity());
+}
+
+// As solvers::SqpSolver: h + H d >= min(h, 0) (d = 0 meets it), and 0.5 rho_h (h_i + H_i d)^2, rho_h = 1e3 rho, for
+// every violated h_i in the elastic QP's objective (H_elastic_, g_elastic_), ahead of the equalities.
+bool HorizonSqpController::relax_inequality_rows() noexcept {
+  if (!(h_.minCoeff() < 0.0)) return false;
+  const double rho_h = 1e3 * elastic_weight;
+  for (int i = 0; i < ni_; ++i) {
+    if (h_[i] >= 0.0) continue;
+    H_elastic_.noalias() += rho_h * h_jac_.row(i).transpose() * h_jac_.row(i);
+    g_elastic_.noalias() += (rho_h * h_[i]) * h_jac_.row(i).transpose();
+  }
+  d_row_lower_.tail(ni_) = -h_.cwiseMax(0.0);
+  ineq_relaxed_ = true;
+  return true;
+}
+
+// pi sum max(0, -h_i), pi = max(1.1 |mu|_inf, (pi + 1.1 |mu|_inf) / 2) from the rows' multipliers (at least rho_h
+// once relaxed, the pull's weight); the derivative along d is the linearised violation after the step minus today's.
+void HorizonSqpController::add_inequality_merit(double& merit, double& slope) noexcept {
+  const solvers::DenseQp& qp = elastic_ ? elastic_qp_ : qp_;
+  const double mu_max = qp.row_multipliers().tail(ni_).lpNorm<Eigen::Infinity>();
+  ineq_penalty_ = std::max(1.1 * mu_max, 0.5 * (ineq_penalty_ + 1.1 * mu_max));
+  if (ineq_relaxed_) ineq_penalty_ = std::max(ineq_penalty_, 1e3 * elastic_weight);
+  double now = 0.0, after = 0.0;
+  for (int i = 0; i < ni_; ++i) {
+    const double hd = h_jac_.row(i).dot(d_);
+    now += std::max(0.0, -h_[i]);
+    after += std::max(0.0, -(h_[i] + hd));
+  }
+  merit += ineq_penalty_ * now;
+  slope += ineq_penalty_ * (after - now);
+}
+
+// The inequality rows' share of grad L = grad f - J' lambda - H' mu (DenseQp's signs; qp_ holds the multipliers).
+void HorizonSqpController::inequality_lagrangian_change() noexcept {
+  const auto mu = qp_.row_multipliers().tail(ni_);
+  y_.noalias() -= h_jac_trial_.transpose() * mu;
+  y_.noalias() += h_jac_.transpose() * mu;
+}
+
+// In the elastic mode the Lagrangian of f + rho/2 |c|^2 with the rows: lambda = -rho (J d + c) for the equalities and
+// the elastic QP's row multipliers (with the pull's share, -rho_h (h_i + H_i d), for a relaxed row) for h. Its
+// curvature (rho c_i grad^2 c_i - mu_i grad^2 h_i) is what B + rho J'J lacks where the obstacle blocks the path:
+// without the update the iterations zigzag along the active distance (100 iterations a step on examples/obstacle.yaml).
+void HorizonSqpController::elastic_bfgs_update() noexcept {
+  lambda_elastic_.noalias() = jac_ * d_;
+  lambda_elastic_ += c_;
+  lambda_elastic_ *= -elastic_weight;
+  mu_elastic_ = elastic_qp_.row_multipliers().tail(ni_);
+  if (ineq_relaxed_)
+    for (int i = 0; i < ni_; ++i)
+      if (h_[i] < 0.0) mu_elastic_[i] -= 1e3 * elastic_weight * (h_[i] + h_jac_.row(i).dot(d_));
+  s_ = x_trial_ - x_;
+  y_ = grad_trial_ - grad_;
+  y_.noalias() -= jac_trial_.transpose() * lambda_elastic_;
+  y_.noalias() += jac_.transpose() * lambda_elastic_;
+  y_.noalias() -= h_jac_trial_.transpose() * mu_elastic_;
+  y_.noalias() += h_jac_.transpose() * mu_elastic_;
+  Bs_.noalias() = B_ * s_;
+  bfgs_update();
+}
+
+// As solvers::SqpSolver: with distance inequalities the first elastic iteration of a step restarts the quasi-Newton
+// model, which then learns the elastic Lagrangian (elastic_bfgs_update) instead of carrying O(1) multipliers' curvature
+// into it. True when the QP must be solved again with the fresh B.
+bool HorizonSqpController::restart_for_elastic() noexcept {
+  if (ni_ == 0 || elastic_restarted_) return false;
+  elastic_restarted_ = true;
+  reset_hessian();
+  return true;
+}
+
+// The inequalities are hard: an iterate that violates them less than the best so far (within the tolerance: ties
+// go to the later one) becomes the best.
+void HorizonSqpController::keep_best() noexcept {
+  const double tol = settings_.tolerance, ineq = inequality_violation(h_);
+  if (std::max(ineq, tol) <= std::max(best_ineq_, tol)) {
+    best_x_ = x_;
+    best_ineq_ = ineq;
+  }
+}
+
+void HorizonSqpController::restore_best(double& f) noexcept {
+  const double tol = settings_.tolerance;
+  if (std::max(best_ineq_, tol) >= std::max(inequality_violation(h_), tol)) return;
+  x_ = best_x_;
+  f = evaluate(x_, grad_, c_, jac_, h_, h_jac_);
+}
+
 void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clock::time_point& start) noexcept {
   using S = HorizonResult::Status;
   const double tol = settings_.tolerance;
   elastic_ = false;
   penalty_ = 0.0;
   row_penalty_ = 0.0;
-  double f = nlp_.evaluate(x_, grad_, c_, jac_);
+  double f = evaluate(x_, grad_, c_, jac_, h_, h_jac_);  // with the distance inequalities
+  ineq_penalty_ = 0.0;  // distance inequalities: the merit's pi, the elastic restart and the best point
+  elastic_restarted_ = false;
+  if (ni_ > 0) best_x_ = x_;
+  best_ineq_ = inequality_violation(h_);
   result_.status = S::MaxIterations;
   for (int it = 1; it <= settings_.max_iterations; ++it) {
     if (!qp_step()) {
@@ -216,7 +358,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     }
     result_.iterations = it;
     const double step = d_.lpNorm<Eigen::Infinity>();
-    const double violation = c_.lpNorm<Eigen::Infinity>();
+    const double violation = std::max(c_.lpNorm<Eigen::Infinity>(), inequality_violation(h_));  // with h >= 0
     result_.last_step = step;
     if (step <= step_ratio * tol && (violation <= tol || elastic_)) {  // KKT: a null step of a feasible point
       result_.status = violation <= tol ? S::Converged : S::Infeasible;
@@ -230,7 +372,7 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     double merit0, slope;
     bool elastic_update = false;
     const solvers::DenseQp& qp = elastic_ ? elastic_qp_ : qp_;
-    const double row_multiplier = nr_ > 0 ? qp.row_multipliers().lpNorm<Eigen::Infinity>() : 0.0;
+    const double row_multiplier = nr_ > 0 ? qp.row_multipliers().head(nr_).lpNorm<Eigen::Infinity>() : 0.0;
     double rows0 = 0.0;
     if (nr_ > 0) {
       row_d_.noalias() = nlp_.row_matrix() * d_;
@@ -255,43 +397,49 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       elastic_update = lambda_elastic_.lpNorm<Eigen::Infinity>() <= elastic_weight * 1e3 * tol;
       slope = grad_.dot(d_) + elastic_weight * c_.dot(neg_c_) - row_penalty_ * rows0;
     }
+    if (ni_ > 0) add_inequality_merit(merit0, slope);  // + pi sum max(0, -h)
     slope = std::min(slope, 0.0);
     double alpha = 1.0, f_trial = 0.0;
     bool accepted = false;
     for (int ls = 0; ls < 30 && !accepted; ++ls, alpha *= 0.5) {
       x_trial_ = x_ + alpha * d_;
-      f_trial = nlp_.evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_);
+      f_trial = evaluate(x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, h_jac_trial_);
       double rows_trial = 0.0;
       if (rows0 > 0.0) {
         row_trial_ = row_x_ + alpha * row_d_;
         rows_trial = row_violation(row_trial_);
       }
-      const double merit = elastic_ ? f_trial + 0.5 * elastic_weight * c_trial_.squaredNorm() + row_penalty_ * rows_trial
-                                    : f_trial + penalty_ * (c_trial_.lpNorm<1>() + rows_trial);
+      const double merit = (elastic_ ? f_trial + 0.5 * elastic_weight * c_trial_.squaredNorm() + row_penalty_ * rows_trial
+                                     : f_trial + penalty_ * (c_trial_.lpNorm<1>() + rows_trial)) +
+                           ineq_penalty_ * inequality_violation_sum(h_trial_);
       accepted = std::isfinite(merit) && merit <= merit0 + 1e-4 * alpha * slope + 1e-15 * std::abs(merit0);
       // Near the solution the merit's change is at rounding level: a tiny full step that does not raise the
       // violation is taken.
       if (!accepted && ls == 0 && step <= std::max(1e-6, step_ratio * tol))
-        accepted = std::isfinite(merit) && c_trial_.lpNorm<Eigen::Infinity>() <= std::max(violation, tol);
+        accepted = std::isfinite(merit) &&
+                   std::max(c_trial_.lpNorm<Eigen::Infinity>(), inequality_violation(h_trial_)) <= std::max(violation, tol);
       if (accepted) break;
     }
     if (!accepted) break;  // no decrease along d: keep x (MaxIterations)
     bool kkt_point = false;
     // y = grad L(x+) - grad L(x), grad L = grad f - J' lambda with the QP's multipliers (DenseQp's sign convention).
-    if (!elastic_ || elastic_update) {
+    if (elastic_ && ni_ > 0) {
+      elastic_bfgs_update();  // with distance inequalities the elastic iterations update B on the elastic Lagrangian
+    } else if (!elastic_ || elastic_update) {
       const Eigen::Ref<const Eigen::VectorXd> lambda = elastic_ ? Eigen::Ref<const Eigen::VectorXd>(lambda_elastic_)
                                                                 : qp_.equality_multipliers();
       s_ = x_trial_ - x_;
       y_ = grad_trial_ - grad_;
       y_.noalias() -= jac_trial_.transpose() * lambda;
       y_.noalias() += jac_.transpose() * lambda;
+      if (ni_ > 0) inequality_lagrangian_change();  // not elastic here
       Bs_.noalias() = B_ * s_;
-      // KKT at x + d after a full step: the QP's solution has B d + g - J' lambda - A' mu = 0, so y - B s is the
-      // gradient of the Lagrangian at x + d with the QP's multipliers (lambda, mu); the linear rows and bounds hold
-      // there with the QP's active set (complementary, mu of the right signs). Small, with the equalities met: a
-      // first-order point, with no further QP needed to see that its step is short.
+      // KKT at x + d after a full step: the QP's solution has B d + g - J' lambda - A' mu - H' mu_h = 0, so y - B s is
+      // the gradient of the Lagrangian at x + d with the QP's multipliers (lambda, mu, mu_h); the linear rows and
+      // bounds hold there with the QP's active set (complementary, mu of the right signs). Small, with the equalities
+      // and the distance inequalities met: a first-order point, with no further QP needed to see that its step is short.
       if (!elastic_ && alpha == 1.0 && merit_rows_from_ == 0 && c_trial_.lpNorm<Eigen::Infinity>() <= tol &&
-          (y_ - Bs_).lpNorm<Eigen::Infinity>() <= dual_ratio * tol)
+          inequality_violation(h_trial_) <= tol && (y_ - Bs_).lpNorm<Eigen::Infinity>() <= dual_ratio * tol)
         kkt_point = true;
       bfgs_update();
     }
@@ -299,6 +447,11 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
     grad_.swap(grad_trial_);
     c_.swap(c_trial_);
     jac_.swap(jac_trial_);
+    if (ni_ > 0) {  // distance inequalities
+      h_.swap(h_trial_);
+      h_jac_.swap(h_jac_trial_);
+      keep_best();
+    }
     f = f_trial;
     if (kkt_point) {
       result_.status = S::Converged;
@@ -310,8 +463,9 @@ void HorizonSqpController::solve(double budget_us, const std::chrono::steady_clo
       break;
     }
   }
+  if (ni_ > 0 && result_.status != S::Converged) restore_best(f);  // distance inequalities: the least violation seen
   result_.objective = f;
-  result_.constraint_violation = c_.lpNorm<Eigen::Infinity>();
+  result_.constraint_violation = std::max(c_.lpNorm<Eigen::Infinity>(), inequality_violation(h_));
   result_.elastic = elastic_;
   if (result_.status != S::Converged && result_.status != S::Failed && elastic_ && result_.constraint_violation > tol)
     result_.status = S::Infeasible;
