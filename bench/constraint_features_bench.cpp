@@ -13,6 +13,7 @@
 
 #include "holotrack/control/method.hpp"
 #include "holotrack/kinematics/forward.hpp"
+#include "support/loop_timing.hpp"
 #include "support/step_timing.hpp"
 #include "support/thesis_states.hpp"
 
@@ -51,30 +52,13 @@ control::MethodSpec method_of(control::MethodKind kind, Variant variant) {
   return m;
 }
 
-double p99(const std::vector<double>& v) {
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  return s[static_cast<std::size_t>(std::ceil(0.99 * double(s.size()))) - 1];
-}
-
 void step(benchmark::State& state, control::MethodKind kind, Variant variant) {
   const auto problem = problem_of(variant);
   const auto method = method_of(kind, variant);
   auto recorder = control::make_controller(problem, method);
   const auto states = record_states(*recorder, problem, 800);
   auto controller = control::make_controller(problem, method);
-  control::Command cmd(problem.dof());
-  StepTimer timer(1 << 20);
-  std::size_t k = 0;
-  for (auto _ : state) {
-    const LoopState& s = states[k];
-    timer.time([&] { controller->step(s.theta, s.t_s, s.u_prev, cmd); });
-    benchmark::DoNotOptimize(cmd.u.data());
-    benchmark::ClobberMemory();
-    k = (k + 1) % states.size();
-    if (k == 0) controller->reset();
-  }
-  timer.report(state);
+  time_loop_steps(state, *controller, states, 1 << 20);
 }
 
 #define HOLOTRACK_FEATURE_BENCH(name, kind, variant) \

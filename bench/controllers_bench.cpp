@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "holotrack/control/method.hpp"
+#include "support/loop_timing.hpp"
 #include "support/step_timing.hpp"
 #include "support/thesis_states.hpp"
 
@@ -39,35 +40,12 @@ control::MethodSpec qp_thesis(control::QpDerivatives derivatives) {
   return m;
 }
 
-double p99(const std::vector<double>& v) {
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  return s[static_cast<std::size_t>(std::ceil(0.99 * double(s.size()))) - 1];
-}
-
 void controller_step(benchmark::State& state, const control::MethodSpec& method) {
   const auto problem = thesis_4_5_problem(0.05);
   auto recorder = control::make_controller(problem, method);
   const auto states = record_states(*recorder, problem, 800);  // 40 s of eq 4.9
   auto controller = control::make_controller(problem, method);
-  control::Command cmd(problem.dof());
-  StepTimer timer(1 << 20);
-  std::size_t k = 0;
-  long iterations = 0, solved = 0, steps = 0;
-  for (auto _ : state) {
-    const LoopState& s = states[k];
-    timer.time([&] { controller->step(s.theta, s.t_s, s.u_prev, cmd); });
-    benchmark::DoNotOptimize(cmd.u.data());
-    benchmark::ClobberMemory();
-    iterations += cmd.info.iterations;
-    solved += cmd.info.status == control::StepStatus::Solved;
-    ++steps;
-    k = (k + 1) % states.size();
-    if (k == 0) controller->reset();  // each pass over the loop is a new run (the warm start begins cold)
-  }
-  timer.report(state);
-  state.counters["iterations"] = double(iterations) / double(steps);
-  state.counters["solved_fraction"] = double(solved) / double(steps);
+  time_loop_steps(state, *controller, states, 1 << 20);
 }
 
 BENCHMARK_CAPTURE(controller_step, kc_kr10, kc_thesis())

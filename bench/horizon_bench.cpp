@@ -11,7 +11,7 @@
 
 #include "holotrack/control/method.hpp"
 #include "holotrack/sim/kinematic_plant.hpp"
-#include "support/step_timing.hpp"
+#include "support/loop_timing.hpp"
 #include "support/thesis_states.hpp"
 
 namespace holotrack::bench {
@@ -46,24 +46,7 @@ void horizon_step(benchmark::State& state, int horizon, double tolerance, bool k
   const auto method = sqp(horizon, tolerance);
   const auto states = loop_states(problem, method, kinematic);
   auto controller = control::make_controller(problem, method);
-  control::Command cmd(problem.dof());
-  StepTimer timer(1 << 18);
-  std::size_t k = 0;
-  long iterations = 0, solved = 0, steps = 0;
-  for (auto _ : state) {
-    const LoopState& s = states[k];
-    timer.time([&] { controller->step(s.theta, s.t_s, s.u_prev, cmd); });
-    benchmark::DoNotOptimize(cmd.u.data());
-    benchmark::ClobberMemory();
-    iterations += cmd.info.iterations;
-    solved += cmd.info.status == control::StepStatus::Solved;
-    ++steps;
-    k = (k + 1) % states.size();
-    if (k == 0) controller->reset();
-  }
-  timer.report(state);
-  state.counters["iterations"] = double(iterations) / double(steps);
-  state.counters["solved_fraction"] = double(solved) / double(steps);
+  time_loop_steps(state, *controller, states, 1 << 18);
 }
 
 BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-10, 1, 1e-10)->Unit(benchmark::kMicrosecond);

@@ -16,6 +16,7 @@
 #include "holotrack/kinematics/hessian.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
 #include "holotrack/model/urdf.hpp"
+#include "support/step_timing.hpp"
 
 #ifdef HOLOTRACK_HAVE_KDL
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -28,6 +29,7 @@
 namespace {
 
 using namespace holotrack;
+using bench::p99;
 
 const std::string kUrdf = std::string(HOLOTRACK_SOURCE_DIR) + "/models/baxter/baxter_right_arm_thesis.urdf";
 constexpr int kConfigurations = 1000;
@@ -50,13 +52,6 @@ struct Fixture {
 const Fixture& fixture() {
   static const Fixture f;
   return f;
-}
-
-double p99(const std::vector<double>& v) {
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  const auto k = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(s.size()))) - 1;
-  return s[std::min(k, s.size() - 1)];
 }
 
 void BM_Fk_holotrack(benchmark::State& state) {

@@ -12,7 +12,7 @@
 #include "holotrack/control/index_objectives.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
-#include "support/step_timing.hpp"
+#include "support/loop_timing.hpp"
 #include "support/thesis_states.hpp"
 
 namespace holotrack::bench {
@@ -45,24 +45,7 @@ void objective_step(benchmark::State& state, Term term) {
   control::HorizonSqpController recorder(problem, s);
   const auto states = record_states(recorder, problem, 400);
   control::HorizonSqpController controller(problem, s);
-  control::Command cmd(problem.dof());
-  StepTimer timer(1 << 18);
-  std::size_t k = 0;
-  long iterations = 0, solved = 0, steps = 0;
-  for (auto _ : state) {
-    const LoopState& x = states[k];
-    timer.time([&] { controller.step(x.theta, x.t_s, x.u_prev, cmd); });
-    benchmark::DoNotOptimize(cmd.u.data());
-    benchmark::ClobberMemory();
-    iterations += cmd.info.iterations;
-    solved += cmd.info.status == control::StepStatus::Solved;
-    ++steps;
-    k = (k + 1) % states.size();
-    if (k == 0) controller.reset();
-  }
-  timer.report(state);
-  state.counters["iterations"] = double(iterations) / double(steps);
-  state.counters["solved_fraction"] = double(solved) / double(steps);
+  time_loop_steps(state, controller, states, 1 << 18);
 }
 
 // The term alone: value and gradient at the Table 4.2 start (forward kinematics and tip Jacobian done outside).

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 namespace holotrack::bench {
@@ -34,5 +35,14 @@ class StepTimer {
  private:
   std::vector<double> samples_us_;
 };
+
+// The 99th percentile of a benchmark's repetitions (for ComputeStatistics("p99", p99)): the smallest value with at
+// least 99 % of the repetitions at or below it.
+inline double p99(const std::vector<double>& v) {
+  std::vector<double> s = v;
+  std::sort(s.begin(), s.end());
+  const auto k = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(s.size()))) - 1;
+  return s[std::min(k, s.size() - 1)];
+}
 
 }  // namespace holotrack::bench
