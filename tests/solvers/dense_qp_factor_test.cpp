@@ -10,6 +10,7 @@
 #include <random>
 
 #include "holotrack/solvers/dense_qp.hpp"
+#include "support/gaussian_matrix.hpp"
 #include "support/models.hpp"
 
 namespace holotrack {
@@ -18,12 +19,7 @@ namespace {
 TEST(DenseQpInverseFactor, AnyInverseFactorGivesTheSameSolution) {
   std::mt19937 rng(51);
   std::normal_distribution<double> g;
-  auto random = [&](int r, int c) {
-    Eigen::MatrixXd M(r, c);
-    for (int j = 0; j < c; ++j)
-      for (int i = 0; i < r; ++i) M(i, j) = g(rng);
-    return M;
-  };
+  auto random = [&](int r, int c) { return test::gaussian_matrix(rng, g, r, c); };
   int solved = 0;
   double worst = 0.0;
   for (int trial = 0; trial < test::scaled_count(300); ++trial) {
@@ -64,12 +60,7 @@ TEST(DenseQpInverseFactor, LowerTriangularFactorOnStaircaseRows) {
   std::mt19937 rng(52);
   std::normal_distribution<double> g;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto random = [&](int r, int c) {
-    Eigen::MatrixXd M(r, c);
-    for (int j = 0; j < c; ++j)
-      for (int i = 0; i < r; ++i) M(i, j) = g(rng);
-    return M;
-  };
+  auto random = [&](int r, int c) { return test::gaussian_matrix(rng, g, r, c); };
   int solved = 0, active_rows = 0;
   double worst = 0.0;
   for (int trial = 0; trial < test::scaled_count(200); ++trial) {

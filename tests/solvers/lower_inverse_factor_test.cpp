@@ -6,6 +6,7 @@
 #include <random>
 
 #include "holotrack/solvers/lower_inverse_factor.hpp"
+#include "support/gaussian_matrix.hpp"
 #include "support/models.hpp"
 
 namespace holotrack {
@@ -21,12 +22,7 @@ double strictly_upper_max(const Eigen::MatrixXd& F) {
 TEST(LowerInverseFactor, FactoriseAndBfgsUpdatesKeepFtBFIdentity) {
   std::mt19937 rng(61);
   std::normal_distribution<double> g;
-  auto random = [&](int r, int c) {
-    Eigen::MatrixXd M(r, c);
-    for (int j = 0; j < c; ++j)
-      for (int i = 0; i < r; ++i) M(i, j) = g(rng);
-    return M;
-  };
+  auto random = [&](int r, int c) { return test::gaussian_matrix(rng, g, r, c); };
   double worst_factorise = 0.0, worst_update = 0.0;
   int updates = 0;
   solvers::LowerInverseFactor factor(40);
