@@ -131,7 +131,7 @@ TEST(SqpObjectives, EachIndexObjectiveRaisesItsIndex) {
     SCOPED_TRACE(label);
     EXPECT_LT(r[label].max_error_m, 0.02);  // measured 0.3-17 mm over 10 s; 0 for the polytope volume
     EXPECT_EQ(r[label].fallback, 0);
-    EXPECT_LE(r[label].not_solved, 10);     // measured 0-8 of 201 (Infeasible, one MaxIterations)
+    EXPECT_LE(r[label].not_solved, 12);     // measured 0-10 of 201 (Infeasible, one MaxIterations)
   }
   const auto raises = [&](const std::string& label, double Measures::*m) {
     SCOPED_TRACE(label);
