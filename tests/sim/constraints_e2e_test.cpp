@@ -1,9 +1,12 @@
 // End-to-end outcomes of the constraint features on the example scenarios, in the closed loop:
 //  * the constraint feedback (control/constraint_feedback.hpp) removes at least half of the constraint point's drift
-//    on the noisy kinematic plant (thesis 4.5 study with 1 mrad of angle noise);
+//    on the noisy kinematic plant (examples/constraint_feedback.yaml: the thesis 4.5 study with 1 mrad of angle
+//    noise), except where the drift is already below the measurement noise (the minimum-norm QP);
 //  * the remote centre (examples/rcm_trocar.yaml) keeps the tool shaft within 1 mm of the trocar with every method;
 //  * two holonomic constraints on different links: QP and SQP meet both, KC refuses them naming the key.
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "holotrack/analysis/metrics.hpp"
 #include "holotrack/error.hpp"
@@ -26,26 +29,36 @@ analysis::Metrics run_metrics(const io::Scenario& s, const std::string& label) {
 }
 
 TEST(ConstraintFeedback, HalvesTheDriftOnTheNoisyPlant) {
-  // 20 s of the thesis 4.5 study on its kinematic plant (lag, latency, 14-bit encoders) with 1 mrad of white noise
-  // on the measured angles. Off: k_c = 0 (the thesis); on: the default 0.2 / T = 4 1/s.
-  const std::vector<std::pair<std::string, std::string>> common{{"task.duration_s", "20"}, {"plant.angle_noise_rad", "0.001"}};
-  auto off = common, on = common;
-  off.emplace_back("task.constraint_feedback_per_s", "0");
-  on.emplace_back("task.constraint_feedback_per_s", "4");
-  const auto s_off = io::load_scenario(example_path("thesis/scleronomic_experiment"), off);
-  const auto s_on = io::load_scenario(example_path("thesis/scleronomic_experiment"), on);
-  for (const std::string label : {"kc_kb5_kr10", "sqp_a090"}) {
+  // examples/constraint_feedback.yaml: 20 s of the thesis 4.5 study on its kinematic plant (lag, latency, 14-bit
+  // encoders) with 1 mrad of white noise on the measured angles. On: the file as it is (the default k_c = 0.2 / T);
+  // off: k_c = 0 (the thesis).
+  const auto s_on = io::load_scenario(example_path("constraint_feedback"));
+  const auto s_off = io::load_scenario(example_path("constraint_feedback"), {{"task.constraint_feedback_per_s", "0"}});
+  ASSERT_FALSE(s_on.problem.constraint_feedback_per_s.has_value());
+  for (const std::string label : {"kc", "sqp", "sqp_horizon"}) {
     SCOPED_TRACE(label);
     const auto m_off = run_metrics(s_off, label), m_on = run_metrics(s_on, label);
+    std::printf("[ measured ] %s: rms drift %.3g -> %.3g m, final %.3g -> %.3g m, max %.3g -> %.3g m\n", label.c_str(),
+                m_off.rms_drift, m_on.rms_drift, m_off.final_abs_drift, m_on.final_abs_drift, m_off.max_abs_drift,
+                m_on.max_abs_drift);
     ASSERT_GT(m_off.rms_drift, 1e-4) << "the plant must make the constraint drift for the test to mean anything";
-    EXPECT_LE(m_on.rms_drift, 0.5 * m_off.rms_drift) << m_on.rms_drift << " vs " << m_off.rms_drift;
-    EXPECT_LE(m_on.final_abs_drift, 0.5 * m_off.final_abs_drift) << m_on.final_abs_drift << " vs " << m_off.final_abs_drift;
-    if (label.rfind("kc", 0) == 0) {
-      // SQP's largest drift is the start-up transient (t = 0.25 s, one time constant 1/k_c of the feedback), so the
-      // maximum is asserted for KC only.
-      EXPECT_LE(m_on.max_abs_drift, 0.5 * m_off.max_abs_drift) << m_on.max_abs_drift << " vs " << m_off.max_abs_drift;
+    EXPECT_LE(m_on.rms_drift, 0.5 * m_off.rms_drift);
+    EXPECT_LE(m_on.final_abs_drift, 0.5 * m_off.final_abs_drift);
+    EXPECT_EQ(m_on.count(control::StepStatus::Fallback), 0);
+    if (label == "kc") {
+      // The SQPs' largest drift is the start-up transient (t = 0.25 s, one time constant 1/k_c of the feedback), so
+      // the maximum is asserted for KC only.
+      EXPECT_LE(m_on.max_abs_drift, 0.5 * m_off.max_abs_drift);
     }
   }
+  // The minimum-norm QP at its T = 0.012 s barely drifts without the feedback (measured 3 um RMS: no null-space
+  // motion for the lag to spoil), below what the noisy measurements can see: 1 mrad on the elbow's ~0.4 m lever is
+  // ~0.4 mm of estimate noise per sample, and k_c feeds it back. With the feedback its drift stays at that floor,
+  // sigma sqrt(k_c T / (2 - k_c T)) = 0.13 mm for k_c T = 0.2 (measured 0.12 mm RMS; docs/methods.md).
+  const auto q_off = run_metrics(s_off, "qp"), q_on = run_metrics(s_on, "qp");
+  std::printf("[ measured ] qp: rms drift %.3g -> %.3g m\n", q_off.rms_drift, q_on.rms_drift);
+  EXPECT_LT(q_off.rms_drift, 2e-5);
+  EXPECT_LT(q_on.rms_drift, 2e-4);
 }
 
 TEST(RemoteCentre, ShaftStaysWithinOneMillimetreOfTheTrocar) {
