@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "holotrack/control/command_guard.hpp"
+#include "holotrack/control/constraint_residual.hpp"
 #include "holotrack/control/joint_limit_potential.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/hessian.hpp"
@@ -309,20 +310,7 @@ void HorizonProblem::first_stage_residuals(const Eigen::Ref<const Eigen::VectorX
   tracking_m = (pd_m_.col(0) - kinematics::point_position_m(ws_, problem_.tip)).lpNorm<Eigen::Infinity>();
   if (rows_track_ == 6)
     tracking_m = std::max(tracking_m, orientation_error(ws_, problem_.tip, rpy_d_.col(0)).lpNorm<Eigen::Infinity>());
-  constraint = 0.0;
-  int row = 0;
-  for (auto& cj : constrained_) {
-    cj.compute(ws_, manipulability::ConstrainedJacobian::Level::ConstraintRows);
-    auto r = residual_.head(cj.m());
-    r.noalias() = cj.constraint_rows() * u0.head(cj.b());
-    r -= vd_.col(0).segment(row, cj.m());
-    constraint = std::max(constraint, r.lpNorm<Eigen::Infinity>());
-    row += cj.m();
-  }
-  if (rcm_rows_) {
-    rcm_rows_->compute(ws_, false);
-    constraint = std::max(constraint, rcm_rows_->error().lpNorm<Eigen::Infinity>());
-  }
+  constraint = constraint_residual(ws_, constrained_, rcm_rows_, u0, vd_.col(0), residual_);
 }
 
 }  // namespace holotrack::control

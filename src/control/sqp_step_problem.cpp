@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "holotrack/control/command_guard.hpp"
+#include "holotrack/control/constraint_residual.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/hessian.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
@@ -165,20 +166,7 @@ void SqpStepProblem::residuals(const Eigen::Ref<const Eigen::VectorXd>& u, doubl
   if (rows_track_ == 6) {
     tracking_m = std::max(tracking_m, orientation_error(ws_, problem_.tip, rpy_d_next_rad_).lpNorm<Eigen::Infinity>());
   }
-  constraint = 0.0;
-  int row = 0;
-  for (auto& cj : constrained_) {
-    cj.compute(ws_, manipulability::ConstrainedJacobian::Level::ConstraintRows);
-    auto r = residual_.head(cj.m());
-    r.noalias() = cj.constraint_rows() * u.head(cj.b());
-    r -= vd_.segment(row, cj.m());
-    constraint = std::max(constraint, r.lpNorm<Eigen::Infinity>());
-    row += cj.m();
-  }
-  if (rcm_rows_) {
-    rcm_rows_->compute(ws_, false);
-    constraint = std::max(constraint, rcm_rows_->error().lpNorm<Eigen::Infinity>());
-  }
+  constraint = constraint_residual(ws_, constrained_, rcm_rows_, u, vd_, residual_);
 }
 
 }  // namespace holotrack::control

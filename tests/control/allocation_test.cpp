@@ -236,17 +236,10 @@ std::vector<Case> cases() {
   // Distance constraints (QP velocity dampers, SQP inequalities): a ball in the way of eq 4.9 and a table, tool sphere
   // and forearm capsule.
   {
-    auto problem = test::thesis_4_5_problem(0.05, true);
+    const auto problem = test::thesis_4_5_obstacle_problem(start);
     kinematics::Workspace ws(*problem.robot);
     kinematics::compute_forward(*problem.robot, start, ws);
     const Eigen::Vector3d tip = kinematics::point_position_m(ws, problem.tip);
-    auto& set = problem.obstacles;
-    set.min_distance_m = 0.01;
-    set.influence_distance_m = 0.06;
-    set.obstacles.push_back({"ball", geometry::Sphere{tip + Eigen::Vector3d(0.0, 0.03, 0.06), 0.03}});
-    set.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), tip.z() - 0.04}});
-    set.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
-    set.bodies.push_back({"forearm", problem.robot->point_on_frame("f5", 5, Eigen::Vector3d::Zero()), problem.tip, 0.02});
     for (const auto& m : method_cases(3))  // every method but kc (no inequalities), the horizon SQP's stages included
       if (m.kind != control::MethodKind::Kc) all.push_back({m.label + ", obstacles", problem, m, start});
     // The own SQP's elastic modes with the inequalities: the tool starts 20 mm inside the ball, which it cannot leave

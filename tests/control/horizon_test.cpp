@@ -91,22 +91,7 @@ TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
   }
 }
 
-// The 4.5 problem with distance constraints (as tests/control/allocation_test.cpp): a ball above the tip's start and
-// a table below it, a tool sphere and a forearm capsule (4 pairs per stage).
-task::TrackingProblem obstacle_problem() {
-  auto problem = test::thesis_4_5_problem(0.05, true);
-  kinematics::Workspace ws(*problem.robot);
-  kinematics::compute_forward(*problem.robot, test::table_4_2_start(), ws);
-  const Eigen::Vector3d tip = kinematics::point_position_m(ws, problem.tip);
-  auto& set = problem.obstacles;
-  set.min_distance_m = 0.01;
-  set.influence_distance_m = 0.06;
-  set.obstacles.push_back({"ball", geometry::Sphere{tip + Eigen::Vector3d(0.0, 0.03, 0.06), 0.03}});
-  set.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), tip.z() - 0.04}});
-  set.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
-  set.bodies.push_back({"forearm", problem.robot->point_on_frame("f5", 5, Eigen::Vector3d::Zero()), problem.tip, 0.02});
-  return problem;
-}
+task::TrackingProblem obstacle_problem() { return test::thesis_4_5_obstacle_problem(); }
 
 // The stage inequalities h_k,i = d_i(theta_k+1) - d_s: values against FCL's distance at theta_k+1 (a second library),
 // the Jacobian (lower block-triangular, zero above) against central differences, and the equality part unchanged.

@@ -41,4 +41,21 @@ inline task::TrackingProblem thesis_4_5_problem(double period_s = 0.05, bool wit
   return p;
 }
 
+// The 4.5 problem with distance constraints: a ball above the tip's position at `start` and a table below it, d_s = 10 mm,
+// influence 60 mm, a tool sphere and a forearm capsule (4 pairs).
+inline task::TrackingProblem thesis_4_5_obstacle_problem(const Eigen::VectorXd& start = table_4_2_start()) {
+  auto problem = thesis_4_5_problem(0.05, true);
+  kinematics::Workspace ws(*problem.robot);
+  kinematics::compute_forward(*problem.robot, start, ws);
+  const Eigen::Vector3d tip = kinematics::point_position_m(ws, problem.tip);
+  auto& set = problem.obstacles;
+  set.min_distance_m = 0.01;
+  set.influence_distance_m = 0.06;
+  set.obstacles.push_back({"ball", geometry::Sphere{tip + Eigen::Vector3d(0.0, 0.03, 0.06), 0.03}});
+  set.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), tip.z() - 0.04}});
+  set.bodies.push_back({"tool", problem.tip, problem.tip, 0.02});
+  set.bodies.push_back({"forearm", problem.robot->point_on_frame("f5", 5, Eigen::Vector3d::Zero()), problem.tip, 0.02});
+  return problem;
+}
+
 }  // namespace holotrack::test
