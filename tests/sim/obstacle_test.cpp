@@ -108,6 +108,20 @@ TEST(ObstacleExample, SqpKeepsTheDistanceAtTheEndOfEachPeriod) {
   EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
 }
 
+// The outcomes both SQPs share on the example: no logged distance below d_s by more than 1e-6 m (why: at each test),
+// no Fallback, the obstacles in the way of the path, and the tracking error within 1 mm of a reference run's.
+void expect_keeps_the_distance(const char* label, const io::Scenario& s, const analysis::Metrics& m,
+                               const analysis::Metrics& reference) {
+  std::printf("[ measured ] %s: min distance %.8g m, max |e_p| %.5g m (reference %.5g m), solved %d infeasible %d fallback %d\n",
+              label, m.obstacles.min_over_pairs_m, m.max_abs_error_m, reference.max_abs_error_m,
+              m.count(control::StepStatus::Solved), m.count(control::StepStatus::Infeasible),
+              m.count(control::StepStatus::Fallback));
+  EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
+  EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
+  EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
+  EXPECT_NEAR(m.max_abs_error_m, reference.max_abs_error_m, 1e-3);
+}
+
 // The same program with holotrack's own SQP (the default backend): d_k(theta + uT) >= d_s is a hard inequality of every
 // step, the elastic one included, and in the ideal plant theta + uT is the next sample, so no logged distance is below
 // d_s by more than the solver's tolerance (1e-8 m here; 1e-6 m as for NLopt). Both backends solve the same program:
@@ -121,13 +135,7 @@ TEST(ObstacleExample, OwnSqpKeepsTheDistanceAtTheEndOfEachPeriod) {
   const io::Scenario ref = io::load_scenario(
       kExample, {{"methods", "[{name: sqp, type: sqp, backend: nlopt_slsqp, " + settings + "}]"}});
   const analysis::Metrics m_ref = analysis::compute_metrics(run_qp(ref));
-  std::printf("[ measured ] sqp (own): min distance %.8g m, max |e_p| %.5g m (nlopt %.5g m), solved %d infeasible %d fallback %d\n",
-              m.obstacles.min_over_pairs_m, m.max_abs_error_m, m_ref.max_abs_error_m, m.count(control::StepStatus::Solved),
-              m.count(control::StepStatus::Infeasible), m.count(control::StepStatus::Fallback));
-  EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
-  EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
-  EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
-  EXPECT_NEAR(m.max_abs_error_m, m_ref.max_abs_error_m, 1e-3);
+  expect_keeps_the_distance("sqp (own), reference nlopt", s, m, m_ref);
 }
 
 // The receding-horizon SQP keeps d(theta_k+1) >= d_s at every stage of its plan; the first stage is the one-step
@@ -146,14 +154,7 @@ TEST(ObstacleExample, HorizonSqpKeepsTheDistanceAtEveryStage) {
         kExample, {{"methods", "[{name: h, type: sqp, horizon: " + std::to_string(N) + ", " + settings + "}]"}});
     ASSERT_EQ(s.methods.front().sqp.horizon, N);
     const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
-    std::printf("[ measured ] sqp horizon %d: min distance %.8g m, max |e_p| %.5g m (one step %.5g m), solved %d infeasible %d "
-                "fallback %d\n",
-                N, m.obstacles.min_over_pairs_m, m.max_abs_error_m, m_one.max_abs_error_m, m.count(control::StepStatus::Solved),
-                m.count(control::StepStatus::Infeasible), m.count(control::StepStatus::Fallback));
-    EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
-    EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
-    EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
-    EXPECT_NEAR(m.max_abs_error_m, m_one.max_abs_error_m, 1e-3);
+    expect_keeps_the_distance(N == 5 ? "sqp horizon 5, reference one step" : "sqp horizon 10, reference one step", s, m, m_one);
   }
 }
 
