@@ -1,4 +1,4 @@
-// One step of the receding-horizon SQP (control/horizon_control.hpp) on the thesis 4.5 problem (Baxter, b = 4,
+// One step of the SQP (control/sqp_control.hpp) at horizons N = 1, 5, 10, 20 on the thesis 4.5 problem (Baxter, b = 4,
 // alpha = 0.9, T = 0.05 s) with the trust box epsilon = 0.1 rad/s and smoothing weight 0.01 (examples/
 // horizon_scleronomic.yaml), at N = 5, 10, 20 and tolerances 1e-10 (default) and 1e-6, beside the one-step SQP of eq 3.83 at the same epsilon. Each
 // benchmark cycles through the 400 states of a real 20 s closed loop of the same controller (ideal plant), so the

@@ -1,6 +1,6 @@
 // One SQP step (N = 1, epsilon = 0.5 rad/s, tolerance 1e-10) on the thesis 4.5 problem (Baxter, b = 4, T = 0.05 s)
 // with each objective of examples/objectives.yaml's index blocks, beside eq 3.83 solved by the same program
-// (control::HorizonSqpController at N = 1, built directly). Each benchmark cycles
+// (control::SqpController at N = 1, built directly). Each benchmark cycles
 // through the 400 states of a real 20 s closed loop of the same controller (ideal plant); per-step median_us /
 // p99_us from StepTimer. The index evaluations alone (value + exact gradient, kinematic Hessian included) follow.
 //   build/bench/objectives_bench --benchmark_min_time=1
@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "holotrack/control/horizon_control.hpp"
+#include "holotrack/control/sqp_control.hpp"
 #include "holotrack/control/index_objectives.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
@@ -42,9 +42,9 @@ control::SqpSettings settings(Term term) {
 void objective_step(benchmark::State& state, Term term) {
   const auto problem = thesis_4_5_problem(0.05);
   const auto s = settings(term);
-  control::HorizonSqpController recorder(problem, s);
+  control::SqpController recorder(problem, s);
   const auto states = record_states(recorder, problem, 400);
-  control::HorizonSqpController controller(problem, s);
+  control::SqpController controller(problem, s);
   time_loop_steps(state, controller, states, 1 << 18);
 }
 

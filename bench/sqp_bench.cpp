@@ -1,10 +1,13 @@
 // One SQP step (thesis 3.3.5) on the thesis 4.5 problem (alpha = 0.9, epsilon = 0.5 rad/s, T = 0.05 s)
 // at the 800 states of a real 40 s closed loop, at tolerances 1e-6 and 1e-10:
-//   sqp_step   the whole controller step (SqpController: bounds, solve, guard, residuals), own backend
+//   sqp_step   the whole controller step (SqpController at N = 1: bounds, solve, guard, residuals), own backend
 //              against NLopt's SLSQP, both with exact gradients;
-//   sqp_solve  the solve alone on the same SqpStepProblem, for the peers: own SQP, NLopt SLSQP with exact
-//              gradients, and NLopt SLSQP (and own SQP) with central-difference gradients
-//              (solvers::FiniteDifferenceProblem), which is how the thesis ran pyOpt's SLSQP.
+//   sqp_solve  the solve alone on the same program (HorizonProblem, N = 1), for the peers: own SQP, NLopt SLSQP
+//              with exact gradients as the backend runs it (xtol_rel = tolerance, ftol off), NLopt SLSQP with
+//              exact gradients stopping on ftol_abs = tolerance (nlopt_ftol: the configuration a user would pick),
+//              and NLopt SLSQP (and own SQP) with central-difference gradients (solvers::FiniteDifferenceProblem),
+//              which is how the thesis ran pyOpt's SLSQP.
+//   build/bench/sqp_bench --benchmark_filter=sqp_solve
 // Each pass over the 800 states starts from a reset controller, so every pass replays the recorded loop
 // exactly (warm starts included); 10 passes give 8000 timed steps.
 #include <benchmark/benchmark.h>
@@ -61,13 +64,13 @@ void sqp_step(benchmark::State& state, control::SqpBackend backend, double toler
   state.counters["solved_fraction"] = double(solved) / double(steps);
 }
 
-enum class Peer { Own, Nlopt, NloptFd, OwnFd };
+enum class Peer { Own, Nlopt, NloptFtol, NloptFd, OwnFd };
 
 void sqp_solve(benchmark::State& state, Peer peer, double tolerance) {
   const auto problem = thesis_4_5_problem();
   const auto& states = recorded_states(tolerance);
   const control::SqpSettings settings = thesis_settings(tolerance);
-  control::SqpStepProblem nlp(problem, settings);
+  control::HorizonProblem nlp(problem, settings);
   solvers::FiniteDifferenceProblem fd(nlp);
   const bool differenced = peer == Peer::NloptFd || peer == Peer::OwnFd;
   solvers::SmoothProblem& target = differenced ? static_cast<solvers::SmoothProblem&>(fd) : nlp;
@@ -76,6 +79,7 @@ void sqp_solve(benchmark::State& state, Peer peer, double tolerance) {
   own_settings.tolerance = tolerance;
   solvers::SqpSolver own(n, nlp.equalities(), own_settings);
   solvers::NloptSlsqp slsqp(n, nlp.equalities(), tolerance, 2000);  // as SqpController: 20 x max_iterations
+  if (peer == Peer::NloptFtol) slsqp.stop_on_objective_change(tolerance);
   const bool use_own = peer == Peer::Own || peer == Peer::OwnFd;
   Eigen::VectorXd lower(n), upper(n), u(n);
   StepTimer timer;
@@ -110,10 +114,12 @@ BENCHMARK_CAPTURE(sqp_step, nlopt_tol1e-6, control::SqpBackend::NloptSlsqp, 1e-6
 
 BENCHMARK_CAPTURE(sqp_solve, own_tol1e-10, Peer::Own, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e-10, Peer::Nlopt, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_ftol_tol1e-10, Peer::NloptFtol, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e-10, Peer::NloptFd, 1e-10)->Iterations(1600)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e-10, Peer::OwnFd, 1e-10)->Iterations(1600)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, own_tol1e-6, Peer::Own, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e-6, Peer::Nlopt, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_ftol_tol1e-6, Peer::NloptFtol, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e-6, Peer::NloptFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e-6, Peer::OwnFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
 

@@ -2,9 +2,10 @@
 // T = 0.05 s), in real closed loops of 40 s (800 steps, ideal plant theta += u T) run by a harness that
 // does what SqpController::step does (bounds, solve, command guard) with every solver knob exposed:
 //   histogram   iterations per step as counters it_1 .. it_9 and it_10+ (fractions of the steps);
-//   warm start  warm (defaults: BFGS kept across steps, extrapolated start, QP active-set warm start) against
-//               no_extrapolation, qp_cold (DenseQp without the previous active set) and cold (B reset
-//               before every step, which also drops the start history);
+//   warm start  warm (defaults: BFGS kept across steps, start at u_prev, QP active-set warm start) against
+//               extrapolated (the start 3 u_1 - 3 u_2 + u_3 of the last three commands, clipped into the bounds:
+//               the rule the one-step SQP used to have, measured for docs/methods.md), qp_cold (DenseQp without
+//               the previous active set) and cold (B reset before every step);
 //   budget      max_iterations = 1, 2, 3 and time_budget_us = 3, 6: statuses as fractions, the worst
 //               equality violation of the returned command when the budget was hit, and the fraction of such
 //               steps whose returned command is the best evaluated point (feasible, i.e. |c| <= tolerance,
@@ -17,7 +18,7 @@
 #include <string>
 
 #include "holotrack/control/command_guard.hpp"
-#include "holotrack/control/sqp_step_problem.hpp"
+#include "holotrack/control/horizon_problem.hpp"
 #include "holotrack/solvers/sqp.hpp"
 #include "support/step_timing.hpp"
 #include "support/thesis_states.hpp"
@@ -56,7 +57,7 @@ class Recording final : public solvers::SmoothProblem {
 
 struct Variant {
   double tolerance = 1e-10;
-  bool extrapolate = true, qp_warm = true, reset_each_step = false;
+  bool extrapolate = false, qp_warm = true, reset_each_step = false;
   int max_iterations = 100;
   double budget_us = 0.0;
 };
@@ -67,7 +68,7 @@ void closed_loop(benchmark::State& state, Variant v) {
   settings.alpha = 0.9;
   settings.epsilon_radps = 0.5;
   settings.tolerance = v.tolerance;
-  control::SqpStepProblem nlp(problem, settings);
+  control::HorizonProblem nlp(problem, settings);
   Recording recording(nlp);
   const bool budgeted = v.max_iterations < 100 || v.budget_us > 0.0;
   recording.recording = budgeted;
@@ -76,10 +77,10 @@ void closed_loop(benchmark::State& state, Variant v) {
   ss.tolerance = v.tolerance;
   ss.max_iterations = v.max_iterations;
   ss.time_budget_us = v.budget_us;
-  ss.extrapolate_start = v.extrapolate;
   ss.qp_warm_start = v.qp_warm;
   solvers::SqpSolver solver(n, nlp.equalities(), ss);
   Eigen::VectorXd theta0(n), theta(n), u = Eigen::VectorXd::Zero(n), lower(n), upper(n);
+  Eigen::VectorXd history[3] = {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   theta0 << std::numbers::pi / 6, -std::numbers::pi / 6, std::numbers::pi / 3, std::numbers::pi / 4, -std::numbers::pi / 3,
       std::numbers::pi / 4, 0.0;  // Table 4.2
   theta = theta0;
@@ -100,7 +101,11 @@ void closed_loop(benchmark::State& state, Variant v) {
     solvers::SqpResult r;
     timer.time([&] {
       nlp.set_step(theta, k * problem.period_s, u, lower, upper);
+      if (v.extrapolate && k >= 3) u = (3.0 * history[0] - 3.0 * history[1] + history[2]).cwiseMax(lower).cwiseMin(upper);
       r = solver.solve(recording, lower, upper, u);
+      history[2].swap(history[1]);
+      history[1].swap(history[0]);
+      history[0] = u;
       control::guard_command(problem.robot->limits(), theta, problem.period_s, u);
     });
     ++steps;
@@ -147,14 +152,13 @@ void register_all() {
     Variant warm;
     warm.tolerance = tol;
     add("warm" + t, warm);
-    Variant no_extrapolation = warm;
-    no_extrapolation.extrapolate = false;
-    add("no_extrapolation" + t, no_extrapolation);
+    Variant extrapolated = warm;
+    extrapolated.extrapolate = true;
+    add("extrapolated" + t, extrapolated);
     Variant qp_cold = warm;
     qp_cold.qp_warm = false;
     add("qp_cold" + t, qp_cold);
     Variant cold = warm;
-    cold.extrapolate = false;
     cold.reset_each_step = true;
     add("cold" + t, cold);
   }

@@ -56,6 +56,8 @@ methods:
   - name: extended
     type: sqp
     objective: {extended_manipulability: 1}  # -w_em (eq 2.66), the joint-limit penalties on the nearer side
+    horizon_metric: 0.001        # B_0 = 1e-3 I: this term asks for fast joints, which B_0 = I (the default) damps
+                                 # into 20 of 201 steps infeasible over 10 s (7 with 1e-3; docs/methods.md)
   - name: null_space
     type: sqp
     objective: {null_space_manipulability: 1, failed_joints: [right_w0]}  # -w_rm (eq 2.67) if right_w0 failed

@@ -60,3 +60,5 @@ methods:
     epsilon_radps: 0.5
     smoothing_weight: 0.1
     tolerance: 1e-8
+    horizon_metric: 0.01         # B_0 = 0.01 I: most steps here are elastic, where B_0 = I (the default) models the
+                                 # elastic Lagrangian poorly (36.8 mm, 4.5 ms a step, against 28.8 mm, 0.53 ms; docs/methods.md)

@@ -36,6 +36,7 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       chain_length_m_(manipulability::chain_length_m(*problem.robot, problem.tip)),
       ws_(*problem.robot),
       tip_volume_(3, problem.dof()),
+      thesis_volume_(problem.task_rows(), problem.dof()),
       tip_J_(kinematics::Matrix6X::Zero(6, n_)),
       index_objectives_(problem, settings.objective),
       rows_(Eigen::MatrixXd::Zero(N_ > 1 ? (2 * N_ - 1) * n_ : 0, N_ * n_)),
@@ -60,10 +61,15 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       stage_block_(Eigen::MatrixXd::Zero(rows_track_ + rows_constraints_ + rows_rcm_, n_)),
       rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)),
       distances_(problem, problem.obstacles.constrains()),
+      row_lower_(Eigen::VectorXd::Zero(rows_.rows())),
+      row_upper_(Eigen::VectorXd::Zero(rows_.rows())),
       no_h_(Eigen::VectorXd::Zero(0)),
-      no_h_jacobian_(Eigen::MatrixXd::Zero(0, N_ * n_)) {
+      no_h_jacobian_(Eigen::MatrixXd::Zero(0, N_ * n_)),
+      scratch_grad_(Eigen::VectorXd::Zero(N_ * n_)),
+      scratch_c_(Eigen::VectorXd::Zero(N_ * stage_equalities())),
+      scratch_jacobian_(Eigen::MatrixXd::Zero(N_ * stage_equalities(), N_ * n_)) {
   constrained_.reserve(problem.constraints.size());
-  for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, true);
+  for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
   if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);
   const double T = period_s_;
   const int trust = (N_ - 1) * n_;
@@ -94,8 +100,9 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
 
 void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                               const Eigen::Ref<const Eigen::VectorXd>& u_prev, Eigen::Ref<Eigen::VectorXd> lower,
-                              Eigen::Ref<Eigen::VectorXd> upper, Eigen::Ref<Eigen::VectorXd> row_lower,
-                              Eigen::Ref<Eigen::VectorXd> row_upper) {
+                              Eigen::Ref<Eigen::VectorXd> upper) {
+  Eigen::VectorXd& row_lower = row_lower_;
+  Eigen::VectorXd& row_upper = row_upper_;
   theta_ = theta;
   u_prev_ = u_prev;
   const auto& limits = problem_.robot->limits();
@@ -136,7 +143,7 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
       }
     }
   }
-  // Stage 0: the one-step SQP's box (eqs 3.84c-d and the trust box; the physical box wins where they do not meet).
+  // Stage 0: eqs 3.84c-d and the trust box (the physical box wins where they do not meet).
   command_box(limits, theta, period_s_, lower.head(n_), upper.head(n_));
   const double eps = settings_.epsilon_radps;
   for (int i = 0; i < n_; ++i) {
@@ -174,7 +181,12 @@ void HorizonProblem::stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& t
   for (std::size_t i = 0; i < constrained_.size(); ++i)
     constrained_[i].compute(ws_, i == 0 && need_objective_indexes ? manipulability::ConstrainedJacobian::Level::Gradients
                                                                   : manipulability::ConstrainedJacobian::Level::ConstraintRows);
-  kinematics::point_jacobian(*problem_.robot, ws_, problem_.tip, tip_J_);
+  if (need_objective_indexes && !constrained_.empty()) {
+    tip_J_at_ = &constrained_.front().tip_jacobian();  // computed on the way to w_r
+  } else {
+    kinematics::point_jacobian(*problem_.robot, ws_, problem_.tip, tip_J_);
+    tip_J_at_ = &tip_J_;
+  }
 }
 
 double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad_theta,
@@ -184,16 +196,25 @@ double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& 
   double f = 0.0;
   grad_theta.setZero();
   grad_u.setZero();
-  const bool tip_index_for_thesis = constrained_.empty() && w.thesis > 0.0;
-  const double tip_weight = w.tip_manipulability + (tip_index_for_thesis ? w.thesis : 0.0);
+  const kinematics::Matrix6X& tip_J = *tip_J_at_;
+  // The rows each term sees (header): eq 3.83's the task's rows S, the named terms the position rows.
+  const bool tip_thesis = constrained_.empty() && w.thesis > 0.0;  // Table 3.4: -w of the tip without constraints
+  const bool thesis_at_position_rows = tip_thesis && rows_track_ == 3;
   if (w.thesis > 0.0 && !constrained_.empty()) {  // eq 3.83 with 3.81-3.82 at theta_k+1
     const auto& first = constrained_.front();
     f -= w.thesis * ((1.0 - alpha) * first.w_b() + alpha * first.w_r());
     grad_theta.noalias() -= w.thesis * ((1.0 - alpha) * first.grad_w_b() + alpha * first.grad_w_r());
   }
+  if (tip_thesis && !thesis_at_position_rows) {  // -w(S J_e) with the full pose's 6 rows; dw/dq_j = w <X, dJ/dq_j>
+    const double w6 = thesis_volume_.compute(tip_J, true);
+    kinematics::contract_jacobian_derivatives(*problem_.robot, tip_J, thesis_volume_.dual(), work_n_);
+    f -= w.thesis * w6;
+    grad_theta.noalias() -= (w.thesis * w6) * work_n_;
+  }
+  const double tip_weight = w.tip_manipulability + (thesis_at_position_rows ? w.thesis : 0.0);
   if (tip_weight > 0.0 || w.relative_manipulability > 0.0) {  // -w(S J_e), eq 2.49; dw/dq_j = w <X, dJ/dq_j>
-    const double tip_w = tip_volume_.compute(tip_J_.topRows<3>(), true);
-    kinematics::contract_jacobian_derivatives(*problem_.robot, tip_J_, tip_volume_.dual(), work_n_);
+    const double tip_w = tip_volume_.compute(tip_J.topRows<3>(), true);
+    kinematics::contract_jacobian_derivatives(*problem_.robot, tip_J, tip_volume_.dual(), work_n_);
     // work_n_ = <X, dJ/dq_j> = (dw/dq_j) / w
     f -= tip_weight * tip_w;
     grad_theta.noalias() -= (tip_weight * tip_w) * work_n_;
@@ -215,7 +236,7 @@ double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& 
     f += w.velocity_norm * u.squaredNorm();
     grad_u.noalias() += 2.0 * w.velocity_norm * u;
   }
-  if (index_objectives_.active()) f += index_objectives_.add_terms(ws_, theta_next_, tip_J_, grad_theta);
+  if (index_objectives_.active()) f += index_objectives_.add_terms(ws_, theta_next_, tip_J, grad_theta);
   return f;
 }
 
@@ -228,12 +249,17 @@ double HorizonProblem::stage_objective(const Eigen::Ref<const Eigen::VectorXd>& 
 
 double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad,
                                 Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian) {
-  return evaluate(U, grad, c, jacobian, no_h_, no_h_jacobian_);
+  return evaluate_all(U, grad, c, jacobian, no_h_, no_h_jacobian_);
 }
 
-double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad,
-                                Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian, Eigen::Ref<Eigen::VectorXd> h,
-                                Eigen::Ref<Eigen::MatrixXd> h_jacobian) {
+void HorizonProblem::evaluate_inequalities(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> h,
+                                           Eigen::Ref<Eigen::MatrixXd> h_jacobian) {
+  evaluate_all(U, scratch_grad_, scratch_c_, scratch_jacobian_, h, h_jacobian);
+}
+
+double HorizonProblem::evaluate_all(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad,
+                                    Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jacobian,
+                                    Eigen::Ref<Eigen::VectorXd> h, Eigen::Ref<Eigen::MatrixXd> h_jacobian) {
   const double T = period_s_;
   const int pairs = distances_.pairs();
   const bool with_h = pairs > 0 && h.size() > 0;
@@ -253,9 +279,9 @@ double HorizonProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eige
     // eq 3.84a: p_d - FK(theta_k+1); d/du_j = -T J_v(theta_k+1) for j <= k.
     auto ck = c.segment(k * me, me);
     ck.head<3>() = pd_m_.col(k) - kinematics::point_position_m(ws_, problem_.tip);
-    stage_block_.topRows<3>() = -T * tip_J_.topRows<3>();
+    stage_block_.topRows<3>() = -T * tip_J_at_->topRows<3>();
     if (rows_track_ == 6) {  // wrap(phi_d - RPY(theta_k+1)); d/du_j = -T E^-1 J_omega(theta_k+1) for j <= k
-      ck.segment<3>(3) = orientation_error(ws_, problem_.tip, rpy_d_.col(k), tip_J_, analytic_J_);
+      ck.segment<3>(3) = orientation_error(ws_, problem_.tip, rpy_d_.col(k), *tip_J_at_, analytic_J_);
       stage_block_.middleRows<3>(3) = -T * analytic_J_.bottomRows<3>();
     }
     // eq 3.84b: A(theta_k+1) u_k,1..b - r_k; d/du_j = T (dA/dq) u_k,1..b for j <= k, + A on u_k itself.

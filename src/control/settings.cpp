@@ -80,9 +80,6 @@ void SqpSettings::validate(const std::string& source, const std::string& key) co
     if (!objective.avoidance_offset_m.allFinite())
       throw Error({source, 0, key + ".objective.avoidance_point"}, "expected a finite offset of the avoidance point");
   }
-  if (backend == SqpBackend::NloptSlsqp && (horizon > 1 || !objective.is_thesis()))
-    throw Error({source, 0, key + ".backend"},
-                "expected backend own with a horizon or another objective: nlopt_slsqp runs the one-step eq 3.83 only");
 }
 
 }  // namespace holotrack::control

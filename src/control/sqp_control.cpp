@@ -2,22 +2,25 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <utility>
 
 #include "holotrack/control/command_guard.hpp"
-#include <utility>
 
 namespace holotrack::control {
 namespace {
 
-// rho of the elastic step with distance inequalities, (m or rad)^-2: 1 mm of tracking residual costs 0.5, far above
-// the objective's scale (|w| < 1), as QpControl::elastic_weight.
-constexpr double kElasticWeight = 1e6;
+const task::TrackingProblem& checked(const task::TrackingProblem& problem, const SqpSettings& settings) {
+  settings.validate("", "sqp");
+  return problem;
+}
 
 solvers::SqpSolverSettings own_settings(const SqpSettings& s) {
   solvers::SqpSolverSettings out;
   out.tolerance = s.tolerance;
   out.max_iterations = s.max_iterations;
   out.time_budget_us = s.time_budget_us;
+  out.initial_hessian = s.horizon_metric;
   return out;
 }
 
@@ -37,77 +40,103 @@ StepStatus step_status(const solvers::SqpResult& r, double tolerance) {
 SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings)
     : problem_(std::move(problem)),
       settings_(settings),
-      nlp_(problem_, settings_),
-      // Both backends take the distance inequalities d_k(theta + uT) >= d_s of SqpStepProblem. The own solver keeps
-      // them hard in its elastic mode, so it needs no ElasticStepProblem: when tracking and distances conflict it
-      // returns Infeasible at the point tracking as closely as the distances allow.
-      own_(problem_.dof(), nlp_.equalities(), own_settings(settings_), nlp_.inequalities()),
-      lower_(Eigen::VectorXd::Zero(problem_.dof())),
-      upper_(Eigen::VectorXd::Zero(problem_.dof())),
-      u_(Eigen::VectorXd::Zero(problem_.dof())) {
-  if (settings_.backend == SqpBackend::NloptSlsqp)
-    nlopt_ = std::make_unique<solvers::NloptSlsqp>(problem_.dof(), nlp_.equalities(), settings_.tolerance,
-                                                   20 * settings_.max_iterations, nlp_.inequalities());
-  if (nlopt_ && nlp_.inequalities() > 0) {
-    elastic_ = std::make_unique<ElasticStepProblem>(nlp_, kElasticWeight);
-    nlopt_elastic_ = std::make_unique<solvers::NloptSlsqp>(problem_.dof(), 0, settings_.tolerance, 20 * settings_.max_iterations,
-                                                           nlp_.inequalities());
+      nlp_(checked(problem_, settings_), settings_),
+      own_(nlp_.variables(), nlp_.equalities(), own_settings(settings_), nlp_.inequalities(), nlp_.rows()),
+      x_(Eigen::VectorXd::Zero(nlp_.variables())),
+      start_(Eigen::VectorXd::Zero(nlp_.variables())),
+      lower_(Eigen::VectorXd::Zero(nlp_.variables())),
+      upper_(Eigen::VectorXd::Zero(nlp_.variables())),
+      u_safe_(Eigen::VectorXd::Zero(problem_.dof())),
+      last_command_(Eigen::VectorXd::Zero(problem_.dof())) {
+  own_.set_initial_hessian(nlp_.quadratic_hessian());  // B_0 = mu I + the exact Hessian of the quadratic terms
+  if (settings_.backend == SqpBackend::NloptSlsqp) {
+    nlopt_ = std::make_unique<solvers::NloptSlsqp>(nlp_.variables(), nlp_.equalities(), settings_.tolerance,
+                                                   20 * settings_.max_iterations, nlp_.inequalities(), nlp_.rows());
+    nlopt_->set_time_budget_us(settings_.time_budget_us);
   }
-  if (nlopt_) nlopt_->set_time_budget_us(settings_.time_budget_us);  // the watchdog of both backends
-  if (nlopt_elastic_) nlopt_elastic_->set_time_budget_us(settings_.time_budget_us);
 }
 
-std::string SqpController::name() const { return settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt"; }
+std::string SqpController::name() const {
+  const std::string base = settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt";
+  return settings_.horizon > 1 ? base + "-horizon-" + std::to_string(settings_.horizon) : base;
+}
 
 void SqpController::reset() noexcept {
-  own_.reset_hessian();
+  have_plan_ = false;
   nlp_.reset();
+  own_.reset_hessian();
 }
 
-void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
-                         const Eigen::Ref<const Eigen::VectorXd>& u_prev, Command& command) noexcept {
+void SqpController::solve() noexcept {
+  own_result_ = !nlopt_;
+  if (!nlopt_) {
+    result_ = own_.solve(nlp_, lower_, upper_, x_);
+    return;
+  }
+  start_ = x_;
+  result_ = nlopt_->solve(nlp_, lower_, upper_, x_);
+  const bool stopped_infeasible = result_.status == solvers::SqpStatus::Infeasible ||
+                                  result_.status == solvers::SqpStatus::Failed ||
+                                  (result_.status == solvers::SqpStatus::MaxIterations && result_.constraint_violation > settings_.tolerance);
+  if (!stopped_infeasible) return;
+  // NLopt stopped at a point that violates the constraints (or failed): the own solver, whose elastic mode keeps the
+  // distances hard, solves the step from the same warm start (NLopt's point may already be inside a keep-out zone,
+  // which the elastic mode would only keep from getting worse). Its status is the step's.
+  x_ = start_;
+  const solvers::SqpResult repaired = own_.solve(nlp_, lower_, upper_, x_);
+  own_result_ = true;
+  const int nlopt_iterations = result_.iterations;
+  result_ = repaired;
+  result_.iterations += nlopt_iterations;
+}
+
+void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
+                         Command& command) noexcept {
   const auto start = std::chrono::steady_clock::now();
   StepInfo& info = command.info;
   info = StepInfo{};
+  const int n = problem_.dof(), N = nlp_.stages();
+  result_ = solvers::SqpResult{};
+  own_result_ = false;
   if (!theta.allFinite() || !std::isfinite(t_s)) {
     command.u.setZero();
     info.status = StepStatus::Fallback;
+    have_plan_ = false;
   } else {
-    // Warm start from the previous command (a NaN one counts as zero).
-    for (int i = 0; i < u_.size(); ++i) u_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;
-    nlp_.set_step(theta, t_s, u_, lower_, upper_);
-    result_ = nlopt_ ? nlopt_->solve(nlp_, lower_, upper_, u_) : own_.solve(nlp_, lower_, upper_, u_);
-    if (nlopt_elastic_ && result_.status != solvers::SqpStatus::Converged) {
-      // Distance inequalities: the equalities and h >= 0 cannot all hold. Track as closely as h >= 0 allows
-      // (ElasticStepProblem), from the last command; the status says the equalities were missed.
-      for (int i = 0; i < u_.size(); ++i) u_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;
-      const solvers::SqpResult relaxed = nlopt_elastic_->solve(*elastic_, lower_, upper_, u_);
-      result_.iterations += relaxed.iterations;
-      result_.constraint_violation = std::max(relaxed.constraint_violation, elastic_->last_equality_violation());
-      result_.status = relaxed.status == solvers::SqpStatus::Failed ? relaxed.status : solvers::SqpStatus::Infeasible;
-    } else if (nlopt_ && result_.status == solvers::SqpStatus::Infeasible) {
-      // NLopt stopped at an infeasible point: minimise the violation from there (elastic mode).
-      const solvers::SqpResult repaired = own_.solve(nlp_, lower_, upper_, u_);
-      result_.status = repaired.status == solvers::SqpStatus::Converged ? repaired.status : solvers::SqpStatus::Infeasible;
-      result_.constraint_violation = repaired.constraint_violation;
-      result_.iterations += repaired.iterations;
+    for (int i = 0; i < n; ++i) u_safe_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;  // a NaN command counts as 0
+    nlp_.set_step(theta, t_s, u_safe_, lower_, upper_);
+    shifted_ = have_plan_ &&
+               (u_safe_ - last_command_).lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + last_command_.lpNorm<Eigen::Infinity>());
+    if (shifted_) {
+      for (int k = 0; k + 1 < N; ++k) x_.segment(k * n, n) = x_.segment((k + 1) * n, n);
+      own_.shift_hessian(n);
+    } else {
+      for (int k = 0; k < N; ++k) x_.segment(k * n, n) = u_safe_;
+    }
+    x_ = x_.cwiseMax(lower_).cwiseMin(upper_);
+    solve();
+    if (!x_.allFinite()) {  // cannot happen with finite data; never hand it on
+      x_.setZero();
+      result_.status = solvers::SqpStatus::Failed;
     }
     info.status = step_status(result_, settings_.tolerance);
     info.iterations = result_.iterations;
-    command.u = u_;
+    command.u = x_.head(n);
+    have_plan_ = result_.status != solvers::SqpStatus::Failed;
   }
   info.guard_clipped = guard_command(problem_.robot->limits(), theta, problem_.period_s, command.u);
+  last_command_ = command.u;
   if (theta.allFinite()) {
-    const int rows = nlp_.tracking_rows();
-    if (!nlopt_ && info.status != StepStatus::Fallback && own_.constraint_values_valid() &&
-        (command.u.array() == u_.array()).all()) {
-      // The guard left the solver's result as it was: its equality values at u are the residuals (the same
-      // FK and A the problem evaluated there), no second evaluation needed.
-      const Eigen::VectorXd& c = own_.constraint_values();
-      info.tracking_residual_m = c.head(rows).lpNorm<Eigen::Infinity>();
-      info.constraint_residual = c.size() > rows ? c.tail(c.size() - rows).lpNorm<Eigen::Infinity>() : 0.0;
+    const int track = nlp_.tracking_rows(), stage = nlp_.stage_equalities();
+    if (own_result_ && info.status != StepStatus::Fallback && own_.constraint_values_valid() &&
+        (command.u.array() == x_.head(n).array()).all()) {
+      // The guard left the solver's result as it was: stage 0's equality values there are the residuals (the same
+      // FK and A the program evaluated), no second evaluation needed.
+      const auto c = own_.constraint_values().head(stage);
+      info.tracking_residual_m = c.head(track).lpNorm<Eigen::Infinity>();
+      info.constraint_residual = stage > track ? c.tail(stage - track).lpNorm<Eigen::Infinity>() : 0.0;
     } else {
-      nlp_.residuals(command.u, info.tracking_residual_m, info.constraint_residual);
+      nlp_.first_stage_residuals(command.u, info.tracking_residual_m, info.constraint_residual);
     }
   }
   info.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "holotrack/control/distance_constraints.hpp"
-#include "holotrack/control/sqp_step_problem.hpp"
+#include "holotrack/control/horizon_problem.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "support/thesis_problem.hpp"
 
@@ -79,7 +79,7 @@ TEST(DistanceConstraints, DamperSidesFollowTheFormula) {
 TEST(DistanceConstraints, SqpInequalityJacobianMatchesCentralDifferences) {
   const auto p = problem_with_obstacles();
   control::SqpSettings settings;
-  control::SqpStepProblem nlp(p, settings);
+  control::HorizonProblem nlp(p, settings);
   ASSERT_EQ(nlp.inequalities(), 6);
   std::mt19937 rng(12);
   Eigen::VectorXd lower(7), upper(7), h(6), hp(6), hm(6);

@@ -69,7 +69,7 @@ TEST(FullPose, SqpEqualityJacobianMatchesCentralDifferences) {
     const auto p = full_pose_problem(with_constraint);
     control::SqpSettings settings;
     settings.alpha = 0.9;
-    control::SqpStepProblem nlp(p, settings);
+    control::HorizonProblem nlp(p, settings);
     ASSERT_EQ(nlp.equalities(), 6 + (with_constraint ? 1 : 0));
     std::mt19937 rng(8);
     const int n = 7, m = nlp.equalities();

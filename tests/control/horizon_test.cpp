@@ -9,7 +9,7 @@
 #include <random>
 
 #include "holotrack/control/constraint_feedback.hpp"
-#include "holotrack/control/horizon_control.hpp"
+#include "holotrack/control/sqp_control.hpp"
 #include "holotrack/control/joint_limit_potential.hpp"
 #include "holotrack/control/method.hpp"
 #include "holotrack/control/orientation_reference.hpp"
@@ -67,12 +67,12 @@ TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
     if (variant == 2) {
       ASSERT_EQ(nlp.stage_equalities(), 6 + 1 + 2);
     }
-    Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows());
+    Eigen::VectorXd lower(nv), upper(nv);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> uniform(-0.4, 0.4);
     Eigen::VectorXd u_prev(7);
     for (int i = 0; i < 7; ++i) u_prev[i] = uniform(rng);
-    nlp.set_step(test::table_4_2_start(), 0.7, u_prev, lower, upper, rl, ru);
+    nlp.set_step(test::table_4_2_start(), 0.7, u_prev, lower, upper);
     Eigen::VectorXd U(nv);
     for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
     Eigen::VectorXd grad(nv), c(ne), gp(nv), cp(ne), cm(ne);
@@ -102,17 +102,17 @@ TEST(HorizonProblem, DistanceInequalitiesMatchFclAndCentralDifferences) {
   const int nv = nlp.variables(), ne = nlp.equalities(), ni = nlp.inequalities(), pairs = set.pairs();
   ASSERT_EQ(nlp.stage_inequalities(), 4);
   ASSERT_EQ(ni, 4 * 4);
-  Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows());
+  Eigen::VectorXd lower(nv), upper(nv);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> uniform(-0.4, 0.4);
   const Eigen::VectorXd u_prev = Eigen::VectorXd::Zero(7);
   const Eigen::VectorXd theta = test::table_4_2_start();
-  nlp.set_step(theta, 0.3, u_prev, lower, upper, rl, ru);
+  nlp.set_step(theta, 0.3, u_prev, lower, upper);
   Eigen::VectorXd U(nv);
   for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
   Eigen::VectorXd grad(nv), c(ne), h(ni), gp(nv), cp(ne), hp(ni), hm(ni), grad0(nv), c0(ne);
   Eigen::MatrixXd J(ne, nv), Jp(ne, nv), H(ni, nv), Hp(ni, nv), J0(ne, nv);
-  const double f = nlp.evaluate(U, grad, c, J, h, H);
+  const double f = nlp.evaluate_all(U, grad, c, J, h, H);
   const double f0 = nlp.evaluate(U, grad0, c0, J0);  // the equality part is the same with or without h
   EXPECT_EQ(f, f0);
   EXPECT_EQ((grad - grad0).lpNorm<Eigen::Infinity>(), 0.0);
@@ -147,8 +147,8 @@ TEST(HorizonProblem, DistanceInequalitiesMatchFclAndCentralDifferences) {
   for (int j = 0; j < nv; ++j) {
     Eigen::VectorXd Up = U, Um = U;
     Up[j] += step, Um[j] -= step;
-    nlp.evaluate(Up, gp, cp, Jp, hp, Hp);
-    nlp.evaluate(Um, gp, cp, Jp, hm, Hp);
+    nlp.evaluate_all(Up, gp, cp, Jp, hp, Hp);
+    nlp.evaluate_all(Um, gp, cp, Jp, hm, Hp);
     const Eigen::VectorXd dh = (hp - hm) / (2 * step);
     for (int r = 0; r < ni; ++r) {
       EXPECT_NEAR(H(r, j), dh[r], 1e-8) << "row " << r << " variable " << j;
@@ -205,98 +205,13 @@ TEST(HorizonProblem, EveryObjectiveTermHasItsExactGradient) {
   EXPECT_NEAR(relative.stage_objective(theta, u, gt, gu), -wn, 1e-12 * wn);
 }
 
-// With N = 1 the program is the one-step SQP's (eq 3.83): both solvers give the same command.
-TEST(HorizonSqp, OneStageAgreesWithTheOneStepSqp) {
-  const auto problem = test::thesis_4_5_problem();
-  auto s = horizon_settings(1, 0.5);
-  s.objective = {1.0, 0.0, 0.0, 0.0};
-  control::HorizonSqpController horizon(problem, s);
-  control::SqpController one_step(problem, s);
-  Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
-  control::Command a(7), b(7);
-  int compared = 0;
-  for (int k = 0; k < 60; ++k) {
-    horizon.step(theta, k * problem.period_s, u, a);
-    one_step.step(theta, k * problem.period_s, u, b);
-    if (a.info.status == control::StepStatus::Solved && b.info.status == control::StepStatus::Solved) {
-      // Both converge to |c| <= 1e-10 and a KKT step below 1e-7 rad/s (the horizon: or a Lagrangian gradient below 5e-9).
-      // Compared through the one-step SQP's own program (SqpStepProblem), not the horizon's: the same objective to
-      // 1e-10, never worse than the one-step solver's by more than 1e-11 (both feasible to 1e-10). Not u itself: eq 3.83 is flat along a direction of the feasible set here,
-      // |f_a - f_b| < 1e-15 measured at |u_a - u_b| up to 1.3e-4 rad/s, so u is defined only to ~1e-4 by either
-      // solver's stopping test; 1e-3 rad/s bounds that.
-      Eigen::VectorXd g(7), cc(4);
-      Eigen::MatrixXd JJ(4, 7);
-      const double fa = one_step.step_problem().evaluate(a.u, g, cc, JJ);
-      EXPECT_LT(cc.lpNorm<Eigen::Infinity>(), 1e-10);
-      const double fb = one_step.step_problem().evaluate(b.u, g, cc, JJ);
-      // measured: f_a - f_b in [-1.1e-11, 3e-12]. 1e-11: either point meets the 4 equalities to 1e-10 only, which
-      // moves f by up to |lambda|_inf |c|_1 (~1e-11 here) in either direction.
-      EXPECT_LE(fa, fb + 1e-11) << "step " << k;
-      EXPECT_NEAR(fa, fb, 1e-10) << "step " << k;
-      EXPECT_LT((a.u - b.u).lpNorm<Eigen::Infinity>(), 1e-3) << "step " << k;
-      ++compared;
-    }
-    u = b.u;
-    theta += problem.period_s * u;
-  }
-  EXPECT_GE(compared, 50);
-}
-
-// With N = 1 the stage rows are the one-step SQP's for each feature the horizon takes: the horizon's command meets
-// SqpStepProblem's equalities (its own RPY rows, remote-centre rows and feedback target, evaluated independently) to
-// the solver tolerance, on a closed loop whose measured angles carry 0.1 mrad of deterministic noise, so that the
-// constraint drifts and the feedback target differs from v_d.
-TEST(HorizonSqp, OneStageMeetsTheOneStepRowsOfEveryFeature) {
-  auto pose = every_row_problem();
-  pose.constraints.clear();
-  pose.remote_centre.reset();
-  auto rcm = every_row_problem();
-  rcm.constraints.clear();
-  rcm.position_only = true;
-  auto feedback = every_row_problem();
-  feedback.position_only = true;
-  feedback.remote_centre.reset();
-  const std::pair<const char*, task::TrackingProblem> cases[] = {{"full pose", pose}, {"remote centre", rcm}, {"feedback", feedback}};
-  for (const auto& [name, problem] : cases) {
-    SCOPED_TRACE(name);
-    auto s = horizon_settings(1, 0.5);
-    control::HorizonSqpController horizon(problem, s);
-    control::SqpController one_step(problem, s);
-    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
-    control::Command a(7), b(7);
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<double> noise(-1e-4, 1e-4);
-    const int ne = one_step.step_problem().equalities();
-    Eigen::VectorXd g(7), cc(ne);
-    Eigen::MatrixXd JJ(ne, 7);
-    int compared = 0, agree = 0;
-    for (int k = 0; k < 40; ++k) {
-      horizon.step(theta, k * problem.period_s, u, a);
-      one_step.step(theta, k * problem.period_s, u, b);
-      agree += a.info.status == b.info.status;
-      if (a.info.status == control::StepStatus::Solved) {
-        one_step.step_problem().evaluate(a.u, g, cc, JJ);
-        EXPECT_LT(cc.lpNorm<Eigen::Infinity>(), 1e-9) << "step " << k;  // both solvers stop at |c| <= 1e-10
-        ++compared;
-      }
-      u = a.u;
-      theta += problem.period_s * u;
-      for (int i = 0; i < 7; ++i) theta[i] += noise(rng);
-    }
-    // The 4.9 path asks more than the 0.5 rad/s trust box gives with the full pose or the remote centre on some
-    // steps: both solvers then report the same program infeasible (measured: 20 and 24 of 40 solved, all agreeing).
-    EXPECT_GE(compared, 15);
-    EXPECT_GE(agree, 36);
-  }
-}
-
 // The plan of a converged step meets every stage's equalities, bounds and rows (checked here from their definitions,
 // not from the solver's residuals), and u_0 is the command.
 TEST(HorizonSqp, PlanMeetsEveryStageConstraint) {
   const auto problem = test::thesis_4_5_problem();
   const int N = 8;
   auto s = horizon_settings(N, 0.1);
-  control::HorizonSqpController c(problem, s);
+  control::SqpController c(problem, s);
   Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
   control::Command cmd(7);
   const auto& limits = problem.robot->limits();
@@ -353,7 +268,7 @@ TEST(HorizonSqp, PlanMeetsEveryStageRowOfEachFeature) {
     SCOPED_TRACE(name);
     const int N = 6;
     const double T = problem.period_s, k_c = problem.constraint_gain_per_s();
-    control::HorizonSqpController c(problem, horizon_settings(N, 0.5));
+    control::SqpController c(problem, horizon_settings(N, 0.5));
     control::ConstraintDrift drift(problem);
     kinematics::Workspace ws(*problem.robot);
     Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7);
@@ -444,9 +359,13 @@ TEST(HorizonSqp, GuardsItsOutputWhateverTheInput) {
   EXPECT_TRUE(cmd.u.allFinite());
   for (int i = 0; i < 7; ++i) EXPECT_LE(std::abs(cmd.u[i]), limits.velocity_max[i] * (1 + 1e-12));
   EXPECT_LE(cmd.u[1], 0.0);
-  // The one-step NLopt backend runs eq 3.83 only: a horizon with it is refused at configuration.
+  // The NLopt backend runs the same program (rows as inequalities): its command is guarded the same way.
   m.sqp.backend = control::SqpBackend::NloptSlsqp;
-  EXPECT_THROW(control::make_controller(problem, m), Error);
+  auto nlopt = control::make_controller(problem, m);
+  nlopt->step(theta, 0.0, u_prev, cmd);
+  EXPECT_TRUE(cmd.u.allFinite());
+  for (int i = 0; i < 7; ++i) EXPECT_LE(std::abs(cmd.u[i]), limits.velocity_max[i] * (1 + 1e-12));
+  EXPECT_LE(cmd.u[1], 0.0);
 }
 
 TEST(HorizonSqp, TakesEveryRowAndObstacles) {

@@ -135,11 +135,11 @@ TEST(IndexObjectives, HorizonGradientWithEveryTermMatchesCentralDifferences) {
   s.horizon = 3;
   control::HorizonProblem nlp(problem, s);
   const int nv = nlp.variables(), ne = nlp.equalities();
-  Eigen::VectorXd lower(nv), upper(nv), rl(nlp.rows()), ru(nlp.rows()), grad(nv), c(ne), gp(nv), cp(ne);
+  Eigen::VectorXd lower(nv), upper(nv), grad(nv), c(ne), gp(nv), cp(ne);
   Eigen::MatrixXd J(ne, nv), Jp(ne, nv);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> uniform(-0.4, 0.4);
-  nlp.set_step(test::table_4_2_start(), 0.7, Eigen::VectorXd::Zero(7), lower, upper, rl, ru);
+  nlp.set_step(test::table_4_2_start(), 0.7, Eigen::VectorXd::Zero(7), lower, upper);
   Eigen::VectorXd U(nv);
   for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
   const double f = nlp.evaluate(U, grad, c, J);

@@ -37,7 +37,7 @@ std::vector<Eigen::VectorXd> closed_loop_states(control::Controller& controller,
 }
 
 void expect_derivatives_match_central_differences(const task::TrackingProblem& p) {
-  control::SqpStepProblem nlp(p, thesis_settings());
+  control::HorizonProblem nlp(p, thesis_settings());
   std::mt19937 rng(21);
   const int n = 7, m = nlp.equalities();
   Eigen::VectorXd lower(n), upper(n), grad(n), c(m), gp(n), cp(m), gm(n), cm(m);
@@ -86,7 +86,7 @@ struct Kkt {
 };
 
 Kkt kkt_at(control::SqpController& sqp, const Eigen::VectorXd& u) {
-  auto& nlp = sqp.step_problem();
+  auto& nlp = sqp.program();
   const int n = nlp.variables(), m = nlp.equalities();
   Eigen::VectorXd grad(n), c(m);
   Eigen::MatrixXd jac(m, n);
@@ -134,7 +134,7 @@ TEST(SqpController, StepsOfAClosedLoopMeetEqualitiesBoundsAndKkt) {
     // The step reports the solver's own equality values at u when the guard left u unchanged: they must be
     // what a fresh evaluation of FK and A at the returned command gives.
     double tracking_m = -1.0, constraint = -1.0;
-    sqp.step_problem().residuals(cmd.u, tracking_m, constraint);
+    sqp.program().first_stage_residuals(cmd.u, tracking_m, constraint);
     EXPECT_EQ(cmd.info.tracking_residual_m, tracking_m);
     EXPECT_EQ(cmd.info.constraint_residual, constraint);
     EXPECT_TRUE(((cmd.u - sqp.last_lower()).array() >= -1e-12).all());

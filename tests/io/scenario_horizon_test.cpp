@@ -51,8 +51,6 @@ TEST(ScenarioHorizon, RefusesBadValues) {
                "objective: 3", "mapping");
   expect_error("metric 0", replace(b, kAlpha, kAlpha + "    horizon_metric: 0\n"), "methods.sqp.horizon_metric",
                "horizon_metric: 0", "metric > 0");
-  expect_error("nlopt with a horizon", replace(b, kAlpha, kAlpha + "    horizon: 5\n    backend: nlopt_slsqp\n"),
-               "methods.sqp.backend", "backend: nlopt_slsqp", "nlopt_slsqp runs the one-step eq 3.83 only");
 }
 
 }  // namespace

@@ -150,8 +150,9 @@ TEST(ObstacleExample, HorizonSqpKeepsTheDistanceAtEveryStage) {
   const analysis::Metrics m_one = analysis::compute_metrics(run_qp(one));
   for (const int N : {5, 10}) {
     SCOPED_TRACE(N);
+    // horizon_metric 0.01 as in the example's block (examples/obstacle.yaml says why).
     const io::Scenario s = io::load_scenario(
-        kExample, {{"methods", "[{name: h, type: sqp, horizon: " + std::to_string(N) + ", " + settings + "}]"}});
+        kExample, {{"methods", "[{name: h, type: sqp, horizon: " + std::to_string(N) + ", horizon_metric: 0.01, " + settings + "}]"}});
     ASSERT_EQ(s.methods.front().sqp.horizon, N);
     const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
     expect_keeps_the_distance(N == 5 ? "sqp horizon 5, reference one step" : "sqp horizon 10, reference one step", s, m, m_one);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "holotrack/control/sqp_step_problem.hpp"
+#include "holotrack/control/horizon_problem.hpp"
 #include "holotrack/solvers/finite_difference_problem.hpp"
 #include "holotrack/solvers/nlopt_slsqp.hpp"
 #include "holotrack/solvers/sqp.hpp"
@@ -63,7 +63,7 @@ control::SqpSettings thesis_settings() {
 
 TEST(FiniteDifferenceProblem, MatchesTheExactDerivativesOfTheSqpStepProblem) {
   const auto p = test::thesis_4_5_problem();
-  control::SqpStepProblem nlp(p, thesis_settings());
+  control::HorizonProblem nlp(p, thesis_settings());
   solvers::FiniteDifferenceProblem fd(nlp);
   std::mt19937 rng(5);
   const int n = 7, m = nlp.equalities();
@@ -88,7 +88,7 @@ TEST(FiniteDifferenceProblem, MatchesTheExactDerivativesOfTheSqpStepProblem) {
 
 TEST(FiniteDifferenceProblem, BothBackendsReachTheExactDerivativeSolution) {
   const auto p = test::thesis_4_5_problem();
-  control::SqpStepProblem nlp(p, thesis_settings());
+  control::HorizonProblem nlp(p, thesis_settings());
   solvers::FiniteDifferenceProblem fd(nlp);
   const int n = 7, m = nlp.equalities();
   Eigen::VectorXd lower(n), upper(n);

@@ -1,6 +1,6 @@
-// holotrack's own SQP on a closed-form moving problem: warm, extrapolated calls along a path reach the same
-// answers as a fresh solver at every point (KKT checked independently), in fewer iterations; a budget-limited
-// call returns the best point it evaluated.
+// holotrack's own SQP on a closed-form moving problem: warm calls along a path (the quasi-Newton model kept between
+// calls) reach the same answers as a fresh solver at every point (KKT checked independently), in fewer iterations
+// than a solver whose model is reset before each call; a budget-limited call returns the best point it evaluated.
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
@@ -49,12 +49,11 @@ double kkt_residual(MovingProblem& p, const Eigen::VectorXd& x) {
   return std::max((J.transpose() * lambda - g).lpNorm<Eigen::Infinity>(), c.lpNorm<Eigen::Infinity>());
 }
 
-TEST(SqpSolver, ExtrapolatedWarmCallsMatchFreshSolvesInFewerIterations) {
+TEST(SqpSolver, WarmCallsMatchFreshSolvesInFewerIterations) {
   const Eigen::VectorXd lower = Eigen::VectorXd::Constant(5, -3.0), upper = Eigen::VectorXd::Constant(5, 3.0);
-  solvers::SqpSolverSettings with, without;
-  with.tolerance = without.tolerance = 1e-10;
-  without.extrapolate_start = false;
-  solvers::SqpSolver warm(5, 2, with), plain(5, 2, without);
+  solvers::SqpSolverSettings without;
+  without.tolerance = 1e-10;
+  solvers::SqpSolver warm(5, 2, without), plain(5, 2, without);
   MovingProblem p;
   Eigen::VectorXd x_warm = Eigen::VectorXd::Constant(5, 0.5), x_plain = x_warm;
   long iterations_warm = 0, iterations_plain = 0;
@@ -62,6 +61,7 @@ TEST(SqpSolver, ExtrapolatedWarmCallsMatchFreshSolvesInFewerIterations) {
   for (int k = 0; k < steps; ++k) {
     p.t = 0.02 * k;
     const auto rw = warm.solve(p, lower, upper, x_warm);
+    plain.reset_hessian();  // the same start, without the model learnt on the calls before
     const auto rp = plain.solve(p, lower, upper, x_plain);
     ASSERT_EQ(rw.status, solvers::SqpStatus::Converged) << "k = " << k;
     ASSERT_EQ(rp.status, solvers::SqpStatus::Converged) << "k = " << k;
@@ -70,9 +70,10 @@ TEST(SqpSolver, ExtrapolatedWarmCallsMatchFreshSolvesInFewerIterations) {
     solvers::SqpSolver fresh(5, 2, without);
     Eigen::VectorXd x_fresh = x_plain;
     ASSERT_EQ(fresh.solve(p, lower, upper, x_fresh).status, solvers::SqpStatus::Converged);
-    // The same isolated KKT point: the step tolerance 1e-10 over curvatures of order 1 leaves ~1e-9 between them.
-    EXPECT_LT((x_warm - x_fresh).lpNorm<Eigen::Infinity>(), 1e-8) << "k = " << k;
-    EXPECT_LT(kkt_residual(p, x_warm), 1e-8) << "k = " << k;
+    // The same isolated KKT point: each stops within a QP step of 1e3 tolerance = 1e-7 (or a Lagrangian gradient of
+    // 50 tolerance) of it, over curvatures of order 1, so they differ by a few 1e-7 at most.
+    EXPECT_LT((x_warm - x_fresh).lpNorm<Eigen::Infinity>(), 1e-6) << "k = " << k;
+    EXPECT_LT(kkt_residual(p, x_warm), 1e-6) << "k = " << k;
     // The equality values the solver hands back are the problem's at the returned x, bit for bit.
     ASSERT_TRUE(warm.constraint_values_valid());
     Eigen::VectorXd g(5), c(2);
@@ -80,8 +81,8 @@ TEST(SqpSolver, ExtrapolatedWarmCallsMatchFreshSolvesInFewerIterations) {
     p.evaluate(x_warm, g, c, J);
     EXPECT_EQ(warm.constraint_values(), c) << "k = " << k;
   }
-  std::cout << "[ measured ] iterations per call: " << double(iterations_warm) / (steps - 3) << " extrapolated, "
-            << double(iterations_plain) / (steps - 3) << " from the last result\n";
+  std::cout << "[ measured ] iterations per call: " << double(iterations_warm) / (steps - 3) << " warm, "
+            << double(iterations_plain) / (steps - 3) << " with the model reset\n";
   EXPECT_LT(iterations_warm, iterations_plain);
 }
 

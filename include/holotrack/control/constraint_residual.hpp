@@ -1,6 +1,6 @@
 #pragma once
-// The residual of the SQPs' constraint rows at the end of a period (eq 3.84b and the remote centre), shared by the
-// one-step program (SqpStepProblem::residuals) and the horizon's first stage (HorizonProblem::first_stage_residuals).
+// The residual of the SQP program's constraint rows at the end of the first period (eq 3.84b and the remote centre),
+// for HorizonProblem::first_stage_residuals.
 #include <Eigen/Core>
 #include <optional>
 #include <vector>

@@ -1,7 +1,8 @@
 #pragma once
-// The nonlinear program of the receding-horizon SQP: N stages of the thesis' one-step problem (eqs 3.83-3.85),
-// condensed into the commands U = [u_0; ...; u_N-1] (the angles theta_k+1 = theta + T (u_0 + ... + u_k) are
-// eliminated, not kept as variables):
+// The nonlinear program of the SQP method, the one program of every SQP block (control/sqp_control.hpp): N >= 1
+// stages of the thesis' one-step problem (eqs 3.83-3.85), condensed into the commands U = [u_0; ...; u_N-1] (the
+// angles theta_k+1 = theta + T (u_0 + ... + u_k) are eliminated, not kept as variables). With N = 1 (the default)
+// it is eq 3.83-3.85 exactly, with no linear rows:
 //   min  sum_k  f(theta_k+1, u_k)                       f: the weighted objective terms (SqpObjectiveWeights)
 //               + w_s |u_k - u_k-1|^2                   (u_-1 = u_prev; the optional smoothing weight)
 //   s.t. p_d(t + (k+1)T) - FK(theta_k+1) = 0                      eq 3.84a at every stage
@@ -14,10 +15,10 @@
 //        theta^- <= theta_N + (T v_max / (2 epsilon)) u_N-1 <= theta^+  (N > 1)      terminal braking rows
 // The terminal rows keep the horizon recursively feasible: from u_N-1 the trust box brakes a joint within
 // T u^2 / (2 epsilon) <= (T v_max / (2 epsilon)) |u|, so the plan never ends where the next one must break a limit.
-// The stage rows are the one-step SQP's (SqpStepProblem) in the same order: tracking (3, or 6 with the RPY rows),
-// constraints, remote centre. Constraint feedback: r_k = v_d(t_k+1) without it (k_c = 0); with it, the reference of
-// the constrained point keeps moving with v_d over the horizon and each stage feeds back the drift predicted at its
-// start, as the one-step SQP does at stage 0 (ConstraintDrift::end_of_period_target):
+// The stage rows, in order: tracking (3, or 6 with the RPY rows), constraints, remote centre. Constraint feedback
+// (constraint_feedback.hpp) is imposed where the SQP imposes the constraint, at the end of each period: r_k =
+// v_d(t_k+1) without it (k_c = 0); with it, the reference of the constrained point keeps moving with v_d over the
+// horizon and each stage feeds back the drift predicted at its start (ConstraintDrift::end_of_period_target):
 //   r_k = (v_d(t_k+1) + k_c int_t_k^t_k+1 v_d + clip(k_c delta_k)) / (1 + k_c T),
 //   delta_0 = the measured drift,  delta_k+1 = delta_k + int_t_k^t_k+1 v_d - T r_k
 // (the drift of the plan once the stages before k meet their rows, so r_k is data and the rows' Jacobian is that
@@ -25,8 +26,11 @@
 // The equality Jacobian is lower block-triangular: block (k, j <= k) is
 // [-T J_v; -T E^-1 J_omega; T (dA/dq) u_k; T J_rcm] at theta_k+1 (+ [0; 0; A; 0] on the diagonal), i.e. one forward
 // kinematics, Jacobian and index gradient per stage fill all of it; the objective gradient is a suffix sum over the
-// stages. The rows are constant (built once). The objective's indexes use the position rows of the tip task (S = [I 0])
-// also for a full pose.
+// stages. The rows are constant (built once).
+// Which rows of the tip's Jacobian the objective sees (one rule at every N): eq 3.83's w_b and w_r, and -w of the tip
+// without constraints, use the task's rows S (3 position rows, or 6 for a full pose), as KC and QP do; the named
+// terms of SqpObjectiveWeights (tip_manipulability, relative_manipulability and the other indexes) are defined at
+// the tip's position rows S = [I 0] whatever the task.
 // Enforced obstacles (docs/obstacles.md) add the inequalities of the one-step SQP at every stage,
 //   h_k,i = d_i(theta_k+1) - d_s >= 0        for every stage k and (body, obstacle) pair i,
 // with block (k, j <= k) of their Jacobian T grad_theta d_i(theta_k+1) (DistanceConstraints), from the same forward
@@ -44,44 +48,54 @@
 #include "holotrack/kinematics/workspace.hpp"
 #include "holotrack/manipulability/constrained.hpp"
 #include "holotrack/manipulability/gram_volume.hpp"
+#include "holotrack/solvers/smooth_problem.hpp"
 #include "holotrack/task/problem.hpp"
 
 namespace holotrack::control {
 
-class HorizonProblem {
+class HorizonProblem final : public solvers::SmoothProblem {
  public:
   // problem must outlive this object.
   HorizonProblem(const task::TrackingProblem& problem, const SqpSettings& settings);
 
   int stages() const { return N_; }
   int dof() const { return n_; }
-  int variables() const { return N_ * n_; }
+  int variables() const override { return N_ * n_; }
   int stage_equalities() const { return rows_track_ + rows_constraints_ + rows_rcm_; }
   int tracking_rows() const { return rows_track_; }  // 3, or 6 with the full pose
-  int equalities() const { return N_ * stage_equalities(); }
+  int equalities() const override { return N_ * stage_equalities(); }
   // Trust rows (k = 1..N-1), joint-limit rows (k = 1..N-1), then the terminal braking rows (N > 1 only).
   int rows() const { return N_ > 1 ? (2 * N_ - 1) * n_ : 0; }
   int trust_rows() const { return (N_ - 1) * n_; }
   // Distance inequalities h >= 0 (header): pairs per stage, N times that in all (0 without enforced obstacles).
   int stage_inequalities() const { return distances_.pairs(); }
-  int inequalities() const { return N_ * distances_.pairs(); }
+  int inequalities() const override { return N_ * distances_.pairs(); }
 
-  // Fixes theta, t and u_prev; writes the bounds on U (variables()) and the sides of the rows (rows()).
+  // Fixes theta, t and u_prev; writes the bounds on U (variables()) and the sides of the rows (row_lower/upper()).
+  // Stage 0's bounds are eqs 3.84c-d and the trust box |u_0 - u_prev| <= epsilon; where they do not meet, the
+  // physical box wins and u_0 is held at its point nearest the trust box.
   void set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev,
-                Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper, Eigen::Ref<Eigen::VectorXd> row_lower,
-                Eigen::Ref<Eigen::VectorXd> row_upper);
-  // The constant row matrix (rows() x variables()): u_k - u_k-1 and T (u_0 + ... + u_k), k = 1..N-1.
+                Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper);
+  // The constant row matrix (rows() x variables()): u_k - u_k-1 and T (u_0 + ... + u_k), k = 1..N-1, then the
+  // terminal braking rows; the trust rows may be dropped (SmoothProblem::linear_rows).
   const Eigen::MatrixXd& row_matrix() const { return rows_; }
+  const Eigen::VectorXd& row_lower() const { return row_lower_; }
+  const Eigen::VectorXd& row_upper() const { return row_upper_; }
+  solvers::LinearRows linear_rows() const override { return {&rows_, &row_lower_, &row_upper_, trust_rows()}; }
   // The exact (constant) Hessian of the quadratic terms: 2 w_v I + 2 w_s D'D (variables() square).
   const Eigen::MatrixXd& quadratic_hessian() const { return quadratic_hessian_; }
+  void add_constant_hessian(Eigen::Ref<Eigen::MatrixXd> B) const override { B += quadratic_hessian_; }
 
   // F(U); fills grad (variables()), c (equalities()) and the Jacobian (equalities() x variables()). No allocation.
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
-                  Eigen::Ref<Eigen::MatrixXd> jacobian);
+                  Eigen::Ref<Eigen::MatrixXd> jacobian) override;
   // The same, and the distance inequalities h (inequalities(), stage-major: h[k * pairs + i]) with their Jacobian
   // (inequalities() x variables()) from the same stage kinematics. No allocation.
-  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
-                  Eigen::Ref<Eigen::MatrixXd> jacobian, Eigen::Ref<Eigen::VectorXd> h, Eigen::Ref<Eigen::MatrixXd> h_jacobian);
+  double evaluate_all(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
+                      Eigen::Ref<Eigen::MatrixXd> jacobian, Eigen::Ref<Eigen::VectorXd> h,
+                      Eigen::Ref<Eigen::MatrixXd> h_jacobian) override;
+  void evaluate_inequalities(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> h,
+                             Eigen::Ref<Eigen::MatrixXd> h_jacobian) override;
   // A new run: the drift reference restarts and a held orientation is latched again at the next set_step.
   void reset() {
     drift_.reset();
@@ -99,7 +113,8 @@ class HorizonProblem {
                          Eigen::Ref<Eigen::VectorXd> grad_theta, Eigen::Ref<Eigen::VectorXd> grad_u);
 
  private:
-  // Kinematics at theta_next into ws_ and constrained_ (with index gradients when the objective needs them).
+  // Kinematics at theta_next into ws_ and constrained_ (with index gradients when the objective needs them); the
+  // tip's Jacobian there into *tip_J_at_ (the first constraint's when it has computed it).
   void stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& theta_next, bool gradients);
   double objective_terms(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad_theta,
                          Eigen::Ref<Eigen::VectorXd> grad_u);
@@ -111,8 +126,10 @@ class HorizonProblem {
   double chain_length_m_;  // l_w of the relative index
   kinematics::Workspace ws_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;
-  manipulability::GramVolume tip_volume_;
+  manipulability::GramVolume tip_volume_;     // the position rows (named terms; eq 3.83's without constraints when 3)
+  manipulability::GramVolume thesis_volume_;  // the task's 6 rows: eq 3.83's -w of the tip for a full pose
   kinematics::Matrix6X tip_J_;
+  const kinematics::Matrix6X* tip_J_at_ = nullptr;
   IndexObjectives index_objectives_;  // the manipulability-index terms (index_objectives.hpp)
   Eigen::MatrixXd rows_, quadratic_hessian_;
   Eigen::MatrixXd pd_m_;   // 3 x N: p_d(t + (k+1)T)
@@ -127,8 +144,11 @@ class HorizonProblem {
   Eigen::VectorXd theta_, u_prev_, theta_next_, grad_theta_, grad_u_, suffix_, residual_, work_n_;
   Eigen::MatrixXd stage_block_, rows_derivative_;
   DistanceConstraints distances_;  // the enforced (body, obstacle) pairs, none without enforced obstacles
+  Eigen::VectorXd row_lower_, row_upper_;
   Eigen::VectorXd no_h_;           // size 0: evaluate() without the inequalities
   Eigen::MatrixXd no_h_jacobian_;
+  Eigen::VectorXd scratch_grad_, scratch_c_;  // evaluate_inequalities() alone
+  Eigen::MatrixXd scratch_jacobian_;
 };
 
 }  // namespace holotrack::control

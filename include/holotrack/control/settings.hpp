@@ -75,7 +75,7 @@ struct SqpSettings {
   SqpBackend backend = SqpBackend::Own;
   SqpHessian hessian = SqpHessian::Bfgs;
   int horizon = 1;                   // N periods planned ahead (receding horizon, first command applied); 1 = eq 3.83
-  double horizon_metric = 1e-3;      // mu of the horizon SQP's starting Hessian mu I (+ the exact quadratic terms)
+  double horizon_metric = 1.0;       // mu of the SQP's starting Hessian mu I (+ the exact quadratic terms), every N
   SqpObjectiveWeights objective;
   void validate(const std::string& source, const std::string& key) const;
 };

@@ -1,16 +1,20 @@
 #pragma once
-// The SQP method (thesis 3.3.5, Algorithm 13) with two interchangeable backends: holotrack's own SQP
-// (allocation-free, warm-started) and NLopt's SLSQP (the thesis' algorithm, as a reference).
-// When the equalities cannot be met in one period the step reports Infeasible and returns the command
-// that minimises their violation within the bounds (elastic mode), so the loop keeps its feedback.
-// With obstacles both backends keep d_k(theta + uT) >= d_s hard, the elastic mode included: the command then tracks
-// as closely as the distances allow.
+// The SQP method (thesis 3.3.5, Algorithm 13), one controller for every horizon: each period it solves the N-stage
+// program of HorizonProblem (N = 1: the thesis' eqs 3.83-3.85) and applies the first command u_0. Two
+// interchangeable backends run the same program: holotrack's own SQP (solvers::SqpSolver: allocation-free, its
+// quasi-Newton model kept and shifted from step to step) and NLopt's SLSQP (the thesis' algorithm, as a reference;
+// it allocates). Both are warm-started from the previous plan shifted by one stage (its last stage repeated) when
+// the command applied is the one this controller returned, otherwise from u_prev at every stage.
+// When the equalities cannot be met in one period the step reports Infeasible and returns the command that
+// minimises their violation within the bounds (the own solver's elastic mode; the NLopt backend hands a step it
+// could not solve to the own solver, from the same warm start), so the loop keeps its feedback. With obstacles the
+// distances d_k >= d_s stay hard, the elastic mode included: the command then tracks as closely as they allow.
+#include <Eigen/Core>
 #include <memory>
 
 #include "holotrack/control/controller.hpp"
+#include "holotrack/control/horizon_problem.hpp"
 #include "holotrack/control/settings.hpp"
-#include "holotrack/control/elastic_step_problem.hpp"
-#include "holotrack/control/sqp_step_problem.hpp"
 #include "holotrack/solvers/nlopt_slsqp.hpp"
 #include "holotrack/solvers/sqp.hpp"
 
@@ -18,7 +22,7 @@ namespace holotrack::control {
 
 class SqpController final : public Controller {
  public:
-  // Position-only or full pose (3 or 6 tracking equalities at the end of the period, sqp_step_problem.hpp).
+  // Throws holotrack::Error when the settings are invalid.
   SqpController(task::TrackingProblem problem, SqpSettings settings);
 
   std::string name() const override;
@@ -28,21 +32,24 @@ class SqpController final : public Controller {
 
   // Of the last step, for tests and logs.
   const solvers::SqpResult& last_result() const { return result_; }
+  const Eigen::VectorXd& plan() const { return x_; }  // U = [u_0; ...; u_N-1]
   const Eigen::VectorXd& last_lower() const { return lower_; }
   const Eigen::VectorXd& last_upper() const { return upper_; }
+  bool shifted_start() const { return shifted_; }  // the last step started from the shifted plan
   const Eigen::VectorXd& multipliers() const { return own_.multipliers(); }  // own backend
   const Eigen::VectorXd& bound_multipliers() const { return own_.bound_multipliers(); }
-  SqpStepProblem& step_problem() { return nlp_; }
+  HorizonProblem& program() { return nlp_; }
 
  private:
+  void solve() noexcept;  // x_ from the warm start, by the configured backend
+
   task::TrackingProblem problem_;
   SqpSettings settings_;
-  SqpStepProblem nlp_;
+  HorizonProblem nlp_;
   solvers::SqpSolver own_;
   std::unique_ptr<solvers::NloptSlsqp> nlopt_;
-  std::unique_ptr<ElasticStepProblem> elastic_;           // with distance inequalities (NLopt backend) only
-  std::unique_ptr<solvers::NloptSlsqp> nlopt_elastic_;
-  Eigen::VectorXd lower_, upper_, u_;
+  Eigen::VectorXd x_, start_, lower_, upper_, u_safe_, last_command_;
+  bool have_plan_ = false, shifted_ = false, own_result_ = false;
   solvers::SqpResult result_;
 };
 

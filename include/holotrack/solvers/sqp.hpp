@@ -1,46 +1,47 @@
 #pragma once
-// holotrack's own SQP for small dense problems (thesis 3.3.1 d and 3.3.3): QP subproblems on DenseQp,
-// a damped-BFGS Hessian of the Lagrangian (kept between calls: the control loop's problems change
-// little from one period to the next), the l1 merit function with the multiplier-driven penalty
-// update of eqs 3.68-3.69 and a backtracking line search, an elastic (least-squares) mode when the
-// linearised equalities cannot be met inside the bounds, bounded iterations and a wall-clock budget.
-//
-// Inequalities h(x) >= 0 (SmoothProblem::inequalities, p rows fixed at construction) are linearised as rows
-// h + H d >= 0 of the QP subproblem, enter the Lagrangian (grad f = J' lambda + H' mu + lambda_b, mu >= 0), the l1
-// merit (penalty pi_i max(0, -h_i), pi from mu as for eqs 3.68-3.69) and the second-order correction. They are hard,
-// like the bounds: the elastic mode relaxes the equalities only and keeps every linearised inequality from getting
-// worse (h + H d >= min(h, 0)), pulling the violated ones back by 0.5 rho (h_i + H_i d)^2; the best point ranks the
-// inequality violation before the equality violation. So a problem whose equalities cannot be met returns the point
-// that meets them as closely as h >= 0 allows (Infeasible), and one whose inequalities cannot be met the point that
-// violates them least (Infeasible).
+// holotrack's SQP for small dense programs (thesis 3.3.1 d and 3.3.3), the one solver of every SQP block at every
+// horizon (control/sqp_control.hpp; docs/methods.md, "The SQP solver", gives the measurements behind each rule):
+// - QP subproblems (eq 3.37) on DenseQp with the problem's equalities, its inequalities h(x) >= 0 linearised as rows
+//   h + H d >= 0, its constant linear rows (SmoothProblem::linear_rows) and the bounds;
+// - a damped-BFGS model B of the Lagrangian's Hessian, started from mu I + the exact Hessian of the problem's
+//   quadratic terms, kept between calls (a control loop's programs change little from one period to the next) and
+//   shifted by one block when the caller shifts its plan (shift_hessian); the QP takes B through a lower-triangular
+//   inverse factor F (F' B F = I) kept by its O(n^2) BFGS update (LowerInverseFactor);
+// - an elastic mode when the linearised equalities cannot be met within the bounds, rows and inequalities: they
+//   move into the QP's objective as 0.5 rho |J d + c|^2. The inequalities stay hard; where even they cannot be met
+//   they may only not get worse (h + H d >= min(h, 0)) and the violated ones are pulled back by
+//   0.5 rho_h (h_i + H_i d)^2, rho_h = 1e3 rho. Where the rows cannot be met either, the droppable ones go;
+// - the l1 merit f + sum nu_i |c_i| + sum sigma_i viol_i(R x) + sum pi_i max(0, -h_i) with the per-row penalty
+//   update of eqs 3.68-3.69 (in elastic mode f + rho/2 |c|^2 in place of the equality terms, the elastic QP's own
+//   objective), a backtracking line search with safeguarded quadratic interpolation and a second-order correction;
+// - one stopping test: a QP step |d|_inf <= 1e3 tolerance at a point meeting c and h to the tolerance, or a full
+//   step to such a point whose Lagrangian gradient (with the QP's multipliers) is below 50 tolerance;
+// - one best-point rule: when the iterations or the time run out, the best point evaluated (trial points
+//   included): the lower inequality violation first, then the lower equality violation (both floored at the
+//   tolerance), then the lower objective.
 #include <Eigen/Core>
 
 #include "holotrack/solvers/dense_qp.hpp"
+#include "holotrack/solvers/lower_inverse_factor.hpp"
 #include "holotrack/solvers/smooth_problem.hpp"
 
 namespace holotrack::solvers {
 
 enum class SqpStatus {
-  Converged,      // |c| <= tolerance, h >= -tolerance and the step (KKT) below tolerance
+  Converged,      // |c| <= tolerance, h >= -tolerance and the stopping test met
   Infeasible,     // the equalities (or inequalities) could not be met: x minimises their violation (elastic mode)
-  // x is the best point evaluated: the lower inequality violation max(0, -h) first (all within tolerance tie), then
-  // feasible (|c| <= tolerance) first, then the lower objective, else the lower |c|
-  MaxIterations,
+  MaxIterations,  // x is the best point evaluated (header)
   TimeLimit,      // likewise, budget exhausted
-  Failed,         // a QP subproblem failed (non-convex or invalid data): x is the start point
+  Failed,         // a QP subproblem failed or an evaluation was not finite: x is the start point
 };
 const char* to_string(SqpStatus status) noexcept;
 
 struct SqpSolverSettings {
-  double tolerance = 1e-10;       // on |c|_inf and on the step |dx|_inf
+  double tolerance = 1e-10;       // on |c|_inf and max(0, -h); the step and dual tests scale with it (header)
   int max_iterations = 100;
   double time_budget_us = 0.0;    // 0: none
   double elastic_weight = 1e6;    // rho of the elastic QP, 0.5 rho |J d + c|^2
-  double initial_hessian = 1.0;   // B_0 = initial_hessian * I on the first call (and after reset)
-  // When a call starts where the previous one ended (x on entry equals its result to 1e-8 relative, as in a
-  // control loop warm-started from the last command), start instead from the quadratic extrapolation
-  // 3 x_1 - 3 x_2 + x_3 of the last results (linear after two contiguous calls), clipped into the bounds.
-  bool extrapolate_start = true;
+  double initial_hessian = 1.0;   // mu of B_0 = mu I + the problem's constant Hessian
   bool qp_warm_start = true;      // DenseQpSettings::warm_start of the QP subproblems (previous active set)
 };
 
@@ -52,69 +53,83 @@ struct SqpResult {
   int corrections = 0;                // second-order corrections tried
   double objective = 0.0;
   double constraint_violation = 0.0;  // max(|c(x)|_inf, max_i -h_i(x), 0)
-  double stationarity = 0.0;          // |grad f - J' lambda - H' mu - lambda_bounds|_inf at the last QP
-  bool elastic = false;
+  double stationarity = 0.0;          // |B d|_inf = |grad f - J' lambda - A' mu|_inf at the last QP
+  double last_step = 0.0;             // |d|_inf of the last QP step
+  bool elastic = false;               // the elastic mode was used
+  bool rows_dropped = false;          // the droppable rows were dropped at some iteration
 };
 
 class SqpSolver {
  public:
-  // inequalities: p, the rows of h the problems will have (0: the problems' inequalities are ignored).
-  SqpSolver(int variables, int equalities, SqpSolverSettings settings = {}, int inequalities = 0);
+  // The sizes of the problems it will solve: variables, equalities, inequalities h >= 0 and constant rows.
+  SqpSolver(int variables, int equalities, SqpSolverSettings settings = {}, int inequalities = 0, int rows = 0);
 
-  // x holds the start on entry (clipped into the bounds) and the result on exit. No allocation.
-  // Failed without iterating when the solver takes inequalities and problem.inequalities() differs from their count.
+  // x holds the start on entry (clipped into the bounds) and the result on exit. No allocation, no throw.
+  // Failed without iterating when the problem's sizes differ from the solver's.
   SqpResult solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
                   const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept;
 
-  // Forgets the quasi-Newton model and the start history (a new run).
+  // B_0 = mu I + constant (n x n, symmetric positive semidefinite); B is reset to it. Allocates nothing.
+  void set_initial_hessian(const Eigen::Ref<const Eigen::MatrixXd>& constant);
+  // Forgets the quasi-Newton model (a new run).
   void reset_hessian() noexcept;
+  // The caller's plan moved one block of `block` variables on: block (k, j) of B <- block (k+1, j+1); the last
+  // block keeps its diagonal and loses its coupling.
+  void shift_hessian(int block) noexcept;
+
   SqpSolverSettings& settings() noexcept { return settings_; }
-  // Multipliers of the last QP subproblem (DenseQp's sign convention): grad f = J' lambda + H' mu + lambda_b,
-  // mu >= 0 on an active inequality.
+  // Multipliers of the last QP subproblem (DenseQp's sign convention): grad f = J' lambda + R' sigma + H' mu + lambda_b.
   const Eigen::VectorXd& multipliers() const { return lambda_; }
   const Eigen::VectorXd& inequality_multipliers() const { return mu_; }
   const Eigen::VectorXd& bound_multipliers() const { return lambda_bounds_; }
   const Eigen::MatrixXd& hessian() const { return B_; }
-  // c(x) at the x returned by the last solve, as the problem evaluated it (any status but Failed): a caller that
-  // needs the equality residuals of the result can read them here instead of evaluating the problem again.
+  // c(x) at the x returned by the last solve, as the problem evaluated it (any status but Failed).
   const Eigen::VectorXd& constraint_values() const { return c_result_; }
   bool constraint_values_valid() const { return c_result_valid_; }
 
+  // Stopping-test ratios (header): the step test |d|_inf <= step_ratio tolerance (1e-7 rad/s at 1e-10) and the
+  // dual test |grad L|_inf <= dual_ratio tolerance after a full step.
+  static constexpr double step_ratio = 1e3;
+  static constexpr double dual_ratio = 50.0;
+
  private:
-  bool second_order_correction(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
-                               const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& x);
-  // Bs_ready: Bs_ already holds B * step (saves a product).
-  void bfgs_update(const Eigen::VectorXd& step, const Eigen::VectorXd& grad_lagrangian_change, bool Bs_ready = false);
+  double evaluate(SmoothProblem& problem, const Eigen::VectorXd& x, Eigen::VectorXd& grad, Eigen::VectorXd& c,
+                  Eigen::MatrixXd& jac, Eigen::VectorXd& h, Eigen::MatrixXd& hjac);
+  bool finite(double f, const Eigen::VectorXd& grad, const Eigen::VectorXd& c, const Eigen::MatrixXd& jac,
+              const Eigen::VectorXd& h, const Eigen::MatrixXd& hjac) const;
+  double inequality_violation(const Eigen::VectorXd& h) const;  // max(0, -min h)
+  double row_violation(const Eigen::VectorXd& row_x) const;     // sum sigma_i viol_i of the merit's rows at R x
+  void penalty_update();
+  double merit(double f, const Eigen::VectorXd& c, const Eigen::VectorXd& h, const Eigen::VectorXd& x);
+  // The QP subproblem at x_ and its fallbacks (header), d into d_; false when every form failed.
+  bool qp_step();
+  const Eigen::MatrixXd& qp_rows() const;  // the QP's rows: R, then H(x) with inequalities
+  bool solve_elastic();
+  bool relax_inequalities();
+  bool second_order_correction();
+  void lagrangian_change();  // y_ = grad L(x_trial_) - grad L(x_) with lambda_, mu_
+  void bfgs_update();                    // from s_, y_ and Bs_ = B s_ (Powell-damped)
+  SqpResult finish(SqpStatus status, double f, Eigen::Ref<Eigen::VectorXd> x);
+  void keep_best(const Eigen::VectorXd& x, const Eigen::VectorXd& c, double f, const Eigen::VectorXd& h);
 
-  bool refactor() noexcept;  // F_ from a Cholesky factorisation of B + delta I; false when not positive definite
-  void predict_start(const Eigen::Ref<const Eigen::VectorXd>& lower, const Eigen::Ref<const Eigen::VectorXd>& upper,
-                     Eigen::Ref<Eigen::VectorXd> x);
-
-  int n_, m_, p_;
+  int n_, m_, p_, r_;
   SqpSolverSettings settings_;
-  DenseQp qp_, soc_qp_;  // the correction has its own QP, so neither disturbs the other's active-set warm start
-  Eigen::MatrixXd B_, H_qp_, H_elastic_, jac_, jac_trial_, empty_rows_;
-  Eigen::VectorXd grad_, grad_trial_, c_, c_trial_, x_trial_, d_, d_lower_, d_upper_, g_elastic_, neg_c_;
-  Eigen::VectorXd lambda_, lambda_bounds_, best_x_, jd_, grad_lag_, grad_lag_trial_, y_, Bs_, empty_vec_;
-  Eigen::VectorXd best_c_, c_result_;  // c at best_x_; c at the returned x
-  bool c_result_valid_ = false;
-  Eigen::VectorXd penalties_;   // nu_i of the l1 merit f + sum nu_i |c_i|
-  // Inequalities: h and its Jacobian at x and at the trial point, the QP rows' lower sides, +inf upper sides,
-  // mu, the merit's penalties pi_i and H d.
-  Eigen::VectorXd h_, h_trial_, row_lower_, row_upper_, mu_, ineq_penalties_, hd_;
-  Eigen::MatrixXd hjac_, hjac_trial_;
-  bool hessian_fresh_ = true;   // B is still B_0: scale it on the first update
-  Eigen::MatrixXd identity_;
-  Eigen::VectorXd soc_zero_, soc_step_, soc_bounds_lower_, soc_bounds_upper_;
-  // F with F' (B + delta I) F = I, the QP's inverse factor: refactorised every max(8, n) BFGS updates and kept
-  // in between by the product-form update of the BFGS formula (O(n^2) instead of the QP's O(n^3) factorisation).
-  Eigen::MatrixXd F_, llt_work_;
-  Eigen::VectorXd Fy_, FBs_, w_;
-  double delta_ = 0.0;
-  bool factor_valid_ = false;
+  SqpResult result_;  // of the solve under way
+  LinearRows rows_;   // the problem's, during solve()
+  DenseQp qp_, elastic_qp_, soc_qp_;
+  Eigen::MatrixXd B_, B0_, H_elastic_, jac_, jac_trial_, hjac_, hjac_trial_, qp_rows_, empty_rows_, identity_;
+  LowerInverseFactor factor_;
+  bool factor_current_ = false;
   int updates_since_factor_ = 0;
-  Eigen::VectorXd history_[3];  // results of the last calls, newest first
-  int contiguous_ = 0;          // how many of them form an unbroken chain of calls (0..3)
+  Eigen::VectorXd x_, x_trial_, d_, grad_, grad_trial_, c_, c_trial_, h_, h_trial_, g_elastic_, neg_c_, jd_, hd_;
+  Eigen::VectorXd bounds_lower_, bounds_upper_, d_lower_, d_upper_, d_row_lower_, d_row_upper_, row_x_, row_work_, empty_vec_;
+  Eigen::VectorXd lambda_, mu_, sigma_, lambda_bounds_, penalties_, row_penalties_, ineq_penalties_;
+  Eigen::VectorXd s_, y_, Bs_, soc_zero_, soc_step_;
+  Eigen::VectorXd best_x_, best_c_, c_result_;
+  double best_violation_ = 0.0, best_ineq_ = 0.0, best_f_ = 0.0;
+  bool c_result_valid_ = false;
+  bool elastic_ = false, relaxed_ = false, elastic_restarted_ = false, retried_ = false;
+  int merit_rows_from_ = 0;  // the rows the merit counts (the droppable ones are left out once dropped)
 };
 
 }  // namespace holotrack::solvers
