@@ -17,7 +17,7 @@
 namespace holotrack::bench {
 namespace {
 
-control::MethodSpec sqp(int horizon, double tolerance) {
+control::MethodSpec sqp(int horizon, double tolerance, double metric) {
   control::MethodSpec m;
   m.label = "sqp";
   m.kind = control::MethodKind::Sqp;
@@ -26,6 +26,7 @@ control::MethodSpec sqp(int horizon, double tolerance) {
   m.sqp.horizon = horizon;
   m.sqp.tolerance = tolerance;
   if (horizon > 1) m.sqp.smoothing_weight = 0.01;
+  m.sqp.horizon_metric = metric;
   return m;
 }
 
@@ -41,9 +42,9 @@ std::vector<LoopState> loop_states(const task::TrackingProblem& problem, const c
   return record_plant_states(*recorder, problem, arm, 400);
 }
 
-void horizon_step(benchmark::State& state, int horizon, double tolerance, bool kinematic = false) {
+void horizon_step(benchmark::State& state, int horizon, double tolerance, bool kinematic = false, double metric = 1.0) {
   const auto problem = thesis_4_5_problem(0.05);
-  const auto method = sqp(horizon, tolerance);
+  const auto method = sqp(horizon, tolerance, metric);
   const auto states = loop_states(problem, method, kinematic);
   auto controller = control::make_controller(problem, method);
   time_loop_steps(state, *controller, states, 1 << 18);
@@ -60,6 +61,10 @@ BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::k
 BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_5_tol1e-6, 5, 1e-6, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6, 10, 1e-6, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6, 20, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-8, 10, 1e-8, true)->Unit(benchmark::kMicrosecond);
+// The starting Hessian mu I of the horizon before the merge (horizon_metric 1e-3), for docs/methods.md's choice.
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6_metric1e-3, 10, 1e-6, true, 1e-3)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6_metric1e-3, 20, 1e-6, true, 1e-3)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace holotrack::bench
