@@ -33,6 +33,8 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       rows_rcm_(problem.remote_centre_rows()),
       period_s_(problem.period_s),
       k_c_(problem.constraints.empty() ? 0.0 : problem.constraint_gain_per_s()),
+      error_ratio_(settings.tracking_gain_per_s > 0.0 ? std::clamp(1.0 - settings.tracking_gain_per_s * problem.period_s, 0.0, 1.0)
+                                                      : 0.0),
       chain_length_m_(manipulability::chain_length_m(*problem.robot, problem.tip)),
       ws_(*problem.robot),
       tip_volume_(3, problem.dof()),
@@ -114,6 +116,17 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
     for (const auto& c : problem_.constraints) {
       c.vd.evaluate(t_k, vd_.col(k).segment(row, c.rows()));
       row += c.rows();
+    }
+  }
+  if (error_ratio_ > 0.0) {  // the tracking feedback (settings.hpp): stage k asks p_d - FK = r^(k+1) e, e measured now
+    Eigen::Vector3d pd_now, velocity;
+    problem_.trajectory->evaluate(t_s, pd_now, velocity);
+    kinematics::compute_forward(*problem_.robot, theta, ws_);
+    const Eigen::Vector3d e = pd_now - kinematics::point_position_m(ws_, problem_.tip);
+    double r = 1.0;
+    for (int k = 0; k < N_; ++k) {
+      r *= error_ratio_;
+      pd_m_.col(k) -= r * e;
     }
   }
   if (rows_track_ == 6) {  // phi_d at every stage; a held orientation is the tip's at the first step

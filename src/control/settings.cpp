@@ -44,6 +44,10 @@ void SqpSettings::validate(const std::string& source, const std::string& key) co
   require(finite_nonnegative(smoothing_weight), source, key + ".smoothing_weight", "a weight >= 0", smoothing_weight);
   require(horizon >= 1 && horizon <= 50, source, key + ".horizon", "a horizon of 1 to 50 periods", horizon);
   require(std::isfinite(horizon_metric) && horizon_metric > 0.0, source, key + ".horizon_metric", "a metric > 0", horizon_metric);
+  require(std::isfinite(tracking_gain_per_s) && tracking_gain_per_s >= 0.0, source, key + ".tracking_gain_per_s",
+          "a gain >= 0 1/s", tracking_gain_per_s);
+  require(std::isfinite(latency_s) && latency_s >= 0.0 && latency_s <= 1.0, source, key + ".latency_s", "a latency in [0, 1] s",
+          latency_s);
   require(finite_nonnegative(objective.thesis), source, key + ".objective.thesis", "a weight >= 0", objective.thesis);
   require(finite_nonnegative(objective.tip_manipulability), source, key + ".objective.tip_manipulability", "a weight >= 0",
           objective.tip_manipulability);

@@ -47,6 +47,7 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
       lower_(Eigen::VectorXd::Zero(nlp_.variables())),
       upper_(Eigen::VectorXd::Zero(nlp_.variables())),
       u_safe_(Eigen::VectorXd::Zero(problem_.dof())),
+      theta_plan_(Eigen::VectorXd::Zero(problem_.dof())),
       last_command_(Eigen::VectorXd::Zero(problem_.dof())) {
   own_.set_initial_hessian(nlp_.quadratic_hessian());  // B_0 = mu I + the exact Hessian of the quadratic terms
   if (settings_.backend == SqpBackend::NloptSlsqp) {
@@ -104,7 +105,10 @@ void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double 
     have_plan_ = false;
   } else {
     for (int i = 0; i < n; ++i) u_safe_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;  // a NaN command counts as 0
-    nlp_.set_step(theta, t_s, u_safe_, lower_, upper_);
+    // Latency compensation: u_prev still acts for latency_s, then the command from theta_plan at t + latency_s.
+    theta_plan_ = theta;
+    theta_plan_.noalias() += settings_.latency_s * u_safe_;
+    nlp_.set_step(theta_plan_, t_s + settings_.latency_s, u_safe_, lower_, upper_);
     shifted_ = have_plan_ &&
                (u_safe_ - last_command_).lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + last_command_.lpNorm<Eigen::Infinity>());
     if (shifted_) {

@@ -16,7 +16,7 @@ const std::vector<std::string> kKcKeys{"kp_per_s", "k_b", "k_r", "wb_push", "k_j
 const std::vector<std::string> kQpKeys{"k1_per_s", "alpha_b", "alpha_r", "derivatives", "fd_delta_rad", "regularization"};
 const std::vector<std::string> kSqpKeys{"alpha",          "epsilon_radps",    "tolerance", "max_iterations",
                                         "time_budget_us", "smoothing_weight", "backend",   "hessian",
-                                        "horizon",        "horizon_metric",   "objective"};
+                                        "horizon",        "horizon_metric",   "objective", "latency_s", "tracking_gain_per_s"};
 
 const char* type_word(MethodKind kind) {
   switch (kind) {
@@ -136,6 +136,8 @@ void read_sqp(const YamlNode& b, const model::Robot& robot, control::SqpSettings
     s.hessian = v->as_enum<control::SqpHessian>({{"bfgs", control::SqpHessian::Bfgs}});
   if (const auto n = b.find("horizon")) s.horizon = static_cast<int>(n->as_integer(1, 50));  // receding horizon N
   number(b, "horizon_metric", s.horizon_metric);
+  number(b, "latency_s", s.latency_s);  // plan from the angles predicted over the latency
+  number(b, "tracking_gain_per_s", s.tracking_gain_per_s);
   if (const auto o = b.find("objective")) {  // weighted sum of objective terms; an unnamed term has weight 0
     o->expect_map();
     o->check_keys({"thesis", "tip_manipulability", "joint_limit_distance", "velocity_norm", "relative_manipulability",

@@ -40,6 +40,8 @@ json settings_json(const control::MethodSpec& method) {
               {"time_budget_us", s.time_budget_us},
               {"smoothing_weight", s.smoothing_weight},
               {"horizon", s.horizon},
+              {"latency_s", s.latency_s},
+              {"tracking_gain_per_s", s.tracking_gain_per_s},
               {"objective",
                {{"thesis", s.objective.thesis},
                 {"tip_manipulability", s.objective.tip_manipulability},

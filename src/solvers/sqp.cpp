@@ -215,11 +215,12 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
     if (!finite(f_trial, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_)) return finish(SqpStatus::Failed, f, x);
 
     // BFGS on the Lagrangian's gradient change. In the elastic mode only with inequalities (whose elastic multipliers
-    // carry the curvature that B + rho J'J lacks where an obstacle blocks the path) or when d nearly meets the
+    // carry the curvature that B + rho J'J lacks where an obstacle blocks the path) or where d nearly meets the
     // linearised equalities (|J d + c|_inf <= 1e3 tolerance): farther off, lambda = -rho (J d + c) measures rho rather
-    // than the program (docs/methods.md).
+    // than the program, and amplifies the roundoff of Jacobian columns that are zero in exact arithmetic into B
+    // (docs/methods.md, "The SQP").
     bool kkt_point = false;
-    if (!elastic_ || p_ > 0 || (m_ == 0 || lambda_.lpNorm<Eigen::Infinity>() <= settings_.elastic_weight * 1e3 * tol)) {
+    if (!elastic_ || p_ > 0 || m_ == 0 || lambda_.lpNorm<Eigen::Infinity>() <= settings_.elastic_weight * 1e3 * tol) {
       s_ = x_trial_ - x_;
       lagrangian_change();
       if (corrected) Bs_.noalias() = B_ * s_;

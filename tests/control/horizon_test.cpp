@@ -1,4 +1,4 @@
-// The receding-horizon SQP (control/horizon_problem.hpp, control/horizon_control.hpp) and the SQP objective terms:
+// The receding-horizon SQP (control/horizon_problem.hpp, control/sqp_control.hpp) and the SQP objective terms:
 // derivatives against central differences, the plan against every constraint of every stage, the one-stage program
 // against the one-step SQP's own solver, and the guard's contract.
 #include <gtest/gtest.h>
@@ -13,7 +13,6 @@
 #include "holotrack/control/joint_limit_potential.hpp"
 #include "holotrack/control/method.hpp"
 #include "holotrack/control/orientation_reference.hpp"
-#include "holotrack/control/sqp_control.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/geometry/fcl_distance.hpp"
 #include "holotrack/kinematics/forward.hpp"

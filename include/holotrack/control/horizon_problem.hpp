@@ -5,7 +5,8 @@
 // it is eq 3.83-3.85 exactly, with no linear rows:
 //   min  sum_k  f(theta_k+1, u_k)                       f: the weighted objective terms (SqpObjectiveWeights)
 //               + w_s |u_k - u_k-1|^2                   (u_-1 = u_prev; the optional smoothing weight)
-//   s.t. p_d(t + (k+1)T) - FK(theta_k+1) = 0                      eq 3.84a at every stage
+//   s.t. p_d(t + (k+1)T) - FK(theta_k+1) = r^(k+1) e               eq 3.84a at every stage (e = 0 unless the
+//                                                                   tracking feedback is on: settings.hpp)
 //        wrap(phi_d(t + (k+1)T) - RPY(theta_k+1)) = 0              full pose only (orientation_reference.hpp)
 //        D Phi_cb J_b(theta_k+1) u_k,1..b = r_k                    eq 3.84b at every stage, every constraint
 //        e_rcm(theta_k+1) = 0                                      the remote centre (remote_centre_rows.hpp)
@@ -123,6 +124,7 @@ class HorizonProblem final : public solvers::SmoothProblem {
   SqpSettings settings_;
   int N_, n_, rows_track_, rows_constraints_, rows_rcm_;
   double period_s_, k_c_;
+  double error_ratio_;      // r = 1 - k_e T of the tracking feedback (0: the thesis' law, settings.hpp)
   double chain_length_m_;  // l_w of the relative index
   kinematics::Workspace ws_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;

@@ -76,6 +76,13 @@ struct SqpSettings {
   SqpHessian hessian = SqpHessian::Bfgs;
   int horizon = 1;                   // N periods planned ahead (receding horizon, first command applied); 1 = eq 3.83
   double horizon_metric = 1.0;       // mu of the SQP's starting Hessian mu I (+ the exact quadratic terms), every N
+  // The arm acts latency_s after the angles were read (messaging, the solve): plan from theta + latency_s u_prev at
+  // t + latency_s, where the command will start to act (0: plan from the angles as read, the thesis' law).
+  double latency_s = 0.0;
+  // k_e of the tip's measured error e = p_d(t) - FK(theta): the plan asks e r^(k+1) at stage k, r = 1 - k_e T, instead
+  // of 0 at every stage (0: off, the thesis' law, which corrects the whole measured error, encoder steps included, in
+  // one period). In (0, 1 / T].
+  double tracking_gain_per_s = 0.0;
   SqpObjectiveWeights objective;
   void validate(const std::string& source, const std::string& key) const;
 };

@@ -48,7 +48,7 @@ class SqpController final : public Controller {
   HorizonProblem nlp_;
   solvers::SqpSolver own_;
   std::unique_ptr<solvers::NloptSlsqp> nlopt_;
-  Eigen::VectorXd x_, start_, lower_, upper_, u_safe_, last_command_;
+  Eigen::VectorXd x_, start_, lower_, upper_, u_safe_, theta_plan_, last_command_;
   bool have_plan_ = false, shifted_ = false, own_result_ = false;
   solvers::SqpResult result_;
 };
