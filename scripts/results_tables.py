@@ -46,6 +46,9 @@ def summary_rows(method, constrained):
             ("max abs(vc - vd) on the plant (m/s)", sci(method["max_abs_vc_plant_error"])),
         ]
     rows += [
+        ("max abs(u) (rad/s) / over the limit", f"{method['max_abs_command_radps']:.3f} / {method['max_velocity_ratio']:.2f}"),
+        ("RMS abs(u(k) - u(k-1)) (rad/s)", f"{method['rms_command_change_radps']:.4f}"),
+        ("min joint-limit margin (rad)", f"{method['min_joint_margin_rad']:.3f}"),
         ("solve median / p99 (us)", f"{method['solve_us']['median']:.1f} / {method['solve_us']['p99']:.1f}"),
         ("steps not solved / steps", f"{not_solved} / {method['rows']}"),
     ]
@@ -87,15 +90,88 @@ def sweep_line(directory):
         distinct = len({(f"{float(r['W_b']):.4g}", f"{float(r['W_r']):.4g}") for r in front})
         shown = ", ".join(f"{weight}={float(r[weight]):g}" + (f"/k_r={float(r['k_r']):g}" if weight == "k_b" else "")
                           for r in front[:8])
-        out.append(f"| {directory.name} | {label} | {len(runs)} | {len(feasible)} | {len(front)} ({distinct}) | {shown}"
-                   f"{' ...' if len(front) > 8 else ''} |")
+        rejected = {}
+        for r in runs:
+            if r["feasible"] != "1":
+                rejected[r["rejected_by"]] = rejected.get(r["rejected_by"], 0) + 1
+        why = ", ".join(f"{test} {n}" for test, n in sorted(rejected.items())) or "-"
+        out.append(f"| {directory.name} | {label} | {len(runs)} | {len(feasible)} | {why} | {len(front)} ({distinct}) | "
+                   f"{shown}{' ...' if len(front) > 8 else ''} |")
     return out
+
+
+def command_statistics(log_path, startup_s=2.0):
+    """max abs(u) over the start-up and after it, the share of joint samples after it below 0.1 rad/s (the thesis:
+    "almost all values less than 0.1"), from a run's log.csv."""
+    rows = list(csv.DictReader(open(log_path)))
+    joints = sorted((k for k in rows[0] if k.startswith("u_")), key=lambda k: int(k[2:]))
+    early = late = 0.0
+    below = total = 0
+    for r in rows:
+        u = [abs(float(r[j])) for j in joints]
+        if float(r["t"]) <= startup_s:
+            early = max(early, max(u))
+        else:
+            late = max(late, max(u))
+            below += sum(1 for v in u if v < 0.1)
+            total += len(u)
+    return early, late, below / total if total else float("nan")
+
+
+SOLVER_STUDIES = (("scleronomic_simulation", ("sqp_a000", "sqp_a077"), ("ideal",)),
+                  ("scleronomic_experiment", ("sqp_a089", "sqp_a090"), ("kinematic", "ideal")),
+                  ("rheonomic", ("sqp_a033", "sqp_a036"), ("kinematic", "ideal")))
+
+
+def solver_tables(root, thesis):
+    """The thesis' SQP blocks with the tight solver (own, 1e-10) and the thesis-like one (pyopt_slsqp), on the
+    scenario's plant and on the ideal plant: ROOT/<plant>_<tight|pyopt>/<scenario>/."""
+    for scenario, blocks, plants in SOLVER_STUDIES:
+        t = thesis.get(scenario)
+        by_method = {c["method"]: c for c in t["columns"]} if t else {}
+        columns, cells = [], []
+        for plant in plants:
+            for solver in ("tight", "pyopt"):
+                summary = json.load(open(root / f"{plant}_{solver}" / scenario / "summary.json"))
+                methods = {m["label"]: m for m in summary["methods"]}
+                for block in blocks:
+                    m = methods[block]
+                    columns.append(f"{block} {solver} ({plant})")
+                    early, late, share = command_statistics(root / f"{plant}_{solver}" / scenario / m["log"])
+                    not_solved = sum(n for status, n in m["status_counts"].items() if status != "solved")
+                    c = {
+                        "W_b (eq 4.13)": f"{m['W_b']:.3e}",
+                        "W_r (eq 4.14)": f"{m['W_r']:.3f}",
+                        "max abs(e + d) (mm)": f"{1e3 * m['max_abs_error_without_offset_m']:.2f}",
+                        "max abs(u), first 2 s (rad/s)": f"{early:.3f}",
+                        "max abs(u), after 2 s (rad/s)": f"{late:.3f}",
+                        "share of abs(u_i) < 0.1 rad/s after 2 s": f"{100 * share:.1f} %",
+                        "RMS abs(u(k) - u(k-1)) (rad/s)": f"{m['rms_command_change_radps']:.4f}",
+                        "steps not solved / steps": f"{not_solved} / {m['rows']}",
+                    }
+                    for a, axis in enumerate(AXES):
+                        ours = sci(m["ise"][a])
+                        th = by_method.get(block)
+                        c[f"ISE e_{axis}"] = f"{ours} ({sci(th['ise'][a])})" if th else ours
+                    cells.append(c)
+        names = list(cells[0])
+        title = f"#### {scenario}.yaml: tight and thesis-like solver"
+        if t:
+            title += f" — ISE in brackets: thesis Table {t['table']}"
+        print(title + "\n")
+        print("| | " + " | ".join(columns) + " |")
+        print("|---" * (len(columns) + 1) + "|")
+        for name in names:
+            print(f"| {name} | " + " | ".join(c[name] for c in cells) + " |")
+        print()
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=pathlib.Path, required=True, help="folder holding <scenario>/summary.json")
     parser.add_argument("--sweeps", type=pathlib.Path, help="folder holding <sweep>/sweep.csv and pareto.csv")
+    parser.add_argument("--solvers", type=pathlib.Path,
+                        help="folder holding <plant>_<tight|pyopt>/<scenario>/ runs of the thesis' SQP blocks")
     parser.add_argument("--thesis", type=pathlib.Path, default=HERE / "thesis_tables.json")
     parser.add_argument("--update", type=pathlib.Path, help="markdown file whose tables section is replaced")
     args = parser.parse_args()
@@ -139,9 +215,11 @@ def print_tables(args):
         print(title + "\n\n" + table + "\n")
         if missing:
             print("Thesis columns without a holotrack block: " + ", ".join(missing) + "\n")
+    if args.solvers:
+        solver_tables(args.solvers, thesis)
     if args.sweeps:
-        print("| sweep | block | runs | feasible | Pareto set (distinct W_b, W_r to 4 digits) | Pareto points |\n"
-              "|---|---|---|---|---|---|")
+        print("| sweep | block | runs | feasible | rejected by | Pareto set (distinct W_b, W_r to 4 digits) | Pareto points |\n"
+              "|---|---|---|---|---|---|---|")
         for directory in sorted(p for p in args.sweeps.iterdir() if (p / "sweep.csv").exists()):
             print("\n".join(sweep_line(directory)))
     return 0

@@ -87,19 +87,22 @@ void print_table(const io::Scenario& s, const std::vector<io::SummaryEntry>& ent
   std::size_t width = 6;
   for (const auto& e : entries) width = std::max(width, e.method.label.size());
   std::printf("scenario %s: %s plant, %g s\n", s.name.c_str(), io::to_string(s.plant.kind), s.duration_s);
-  std::printf("%-*s  %7s  %9s  %9s  %9s  %9s  %10s  %9s  %11s  %9s  %s\n", static_cast<int>(width), "method", "T_s",
-              "max|e|_mm", "ISE_x", "ISE_y", "ISE_z", "W_b", "W_r", "max|vc-vd|", "solve_us", "statuses");
+  std::printf("%-*s  %7s  %9s  %11s  %9s  %9s  %9s  %10s  %9s  %11s  %10s  %9s  %9s  %s\n", static_cast<int>(width),
+              "method", "T_s", "max|e|_mm", "max|e+d|_mm", "ISE_x", "ISE_y", "ISE_z", "W_b", "W_r", "max|vc-vd|",
+              "max|u|/lim", "rms_du", "solve_us", "statuses");
   for (const auto& e : entries) {
     const analysis::Metrics& m = e.metrics;
     const double vc =
         s.problem.constraints.empty() ? 0.0 : analysis::enforced_constraint_error(m, e.method.kind).max_abs;
-    std::printf("%-*s  %7.4g  %9.3f  %9.3g  %9.3g  %9.3g  %10.4g  %9.4g  %11.3g  %9.1f  %s\n", static_cast<int>(width),
-                e.method.label.c_str(), e.period_s, 1e3 * m.max_abs_error_m, m.ise[0], m.ise[1], m.ise[2], m.W_b, m.W_r,
-                vc, m.solve_us.median_us, statuses(m).c_str());
+    std::printf("%-*s  %7.4g  %9.3f  %11.3f  %9.3g  %9.3g  %9.3g  %10.4g  %9.4g  %11.3g  %10.3f  %9.2g  %9.1f  %s\n",
+                static_cast<int>(width), e.method.label.c_str(), e.period_s, 1e3 * m.max_abs_error_m,
+                1e3 * m.max_abs_error_without_offset_m, m.ise[0], m.ise[1], m.ise[2], m.W_b, m.W_r, vc,
+                m.max_velocity_ratio, m.rms_command_change_radps, m.solve_us.median_us, statuses(m).c_str());
   }
   std::printf(
-      "(ISE in m^2 s; max|vc-vd| in m/s at the level each method enforces: kc and qp at u, sqp at theta + u T;"
-      " solve_us is the median)\n");
+      "(ISE in m^2 s; max|e+d| is the error without the arm's accuracy offset d; max|vc-vd| in m/s at the level each"
+      " method enforces: kc and qp at u, sqp at theta + u T; max|u|/lim the largest command over its velocity limit;"
+      " rms_du = sqrt(mean |u(k) - u(k-1)|^2) in rad/s; solve_us is the median)\n");
   std::printf("wrote %s/summary.json and <method>/log.csv\n", dir.c_str());
 }
 

@@ -1,10 +1,12 @@
 // `holotrack sweep SCENARIO.yaml [--alpha GRID] [--kb GRID] [--kr GRID] [--alpha-b GRID] [--alpha-r GRID]
-//  [--method M]... [--jobs N] [--plant ideal|kinematic|mujoco] [--set key=value]... [--feasible-error-mm E]
+//  [--method M]... [--jobs N] [--plant ideal|kinematic|mujoco] [--set key=value]... [--feasible strict|thesis]
+//  [--feasible-start-s S] [--feasible-end-s S] [--feasible-error-mm E]
 //  [--feasible-vc V] [--out DIR]`: one closed-loop run per weight (thesis 4.4-4.6), in parallel; writes
 // DIR/sweep.csv and DIR/pareto.csv (docs/outputs.md), prints the Pareto sets, then draws DIR/report.html.
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -33,8 +35,10 @@ struct SweepOptions {
   int jobs = 0;
   std::string plant;
   std::vector<std::string> sets;
+  std::string feasible = "strict";  // the feasibility rule (analysis/feasibility.hpp)
   double feasible_error_mm = 5.0;
-  double feasible_vc = -1.0;  // < 0: no bound
+  double feasible_vc = -1.0;  // < 0: the rule's default (strict: none; thesis: 5 mm/s)
+  double feasible_start_s = 5.0, feasible_end_s = 1.0;
   std::string out;
   bool no_report = false;
   bool resume = false;
@@ -97,6 +101,39 @@ std::string weights(const control::MethodSpec& m) {
   return buffer;
 }
 
+// The rule of --feasible and its bounds, checked against the scenario (the thesis rule's window must hold rows).
+analysis::FeasibilityRule feasibility_rule(const SweepOptions& o, const io::Scenario& s) {
+  analysis::FeasibilityRule rule;
+  rule.kind = o.feasible == "thesis" ? analysis::FeasibilityKind::Thesis : analysis::FeasibilityKind::Strict;
+  rule.max_abs_error_m = 1e-3 * o.feasible_error_mm;
+  if (o.feasible_vc >= 0.0)
+    rule.max_abs_vc_error = o.feasible_vc;
+  else if (rule.kind == analysis::FeasibilityKind::Thesis)
+    rule.max_abs_vc_error = 0.005;  // 5 mm/s on the arm: v_c "reaches the objective" (thesis 4.5, Fig 4.23)
+  rule.window_start_s = o.feasible_start_s;
+  rule.window_end_s = o.feasible_end_s;
+  if (rule.kind == analysis::FeasibilityKind::Thesis && !(o.feasible_start_s + o.feasible_end_s < s.duration_s))
+    throw Error({"", 0, "--feasible-start-s"},
+                "expected a window [start, duration - end] that holds part of the " + std::to_string(s.duration_s) +
+                    " s run, got start " + std::to_string(o.feasible_start_s) + " s and end " +
+                    std::to_string(o.feasible_end_s) + " s");
+  return rule;
+}
+
+// "strict: no infeasible/fallback step, max|e + d| <= 5 mm" and the like, for the printed summary.
+std::string rule_text(const analysis::FeasibilityRule& rule) {
+  char buffer[200];
+  if (rule.kind == analysis::FeasibilityKind::Thesis)
+    std::snprintf(buffer, sizeof buffer, "thesis: from %g s to %g s before the end, max|e + d| <= %g mm, max|vc - vd| <= %g on the arm",
+                  rule.window_start_s, rule.window_end_s, 1e3 * rule.max_abs_error_m, rule.max_abs_vc_error);
+  else if (std::isfinite(rule.max_abs_vc_error))
+    std::snprintf(buffer, sizeof buffer, "strict: no infeasible/fallback step, max|e + d| <= %g mm, max|vc-vd| <= %g",
+                  1e3 * rule.max_abs_error_m, rule.max_abs_vc_error);
+  else
+    std::snprintf(buffer, sizeof buffer, "strict: no infeasible/fallback step, max|e + d| <= %g mm", 1e3 * rule.max_abs_error_m);
+  return buffer;
+}
+
 void sweep_command(const SweepOptions& o) {
   if (o.alpha.empty() && o.kb.empty() && o.kr.empty() && o.alpha_b.empty() && o.alpha_r.empty())
     throw Error({"", 0, "--alpha"},
@@ -116,9 +153,7 @@ void sweep_command(const SweepOptions& o) {
     const auto part = block_jobs(s.methods[i], o, s.source);
     jobs.insert(jobs.end(), part.begin(), part.end());
   }
-  analysis::FeasibilityRule rule;
-  rule.max_abs_error_m = 1e-3 * o.feasible_error_mm;
-  if (o.feasible_vc >= 0.0) rule.max_abs_vc_error = o.feasible_vc;
+  const analysis::FeasibilityRule rule = feasibility_rule(o, s);
   const int threads = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
   const bool tty = ::isatty(2) == 1;
@@ -145,22 +180,28 @@ void sweep_command(const SweepOptions& o) {
   io::write_sweep_csv(results, (dir / "sweep.csv").string());
   io::write_pareto_csv(results, front, overall, (dir / "pareto.csv").string());
 
-  std::map<std::string, std::pair<int, int>> per_label;  // runs, feasible
+  struct Counts {
+    int runs = 0, feasible = 0;
+    std::map<std::string, int> rejected;  // by the rule's test
+  };
+  std::map<std::string, Counts> per_label;
   for (const auto& r : results) {
-    auto& [runs, feasible] = per_label[r.method.label];
-    ++runs;
-    feasible += r.feasible ? 1 : 0;
+    auto& c = per_label[r.method.label];
+    ++c.runs;
+    c.feasible += r.feasible ? 1 : 0;
+    if (!r.feasible) ++c.rejected[analysis::to_string(r.rejection)];
   }
-  std::printf("scenario %s: %zu runs on %d threads (feasible: no infeasible/fallback step, max|e + d| <= %g mm",
-              s.name.c_str(), results.size(), std::min(threads, std::max(1, static_cast<int>(results.size()))),
-              o.feasible_error_mm);
-  if (o.feasible_vc >= 0.0) std::printf(", max|vc-vd| <= %g", o.feasible_vc);
-  std::printf(")\n(d: the plant's tip accuracy offset, which no method can act on)\n");
+  std::printf("scenario %s: %zu runs on %d threads (feasible, %s)\n", s.name.c_str(), results.size(),
+              std::min(threads, std::max(1, static_cast<int>(results.size()))), rule_text(rule).c_str());
+  std::printf("(d: the plant's tip accuracy offset, which no method can act on)\n");
   for (const auto& [label, counts] : per_label) {
     int in_front = 0;
     for (const std::size_t i : front) in_front += results[i].method.label == label ? 1 : 0;
-    std::printf("%s: %d runs, %d feasible, %d in the Pareto set\n", label.c_str(), counts.first, counts.second,
-                in_front);
+    std::string rejected;
+    for (const auto& [test, n] : counts.rejected) rejected += (rejected.empty() ? " (rejected: " : ", ") + test + " " + std::to_string(n);
+    if (!rejected.empty()) rejected += ")";
+    std::printf("%s: %d runs, %d feasible%s, %d in the Pareto set\n", label.c_str(), counts.runs, counts.feasible,
+                rejected.c_str(), in_front);
     for (const std::size_t i : front) {
       const auto& r = results[i];
       if (r.method.label != label) continue;
@@ -206,13 +247,27 @@ void add_sweep_command(CLI::App& app) {
   sweep->add_option("--set", o->sets, "override a scenario key before loading, e.g. --set task.duration_s=12")
       ->type_name("KEY=VALUE");
   sweep
+      ->add_option("--feasible", o->feasible,
+                   "which runs count for the Pareto set: strict (no infeasible or fallback step, the bounds over the "
+                   "whole run) or thesis (statuses not judged, the bounds from --feasible-start-s after the start to "
+                   "--feasible-end-s before the end, the constraint on the arm); default strict")
+      ->check(CLI::IsMember({"strict", "thesis"}))
+      ->type_name("RULE");
+  sweep->add_option("--feasible-start-s", o->feasible_start_s, "thesis rule: the start-up left out (default 5 s)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("S");
+  sweep->add_option("--feasible-end-s", o->feasible_end_s, "thesis rule: the trajectory's end left out (default 1 s)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("S");
+  sweep
       ->add_option("--feasible-error-mm", o->feasible_error_mm,
                    "a run is feasible when max over time and axes of |e + d| (the error without the plant's accuracy "
                    "offset d) is at most this (default 5 mm)")
       ->type_name("E");
   sweep
       ->add_option("--feasible-vc", o->feasible_vc,
-                   "and, when given, max |vc - vd| at the level the method enforces is at most this (m/s, rad/s)")
+                   "and max |vc - vd| is at most this (m/s, rad/s): strict, at the level the method enforces, no "
+                   "bound by default; thesis, on the arm, default 0.005")
       ->check(CLI::NonNegativeNumber)
       ->type_name("V");
   sweep->add_option("--out", o->out, "output directory (default out/<scenario name>)")->type_name("DIR");

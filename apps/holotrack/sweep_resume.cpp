@@ -32,7 +32,8 @@ std::string fingerprint_text(const SweepRequest& request, std::span<const contro
          << exact(j.kc.k_r) << " " << exact(j.qp.alpha_b) << " " << exact(j.qp.alpha_r) << " "
          << (j.period_s ? exact(*j.period_s) : "-") << "\n";
   }
-  text << exact(rule.max_abs_error_m) << " " << exact(rule.max_abs_vc_error) << "\n";
+  text << analysis::to_string(rule.kind) << " " << exact(rule.max_abs_error_m) << " " << exact(rule.max_abs_vc_error)
+       << " " << exact(rule.window_start_s) << " " << exact(rule.window_end_s) << "\n";
   return text.str();
 }
 
@@ -49,6 +50,7 @@ SweepOutcome run_resumable_sweep(const io::Scenario& scenario, std::span<const c
     all[job].method = jobs[job];
     all[job].metrics = entry.metrics;
     all[job].feasible = entry.feasible;
+    all[job].rejection = entry.rejection;
     done[job] = true;
   }
   SweepOutcome outcome;

@@ -48,3 +48,15 @@ methods:
     kp_per_s: [2.5, 3.0, 3.75]   # K_p of thesis 4.2
     k_b: 5                       # the setting of thesis 4.5 (eqs 3.15-3.16)
     k_r: 10
+  # Not the thesis' law: the SQP a practitioner would send to a real arm (README, "Which SQP block"). The same
+  # program as the blocks above (eq 3.83-3.85) planned over 5 periods, with a motion cost, a gentler trust box, the
+  # latency compensated and the measured tip error decayed rather than cancelled in one period.
+  - name: sqp_recommended
+    type: sqp
+    alpha: 0.33                   # a Pareto weight of the thesis (Fig 4.28)
+    epsilon_radps: 0.05           # |u - u_prev| per period: 1 rad/s^2
+    horizon: 5                    # N = 5 periods (0.25 s) with the terminal braking rows
+    smoothing_weight: 0.3         # w_s |u_k - u_k-1|^2
+    latency_s: 0.01               # the plant's latency: plan from the angles predicted to when the command acts
+    tracking_gain_per_s: 4        # k_e: the measured error decays by 1 - k_e T = 0.8 a period
+    objective: {thesis: 1, velocity_norm: 0.005, joint_limit_distance: 0.15}   # eq 3.83 + 0.005 |u|^2 + 0.15 (-beta), Table 3.4

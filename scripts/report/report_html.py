@@ -36,7 +36,8 @@ SCRIPT = """
   function describe(r) {
     var lines = [r.label + ' (' + r.kind + ') ' + r.weights, 'W_b ' + fmt(r.W_b) + '   W_r ' + fmt(r.W_r)];
     var keys = ['max_abs_error_m', 'max_abs_error_without_offset_m', 'max_abs_vc_error', 'max_abs_vc_end_error',
-                'ise_x', 'ise_y', 'ise_z', 'min_joint_margin_rad', 'max_velocity_ratio'];
+                'ise_x', 'ise_y', 'ise_z', 'min_joint_margin_rad', 'max_velocity_ratio', 'max_abs_command_radps',
+                'rms_command_change_radps'];
     keys.forEach(function (k) { if (k in r && r[k] !== null) lines.push(k + ' ' + fmt(r[k])); });
     lines.push(r.feasible === 1 ? 'feasible' : 'infeasible');
     if (r.in_pareto) lines.push('in the Pareto set of ' + r.label + (r.pareto_overall === 1 ? ', non-dominated overall' : ''));

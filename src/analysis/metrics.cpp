@@ -84,6 +84,11 @@ Metrics compute_metrics(const sim::Log& log) {
   for (int k = 0; k < rows; ++k)
     for (int i = 0; i < log.dof(); ++i)
       m.max_velocity_ratio = std::max(m.max_velocity_ratio, std::abs(log.u_radps(i, k)) / log.velocity_max[i]);
+  m.max_abs_command_radps = log.u_radps.cwiseAbs().maxCoeff();
+  if (rows > 1) {
+    const auto change = log.u_radps.rightCols(rows - 1) - log.u_radps.leftCols(rows - 1);
+    m.rms_command_change_radps = std::sqrt(change.squaredNorm() / static_cast<double>(rows - 1));
+  }
   m.solve_us = solve_time_stats(log.solve_us);
   for (const auto status : log.status) ++m.status_counts[static_cast<std::size_t>(status)];
   for (const auto clipped : log.guard_clipped) m.guard_clipped_steps += clipped ? 1 : 0;

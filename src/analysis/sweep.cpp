@@ -8,17 +8,6 @@
 
 namespace holotrack::analysis {
 
-const ConstraintError& enforced_constraint_error(const Metrics& metrics, control::MethodKind kind) {
-  return kind == control::MethodKind::Sqp ? metrics.vc_end : metrics.vc;
-}
-
-bool is_feasible(const Metrics& metrics, control::MethodKind kind, const FeasibilityRule& rule) {
-  if (metrics.count(control::StepStatus::Infeasible) > 0 || metrics.count(control::StepStatus::Fallback) > 0)
-    return false;
-  if (!(metrics.max_abs_error_without_offset_m <= rule.max_abs_error_m)) return false;  // NaN is infeasible
-  return enforced_constraint_error(metrics, kind).max_abs <= rule.max_abs_vc_error;
-}
-
 std::vector<control::MethodSpec> alpha_grid(const control::MethodSpec& sqp_block, std::span<const double> alpha) {
   std::vector<control::MethodSpec> jobs;
   for (const double a : alpha) {
@@ -71,7 +60,9 @@ std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const
         SweepResult& result = results[index];
         result.method = jobs[index];
         result.metrics = compute_metrics(log);
-        result.feasible = is_feasible(result.metrics, jobs[index].kind, rule);
+        result.rejection = judge(result.metrics, window_maxima(log, rule.window_start_s, rule.window_end_s),
+                                 jobs[index].kind, rule);
+        result.feasible = result.rejection == Rejection::None;
         if (on_done) on_done(index, result);
       } catch (...) {
         errors[index] = std::current_exception();

@@ -53,12 +53,24 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
   if (settings_.backend == SqpBackend::NloptSlsqp) {
     nlopt_ = std::make_unique<solvers::NloptSlsqp>(nlp_.variables(), nlp_.equalities(), settings_.tolerance,
                                                    20 * settings_.max_iterations, nlp_.inequalities(), nlp_.rows());
-    nlopt_->set_time_budget_us(settings_.time_budget_us);
+  } else if (settings_.backend == SqpBackend::PyoptSlsqp) {
+    // pyOpt's SLSQP defaults: ACC = 1e-6 (|f - f_prev| and the constraints; NLopt's xtol_rel = ACC stands in for
+    // Kraft's step-length test), MAXIT = 50 iterations, counted by NLopt as evaluations (one or two an iteration).
+    nlopt_ = std::make_unique<solvers::NloptSlsqp>(nlp_.variables(), nlp_.equalities(), kPyoptAccuracy, 2 * kPyoptIterations,
+                                                   nlp_.inequalities(), nlp_.rows());
+    nlopt_->stop_on_objective_change(kPyoptAccuracy);
   }
+  if (nlopt_) nlopt_->set_time_budget_us(settings_.time_budget_us);
+}
+
+double SqpController::solve_tolerance() const {
+  return settings_.backend == SqpBackend::PyoptSlsqp ? kPyoptAccuracy : settings_.tolerance;
 }
 
 std::string SqpController::name() const {
-  const std::string base = settings_.backend == SqpBackend::Own ? "sqp" : "sqp-nlopt";
+  const std::string base = settings_.backend == SqpBackend::Own          ? "sqp"
+                           : settings_.backend == SqpBackend::NloptSlsqp ? "sqp-nlopt"
+                                                                         : "sqp-pyopt";
   return settings_.horizon > 1 ? base + "-horizon-" + std::to_string(settings_.horizon) : base;
 }
 
@@ -78,8 +90,8 @@ void SqpController::solve() noexcept {
   result_ = nlopt_->solve(nlp_, lower_, upper_, x_);
   const bool stopped_infeasible = result_.status == solvers::SqpStatus::Infeasible ||
                                   result_.status == solvers::SqpStatus::Failed ||
-                                  (result_.status == solvers::SqpStatus::MaxIterations && result_.constraint_violation > settings_.tolerance);
-  if (!stopped_infeasible) return;
+                                  (result_.status == solvers::SqpStatus::MaxIterations && result_.constraint_violation > solve_tolerance());
+  if (!stopped_infeasible || settings_.backend == SqpBackend::PyoptSlsqp) return;  // the thesis' solver: as it stopped
   // NLopt stopped at a point that violates the constraints (or failed): the own solver, whose elastic mode keeps the
   // distances hard, solves the step from the same warm start (NLopt's point may already be inside a keep-out zone,
   // which the elastic mode would only keep from getting worse). Its status is the step's.
@@ -123,7 +135,7 @@ void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double 
       x_.setZero();
       result_.status = solvers::SqpStatus::Failed;
     }
-    info.status = step_status(result_, settings_.tolerance);
+    info.status = step_status(result_, solve_tolerance());
     info.iterations = result_.iterations;
     command.u = x_.head(n);
     have_plan_ = result_.status != solvers::SqpStatus::Failed;

@@ -154,7 +154,10 @@ std::string sweep_row(const analysis::SweepResult& r) {
   scalar(m.vc_plant.rms);
   scalar(m.min_joint_margin_rad);
   scalar(m.max_velocity_ratio);
-  out.append(r.feasible ? ",1" : ",0");
+  scalar(m.max_abs_command_radps);
+  scalar(m.rms_command_change_radps);
+  out.append(r.feasible ? ",1," : ",0,");
+  out.append(analysis::to_string(r.rejection));
   for (const int count : m.status_counts) append_cell(out, count);
   append_cell(out, m.guard_clipped_steps);
   return out;
@@ -201,7 +204,8 @@ std::vector<std::string> sweep_csv_header() {
   for (const char* name : {"ise", "iae", "itae", "itse", "l2"}) add_axes(h, name);
   h.insert(h.end(), {"max_abs_error_m", "max_error_norm_m", "max_abs_error_without_offset_m", "max_abs_vc_error",
                      "rms_vc_error", "max_abs_vc_end_error", "rms_vc_end_error", "max_abs_vc_plant_error",
-                     "rms_vc_plant_error", "min_joint_margin_rad", "max_velocity_ratio", "feasible"});
+                     "rms_vc_plant_error", "min_joint_margin_rad", "max_velocity_ratio", "max_abs_command_radps",
+                     "rms_command_change_radps", "feasible", "rejected_by"});
   for (int s = 0; s < control::step_status_count; ++s)
     h.push_back(std::string("n_") + control::to_string(static_cast<control::StepStatus>(s)));
   h.push_back("guard_clipped_steps");

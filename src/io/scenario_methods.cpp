@@ -131,7 +131,8 @@ void read_sqp(const YamlNode& b, const model::Robot& robot, control::SqpSettings
   number(b, "time_budget_us", s.time_budget_us);
   number(b, "smoothing_weight", s.smoothing_weight);
   if (const auto v = b.find("backend"))
-    s.backend = v->as_enum<control::SqpBackend>({{"own", control::SqpBackend::Own}, {"nlopt_slsqp", control::SqpBackend::NloptSlsqp}});
+    s.backend = v->as_enum<control::SqpBackend>({{"own", control::SqpBackend::Own}, {"nlopt_slsqp", control::SqpBackend::NloptSlsqp},
+                                                     {"pyopt_slsqp", control::SqpBackend::PyoptSlsqp}});
   if (const auto v = b.find("hessian"))
     s.hessian = v->as_enum<control::SqpHessian>({{"bfgs", control::SqpHessian::Bfgs}});
   if (const auto n = b.find("horizon")) s.horizon = static_cast<int>(n->as_integer(1, 50));  // receding horizon N

@@ -142,7 +142,9 @@ json method_metrics_json(const SummaryEntry& entry, const analysis::Metrics& m) 
           {"guard_clipped_steps", m.guard_clipped_steps},
           {"iterations_max", m.iterations_max},
           {"min_joint_margin_rad", m.min_joint_margin_rad},
-          {"max_velocity_ratio", m.max_velocity_ratio}};
+          {"max_velocity_ratio", m.max_velocity_ratio},
+          {"max_abs_command_radps", m.max_abs_command_radps},
+          {"rms_command_change_radps", m.rms_command_change_radps}};
 }
 
 }  // namespace

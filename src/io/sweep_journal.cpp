@@ -22,7 +22,8 @@ std::vector<double*> fields(analysis::Metrics& m, double& rows, double& guard, d
     for (int a = 0; a < 3; ++a) f.push_back(&(*v)[a]);
   f.insert(f.end(), {&m.max_abs_error_m, &m.max_error_norm_m, &m.max_abs_error_without_offset_m, &m.W_b, &m.W_r,
                      &m.vc.max_abs, &m.vc.rms, &m.vc_end.max_abs, &m.vc_end.rms, &m.vc_plant.max_abs,
-                     &m.vc_plant.rms, &m.min_joint_margin_rad, &m.max_velocity_ratio, &m.solve_us.median_us,
+                     &m.vc_plant.rms, &m.min_joint_margin_rad, &m.max_velocity_ratio, &m.max_abs_command_radps,
+                     &m.rms_command_change_radps, &m.solve_us.median_us,
                      &m.solve_us.p99_us, &m.solve_us.max_us, &guard, &iterations});
   for (double& s : statuses) f.push_back(&s);
   return f;
@@ -30,7 +31,7 @@ std::vector<double*> fields(analysis::Metrics& m, double& rows, double& guard, d
 
 std::string header(std::uint64_t fingerprint) {
   char buffer[80];
-  std::snprintf(buffer, sizeof buffer, "%s 1 %016" PRIx64 "\n", kMagic, fingerprint);
+  std::snprintf(buffer, sizeof buffer, "%s 2 %016" PRIx64 "\n", kMagic, fingerprint);
   return buffer;
 }
 
@@ -38,8 +39,9 @@ std::string header(std::uint64_t fingerprint) {
 bool parse_line(const std::string& line, std::size_t& job, JournalEntry& entry) {
   std::istringstream in(line);
   long long index = -1;
-  int feasible = -1;
-  if (!(in >> index >> feasible) || index < 0 || (feasible != 0 && feasible != 1)) return false;
+  int rejection = -1;  // analysis::Rejection; 0: feasible
+  if (!(in >> index >> rejection) || index < 0 || rejection < 0 || rejection > static_cast<int>(analysis::Rejection::Constraint))
+    return false;
   double rows = 0, guard = 0, iterations = 0;
   std::array<double, control::step_status_count> statuses{};
   for (double* f : fields(entry.metrics, rows, guard, iterations, statuses)) {
@@ -55,7 +57,8 @@ bool parse_line(const std::string& line, std::size_t& job, JournalEntry& entry) 
   entry.metrics.guard_clipped_steps = static_cast<int>(guard);
   entry.metrics.iterations_max = static_cast<int>(iterations);
   for (std::size_t s = 0; s < statuses.size(); ++s) entry.metrics.status_counts[s] = static_cast<int>(statuses[s]);
-  entry.feasible = feasible == 1;
+  entry.rejection = static_cast<analysis::Rejection>(rejection);
+  entry.feasible = entry.rejection == analysis::Rejection::None;
   job = static_cast<std::size_t>(index);
   return true;
 }
@@ -102,6 +105,7 @@ SweepJournal::SweepJournal(std::string path, std::uint64_t fingerprint, bool res
     analysis::SweepResult r;
     r.metrics = entry.metrics;
     r.feasible = entry.feasible;
+    r.rejection = entry.rejection;
     append(job, r);
   }
   std::fflush(file_);
@@ -116,7 +120,7 @@ void SweepJournal::append(std::size_t job, const analysis::SweepResult& result) 
   double rows = m.rows, guard = m.guard_clipped_steps, iterations = m.iterations_max;
   std::array<double, control::step_status_count> statuses{};
   for (std::size_t s = 0; s < statuses.size(); ++s) statuses[s] = m.status_counts[s];
-  std::string line = std::to_string(job) + (result.feasible ? " 1" : " 0");
+  std::string line = std::to_string(job) + " " + std::to_string(static_cast<int>(result.rejection));
   char buffer[40];
   for (const double* f : fields(m, rows, guard, iterations, statuses)) {
     std::snprintf(buffer, sizeof buffer, " %.17g", *f);

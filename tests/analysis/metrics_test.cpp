@@ -127,7 +127,7 @@ TEST(Metrics, CountsExtremesAndSolveTimes) {
   // Independent tallies of the same columns.
   std::array<int, control::step_status_count> counts{};
   int clipped = 0;
-  double max_vc = 0, sum_vc = 0, max_end = 0, sum_end = 0, ratio = 0, margin = INFINITY;
+  double max_vc = 0, sum_vc = 0, max_end = 0, sum_end = 0, ratio = 0, margin = INFINITY, max_u = 0, change_sq = 0;
   for (int k = 0; k < rows; ++k) {
     ++counts[k % 7 == 0 ? 2 : (k % 11 == 0 ? 1 : 0)];
     clipped += k % 13 == 0;
@@ -137,6 +137,11 @@ TEST(Metrics, CountsExtremesAndSolveTimes) {
     max_end = std::max(max_end, std::abs(d_end));
     sum_end += d_end * d_end;
     ratio = std::max({ratio, std::abs(1.5 * std::sin(0.1 * k)) / 2.0, std::abs(3.0 * std::cos(0.05 * k)) / 4.0});
+    max_u = std::max({max_u, std::abs(1.5 * std::sin(0.1 * k)), std::abs(3.0 * std::cos(0.05 * k))});
+    if (k > 0) {  // the command's change, from the same formulas
+      const double d1 = 1.5 * (std::sin(0.1 * k) - std::sin(0.1 * (k - 1))), d2 = 3.0 * (std::cos(0.05 * k) - std::cos(0.05 * (k - 1)));
+      change_sq += d1 * d1 + d2 * d2;
+    }
     margin = std::min(margin, 0.5 - 0.001 * k + 0.2 * std::sin(0.01 * k));
   }
   EXPECT_EQ(m.status_counts, counts);
@@ -151,6 +156,9 @@ TEST(Metrics, CountsExtremesAndSolveTimes) {
   EXPECT_NEAR(m.vc_plant.max_abs, 5e-4, 1e-17);
   EXPECT_NEAR(m.vc_plant.rms, 5e-4, 1e-17);
   EXPECT_NEAR(m.max_velocity_ratio, ratio, 1e-15);
+  EXPECT_NEAR(m.max_abs_command_radps, max_u, 1e-15);
+  // sqrt(mean of 999 squared changes of size ~0.15): rounding of the differences, ~1e-16 each, well below 1e-13.
+  EXPECT_NEAR(m.rms_command_change_radps, std::sqrt(change_sq / (rows - 1)), 1e-13);
   EXPECT_EQ(m.min_joint_margin_rad, margin);
 
   // Order statistics: a shuffled 1..1000 (even count) and 1..1001 (odd).

@@ -86,21 +86,71 @@ TEST(Feasibility, StatusesErrorAndConstraintLevel) {
   m.max_abs_error_without_offset_m = 0.004;
   m.vc.max_abs = 0.02;
   m.vc_end.max_abs = 0.001;
+  const analysis::WindowMaxima unused;  // the strict rule reads the whole-run metrics only
+  using analysis::Rejection;
+  auto judge = [&](control::MethodKind kind, const analysis::FeasibilityRule& rule) {
+    return analysis::judge(m, unused, kind, rule);
+  };
   analysis::FeasibilityRule rule;
-  EXPECT_TRUE(analysis::is_feasible(m, control::MethodKind::Kc, rule));
+  EXPECT_EQ(judge(control::MethodKind::Kc, rule), Rejection::None);
   rule.max_abs_vc_error = 0.01;
-  EXPECT_FALSE(analysis::is_feasible(m, control::MethodKind::Kc, rule));  // judged on vc
-  EXPECT_TRUE(analysis::is_feasible(m, control::MethodKind::Sqp, rule));  // judged on vc_end
+  EXPECT_EQ(judge(control::MethodKind::Kc, rule), Rejection::Constraint);  // judged on vc
+  EXPECT_EQ(judge(control::MethodKind::Sqp, rule), Rejection::None);       // judged on vc_end
   m.max_abs_error_without_offset_m = 0.006;
-  EXPECT_FALSE(analysis::is_feasible(m, control::MethodKind::Sqp, rule));
+  EXPECT_EQ(judge(control::MethodKind::Sqp, rule), Rejection::Error);
   m.max_abs_error_without_offset_m = 0.001;
   m.status_counts[static_cast<std::size_t>(control::StepStatus::Fallback)] = 1;
-  EXPECT_FALSE(analysis::is_feasible(m, control::MethodKind::Sqp, rule));
+  EXPECT_EQ(judge(control::MethodKind::Sqp, rule), Rejection::Steps);
   m.status_counts[static_cast<std::size_t>(control::StepStatus::Fallback)] = 0;
   m.status_counts[static_cast<std::size_t>(control::StepStatus::MaxIterations)] = 3;  // a best iterate: accepted
-  EXPECT_TRUE(analysis::is_feasible(m, control::MethodKind::Sqp, rule));
+  EXPECT_EQ(judge(control::MethodKind::Sqp, rule), Rejection::None);
   m.max_abs_error_without_offset_m = std::nan("");
-  EXPECT_FALSE(analysis::is_feasible(m, control::MethodKind::Sqp, rule));
+  EXPECT_EQ(judge(control::MethodKind::Sqp, rule), Rejection::Error);
+}
+
+// The thesis rule on a synthetic log: an error spike in the start-up and one at the end, a constraint excursion in
+// the middle, infeasible steps. Its window maxima against a brute-force scan with the window written out by hand.
+TEST(Feasibility, TheThesisRuleJudgesOnlyItsWindowAndNotTheStatuses) {
+  const int rows = 201;  // t = 0, 0.05, ..., 10 s
+  sim::Log log(rows, 1, 1);
+  log.t_s = Eigen::VectorXd::LinSpaced(rows, 0.0, 10.0);
+  log.e_m = Eigen::Matrix3Xd::Constant(3, rows, 0.001);
+  log.d_m = Eigen::Matrix3Xd::Constant(3, rows, 0.0005);  // |e + d| = 1.5 mm everywhere but the spikes
+  log.vc_plant = Eigen::MatrixXd::Constant(1, rows, 0.002);
+  log.vd = Eigen::MatrixXd::Constant(1, rows, 0.001);       // |vc_plant - vd| = 1 mm/s everywhere but the excursion
+  log.e_m(1, 40) = 0.02;    // t = 2 s: in the start-up
+  log.e_m(2, 195) = -0.03;  // t = 9.75 s: in the last second
+  log.vc_plant(0, 100) = 0.011;  // t = 5 s: 10 mm/s, inside the window [5, 9] s
+  double brute_e = 0.0, brute_v = 0.0;
+  int brute_rows = 0;
+  for (int k = 0; k < rows; ++k) {
+    const double t = 0.05 * k;
+    if (t < 5.0 - 1e-12 || t > 9.0 + 1e-12) continue;
+    ++brute_rows;
+    for (int a = 0; a < 3; ++a) brute_e = std::max(brute_e, std::abs(log.e_m(a, k) + log.d_m(a, k)));
+    brute_v = std::max(brute_v, std::abs(log.vc_plant(0, k) - log.vd(0, k)));
+  }
+  const analysis::WindowMaxima w = analysis::window_maxima(log, 5.0, 1.0);
+  EXPECT_EQ(w.rows, brute_rows);
+  EXPECT_EQ(w.error_without_offset_m, brute_e);
+  EXPECT_EQ(w.vc_plant_error, brute_v);
+  EXPECT_NEAR(w.vc_plant_error, 0.010, 1e-15);
+  EXPECT_NEAR(w.error_without_offset_m, 0.0015, 1e-15);  // both spikes are outside
+
+  analysis::Metrics m;  // the whole-run metrics of the same run: the strict rule sees the spikes and the statuses
+  m.status_counts[static_cast<std::size_t>(control::StepStatus::Infeasible)] = 7;
+  m.max_abs_error_without_offset_m = 0.0295;
+  analysis::FeasibilityRule thesis;
+  thesis.kind = analysis::FeasibilityKind::Thesis;
+  thesis.max_abs_vc_error = 0.005;
+  EXPECT_EQ(analysis::judge(m, w, control::MethodKind::Sqp, thesis), analysis::Rejection::Constraint);
+  thesis.max_abs_vc_error = 0.02;
+  EXPECT_EQ(analysis::judge(m, w, control::MethodKind::Sqp, thesis), analysis::Rejection::None);
+  thesis.max_abs_error_m = 0.001;
+  EXPECT_EQ(analysis::judge(m, w, control::MethodKind::Sqp, thesis), analysis::Rejection::Error);
+  EXPECT_EQ(analysis::judge(m, w, control::MethodKind::Sqp, analysis::FeasibilityRule{}), analysis::Rejection::Steps);
+  // A window that starts at 0 takes the start-up spike in.
+  EXPECT_NEAR(analysis::window_maxima(log, 0.0, 1.0).error_without_offset_m, 0.0205, 1e-15);
 }
 
 // u = M^+ [K e + p_d'; v_d] + k P (c_b g_b / |g_b| + c_r g_r / |g_r|), P the projector onto null(M), g the exact

@@ -116,8 +116,9 @@ TEST_F(Interrupt, RunStopsBetweenStepsAndWritesAValidPartialLogAndSummary) {
 }
 
 TEST_F(Interrupt, SweepResumesWithoutRecomputingAndMatchesAnUninterruptedSweep) {
+  // 101 runs of 60 s (about 0.5 s in all on two cores; at 20 s the whole sweep once finished before the 100 ms signal).
   const std::vector<std::string> sweep{"sweep", "long.yaml", "--method", "sqp", "--alpha", "0:0.01:1",
-                                       "--set", "task.duration_s=20", "--jobs", "2"};
+                                       "--set", "task.duration_s=60", "--jobs", "2"};
   auto with_out = [&](const std::string& out, bool resume) {
     auto args = sweep;
     args.insert(args.end(), {"--out", out});
@@ -143,9 +144,15 @@ TEST_F(Interrupt, SweepResumesWithoutRecomputingAndMatchesAnUninterruptedSweep) 
   EXPECT_EQ(test::read_file(dir_ / "cut" / "sweep.csv"), test::read_file(dir_ / "whole" / "sweep.csv"));
   EXPECT_EQ(test::read_file(dir_ / "cut" / "pareto.csv"), test::read_file(dir_ / "whole" / "pareto.csv"));
 
-  // A journal of another sweep is refused, naming the file.
-  ASSERT_EQ(cli(with_out("cut2", false), SIGINT, std::chrono::milliseconds(200)), 130);
-  auto other = with_out("cut2", true);
+  // A journal of another sweep is refused, naming the file (runs of 600 s, so that the signal finds the sweep running).
+  auto longer = [&](bool resume) {
+    auto args = with_out("cut2", resume);
+    args[7] = "task.duration_s=600";
+    return args;
+  };
+  ASSERT_EQ(cli(longer(false), SIGINT, std::chrono::milliseconds(200)), 130);
+  ASSERT_TRUE(fs::exists(dir_ / "cut2" / "sweep.journal"));
+  auto other = longer(true);
   other[5] = "0:0.1:1";
   EXPECT_EQ(cli(other), 2);
   EXPECT_NE(test::read_file(dir_ / "stderr.txt").find("sweep.journal"), std::string::npos)

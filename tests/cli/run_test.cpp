@@ -145,6 +145,17 @@ TEST_F(RunCommand, WritesLogsAndASummaryThatTheLogsReproduce) {
         ratio = std::max(ratio, std::abs(u) / (i <= 3 ? 2.0 : 4.0));
     EXPECT_TRUE(near(m["max_velocity_ratio"], ratio)) << label;
     EXPECT_LE(ratio, 1.0 + 1e-12) << label;
+    // The command statistics, recomputed from the logged columns: max |u_i| and sqrt(mean_k |u(k) - u(k-1)|^2).
+    std::vector<std::vector<double>> u;
+    for (int i = 1; i <= 7; ++i) u.push_back(log.column("u_" + std::to_string(i)));
+    double max_u = 0.0, change_sq = 0.0;
+    for (std::size_t k = 0; k < u[0].size(); ++k)
+      for (int i = 0; i < 7; ++i) {
+        max_u = std::max(max_u, std::abs(u[i][k]));
+        if (k > 0) change_sq += (u[i][k] - u[i][k - 1]) * (u[i][k] - u[i][k - 1]);
+      }
+    EXPECT_TRUE(near(m["max_abs_command_radps"], max_u)) << label;
+    EXPECT_TRUE(near(m["rms_command_change_radps"], std::sqrt(change_sq / static_cast<double>(u[0].size() - 1)))) << label;
   }
 }
 

@@ -111,8 +111,37 @@ TEST_F(SweepCommand, FeasibilityBoundDecidesWhichRunsCount) {
   ASSERT_EQ(cli("sweep short.yaml --method kc --kb 0,100 --feasible-error-mm 1e-9 --out strict"), 0) << err();
   const Table sweep = parse(test::read_file(dir_ / "strict" / "sweep.csv"));
   ASSERT_EQ(sweep.rows.size(), 2u);
-  for (const auto& r : sweep.rows) EXPECT_EQ(r[sweep.col("feasible")], "0");
+  for (const auto& r : sweep.rows) {
+    EXPECT_EQ(r[sweep.col("feasible")], "0");
+    EXPECT_EQ(r[sweep.col("rejected_by")], "error");  // the test the run failed
+  }
   EXPECT_TRUE(parse(test::read_file(dir_ / "strict" / "pareto.csv")).rows.empty());
+}
+
+TEST_F(SweepCommand, TheThesisRuleJudgesOnlyItsWindow) {
+  // The same impossible bound under the thesis rule with a window that starts after the 1.5 s run: refused, naming
+  // the option. With the window [0.5, 1.0] s and a bound met only outside the start-up, the runs the strict rule
+  // rejects for the error are feasible, and every row says which test it failed (empty when feasible).
+  EXPECT_EQ(cli("sweep short.yaml --method kc --kb 0 --feasible thesis --feasible-error-mm 1e-9 --out none"), 2);
+  EXPECT_NE(err().find("--feasible-start-s"), std::string::npos) << err();
+  const std::string grid = "sweep short.yaml --method sqp --alpha 0:0.5:1 --feasible-error-mm 3 ";
+  ASSERT_EQ(cli(grid + "--out strict"), 0) << err();
+  ASSERT_EQ(cli(grid + "--feasible thesis --feasible-start-s 0.5 --feasible-end-s 0.5 --feasible-vc 1 --out thesis"), 0)
+      << err();
+  EXPECT_NE(test::read_file(dir_ / "stdout.txt").find("thesis: from 0.5 s"), std::string::npos);
+  const Table strict = parse(test::read_file(dir_ / "strict" / "sweep.csv"));
+  const Table thesis = parse(test::read_file(dir_ / "thesis" / "sweep.csv"));
+  ASSERT_EQ(strict.rows.size(), 3u);
+  ASSERT_EQ(thesis.rows.size(), 3u);
+  int more = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (const Table* t : {&strict, &thesis})
+      EXPECT_EQ(t->rows[i][t->col("rejected_by")].empty(), t->rows[i][t->col("feasible")] == "1") << i;
+    // The metrics are the rule's inputs, not its outcome: identical under both rules.
+    EXPECT_EQ(strict.rows[i][strict.col("W_r")], thesis.rows[i][thesis.col("W_r")]);
+    more += strict.rows[i][strict.col("feasible")] == "0" && thesis.rows[i][thesis.col("feasible")] == "1";
+  }
+  EXPECT_GE(more, 1) << "the SQP's start-up error (over 3 mm in the first 0.5 s) must be what the strict rule rejects";
 }
 
 TEST_F(SweepCommand, UserErrorsExitWithTwo) {

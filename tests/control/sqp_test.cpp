@@ -8,6 +8,7 @@
 #include "support/thesis_problem.hpp"
 #include "holotrack/control/command_guard.hpp"
 #include "holotrack/control/sqp_control.hpp"
+#include "holotrack/kinematics/forward.hpp"
 
 namespace holotrack {
 namespace {
@@ -170,6 +171,39 @@ TEST(SqpController, OwnAndNloptBackendsAgree) {
     EXPECT_LT(scaled.lpNorm<Eigen::Infinity>(), 1e-6) << "step " << k << "\nown   " << a.u.transpose() << "\nnlopt " << b.u.transpose();
   }
   EXPECT_GE(compared, 15);
+}
+
+// The thesis-like backend (pyOpt's SLSQP defaults: ACC 1e-6, MAXIT 50) on the states of a tight closed loop: every
+// step it calls solved meets eq 3.84a to its accuracy, checked by forward kinematics (the equality's tolerance 1e-6
+// in m, 2e-6 for the roundoff of the check), within its 100 evaluations, and it stops earlier than the same SLSQP
+// run to 1e-10 (fewer evaluations in all): the stopping is the setting's, not the tight backend's.
+TEST(SqpController, PyoptBackendStopsAtItsAccuracyAndMeetsTheEqualitiesToIt) {
+  const auto p = test::thesis_4_5_problem();
+  control::SqpController own(p, thesis_settings(0.9, control::SqpBackend::Own));
+  control::SqpController pyopt(p, thesis_settings(0.9, control::SqpBackend::PyoptSlsqp));
+  control::SqpController nlopt(p, thesis_settings(0.9, control::SqpBackend::NloptSlsqp));
+  EXPECT_EQ(pyopt.name(), "sqp-pyopt");
+  const auto states = closed_loop_states(own, p, 120);
+  kinematics::Workspace ws(*p.robot);
+  control::Command a(7), b(7);
+  int solved = 0, evaluations_pyopt = 0, evaluations_tight = 0;
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    const Eigen::VectorXd u_prev = (states[k] - states[k - 1]) / p.period_s;
+    const double t = k * p.period_s;
+    pyopt.step(states[k], t, u_prev, a);
+    nlopt.step(states[k], t, u_prev, b);
+    EXPECT_LE(a.info.iterations, 100) << k;
+    evaluations_pyopt += a.info.iterations;
+    evaluations_tight += b.info.iterations;
+    if (a.info.status != control::StepStatus::Solved) continue;
+    ++solved;
+    kinematics::compute_forward(*p.robot, states[k] + p.period_s * a.u, ws);
+    Eigen::Vector3d desired, velocity;
+    p.trajectory->evaluate(t + p.period_s, desired, velocity);
+    EXPECT_LT((desired - kinematics::point_position_m(ws, p.tip)).lpNorm<Eigen::Infinity>(), 2e-6) << k;
+  }
+  EXPECT_GE(solved, 100);
+  EXPECT_LT(evaluations_pyopt, evaluations_tight);
 }
 
 TEST(SqpController, IdealClosedLoopTracksToSolverResidualAndKeepsTheConstraint) {

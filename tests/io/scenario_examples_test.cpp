@@ -79,7 +79,8 @@ TEST(ScenarioExamples, ScleronomicConstraintOfThesis43) {
   }
   const auto sim = io::load_scenario(example("scleronomic_simulation.yaml"));
   EXPECT_EQ(sim.plant.kind, io::PlantKind::Ideal);
-  EXPECT_EQ(sim.methods.size(), 6u);  // the six columns of Table 4.7
+  EXPECT_EQ(sim.methods.size(), 7u);  // the six columns of Table 4.7 and sqp_recommended
+  EXPECT_EQ(method(sim, "sqp_recommended").sqp.horizon, 5);
   EXPECT_EQ(method(sim, "kc_kb1000_kr0").kc.k_b, 1000.0);
   EXPECT_EQ(method(sim, "kc_kb1000_kr0").kc.k_r, 0.0);
   EXPECT_EQ(method(sim, "kc_kb5_kr10").kc.k_r, 10.0);

@@ -77,31 +77,25 @@ TEST(RemoteCentre, ShaftStaysWithinOneMillimetreOfTheTrocar) {
 }
 
 TEST(SeveralConstraints, QpAndSqpMeetTwoConstraintsOnDifferentLinksKcRefusesThem) {
-  // The thesis 4.5 elbow constraint (frame 4) plus a wrist constraint: the origin of F6 keeps zero velocity along
-  // z of its frame. 10 s on the ideal arm.
-  const std::string wrist =
-      "[{name: elbow_plane, link: right_lower_elbow, offset_m: [0.05, 0, 0], rows: [[1, 0, 0, 0, 0, 0]]},"
-      " {name: wrist, frame: 6, offset_m: [0, 0, 0], rows: [[0, 0, 1, 0, 0, 0]]}]";
-  const std::vector<std::pair<std::string, std::string>> overrides{
-      {"task.duration_s", "10"}, {"plant.type", "ideal"}, {"task.constraints", wrist},
-      {"methods", "[{name: qp, type: qp}, {name: sqp, type: sqp, alpha: 0.9}]"}};
-  const auto s = io::load_scenario(example_path("thesis/scleronomic_experiment"), overrides);
+  // examples/two_constraints.yaml: the thesis 4.5 elbow constraint (frame 4) plus a wrist constraint (the origin of F6
+  // keeps zero velocity along z of its frame), 20 s on the ideal arm, every block of the file.
+  const auto s = io::load_scenario(example_path("two_constraints"));
   ASSERT_EQ(s.problem.constraint_rows(), 2);
+  ASSERT_EQ(s.methods.size(), 3u);
   for (const auto& method : s.methods) {
     SCOPED_TRACE(method.label);
     const sim::Log log = sim::run(s, method, sim::default_controller_factory());
     const auto m = analysis::compute_metrics(log);
     EXPECT_EQ(m.count(control::StepStatus::Solved), log.rows());
     // Each row at the level the method imposes it: QP at u (eq 3.28b), SQP at theta + uT (eq 3.84b); k_c = 0 in
-    // the thesis file, so v_d is the target. Rounding of the solvers (1e-10 tolerance), 1e-8 with |A| ~ 1 m.
+    // the file, so v_d is the target. Rounding of the solvers (1e-10 tolerance), 1e-8 with |A| ~ 1 m.
     const Eigen::MatrixXd& vc = method.kind == control::MethodKind::Sqp ? log.vc_end : log.vc;
     for (int r = 0; r < 2; ++r) EXPECT_LT((vc.row(r) - log.vd.row(r)).cwiseAbs().maxCoeff(), 1e-8) << "row " << r;
     EXPECT_LT(m.max_abs_error_m, 5e-3);
   }
+  const std::vector<std::pair<std::string, std::string>> with_kc{{"methods", "[{name: kc, type: kc}]"}};
   try {
-    auto with_kc = overrides;
-    with_kc.back() = {"methods", "[{name: kc, type: kc}]"};
-    io::load_scenario(example_path("thesis/scleronomic_experiment"), with_kc);
+    io::load_scenario(example_path("two_constraints"), with_kc);
     FAIL() << "expected an error";
   } catch (const Error& e) {
     const std::string text = e.what();

@@ -46,7 +46,8 @@ void expect_safe_commands(const io::Scenario& s, const sim::Log& log, const std:
 TEST(Methods, ScleronomicExperimentOnTheIdealArm) {
   const io::Scenario s = example("scleronomic_experiment", "10");
   int ran = 0;
-  for (const auto& method : s.methods) {
+  for (control::MethodSpec method : s.methods) {
+    method.sqp.latency_s = 0.0;  // sqp_recommended's latency is the kinematic plant's; the ideal arm acts at once
     const auto log = run_method(s, method);
     if (!log) continue;
     ++ran;

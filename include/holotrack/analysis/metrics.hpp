@@ -84,6 +84,10 @@ struct Metrics {
   double rms_rcm_error_m = 0.0;
   double min_joint_margin_rad = 0.0;  // min over the run of the distance to the nearest position limit
   double max_velocity_ratio = 0.0;    // max_k max_i |u_i| / v_max_i
+  // The commands a real arm would receive: max_k max_i |u_i(k)| (rad/s, m/s for a prismatic joint), and their
+  // smoothness sqrt(mean_k>=1 |u(k) - u(k-1)|^2), |.| Euclidean over the joints (rad/s; 0 for fewer than 2 rows).
+  double max_abs_command_radps = 0.0;
+  double rms_command_change_radps = 0.0;
   SolveTimeStats solve_us;
   std::array<int, control::step_status_count> status_counts{};  // indexed by StepStatus
   int guard_clipped_steps = 0;

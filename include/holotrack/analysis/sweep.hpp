@@ -4,11 +4,7 @@
 //   SQP: alpha of eq 3.83 over a grid (the thesis: 0, 0.01, ..., 1, 101 runs);
 //   KC:  k_b x k_r of eqs 3.15-3.16 (the thesis: 38 pairs, k_b 0..1000, k_r 0..20);
 //   QP:  alpha_b x alpha_r of eq 3.27.
-// Feasible (the thesis keeps only runs that "reach feasible values for trajectory error or velocity in the
-// constraint", 4.6): no step ended Infeasible or Fallback, max_k max_axis |e + d| <= max_abs_error_m (the tracking
-// error without the plant's accuracy offset d, common to every run of a seed; |e| itself with an ideal plant) and
-// max |v_c - v_d| <= max_abs_vc_error (at the level the method enforces: the algorithm level for KC and QP,
-// the end of the period for SQP).
+// Which runs are feasible: analysis/feasibility.hpp.
 #include <atomic>
 #include <functional>
 #include <limits>
@@ -16,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "holotrack/analysis/feasibility.hpp"
 #include "holotrack/analysis/metrics.hpp"
 #include "holotrack/analysis/pareto.hpp"
 #include "holotrack/control/method.hpp"
@@ -23,15 +20,6 @@
 #include "holotrack/sim/run.hpp"
 
 namespace holotrack::analysis {
-
-struct FeasibilityRule {
-  double max_abs_error_m = 0.005;                                     // on |e + d|: the Baxter's +-5 mm (thesis 4.2)
-  double max_abs_vc_error = std::numeric_limits<double>::infinity();  // m/s (rad/s rotation rows): none
-};
-
-// The constraint error a method is judged on: vc_end for SQP, vc for KC and QP.
-const ConstraintError& enforced_constraint_error(const Metrics& metrics, control::MethodKind kind);
-bool is_feasible(const Metrics& metrics, control::MethodKind kind, const FeasibilityRule& rule);
 
 // A grid of values: "a:step:b" (a, a + step, ..., b; step > 0, b reached when (b - a)/step is an integer to
 // 1e-9, values computed as a + (b - a) i / N, not accumulated) or a list "v1,v2,...", or one value.
@@ -49,6 +37,7 @@ struct SweepResult {
   control::MethodSpec method;
   Metrics metrics;
   bool feasible = false;
+  Rejection rejection = Rejection::None;  // why not feasible, under the sweep's rule
 };
 
 // (jobs done, jobs total), called from the worker that finished a job; calls may be concurrent.

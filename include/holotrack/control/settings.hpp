@@ -10,7 +10,10 @@ namespace holotrack::control {
 enum class VelocityLimitMode { Clamp, Scale };       // KC: clip each joint (thesis), or scale u uniformly
 enum class WbPushMode { JointSpace, TaskNullSpace };  // KC: eq 3.13 as printed, or through the task null space
 enum class QpDerivatives { FiniteDifference, Exact }; // QP: eqs 3.25-3.26 with delta, or analytic
-enum class SqpBackend { Own, NloptSlsqp };
+// SQP backend: holotrack's solver; NLopt's SLSQP (Kraft's code) to the block's tolerance; or the same SLSQP stopped as
+// the thesis ran it, pyOpt's SLSQP at its defaults (ACC = 1e-6 on the objective change and the constraints, MAXIT = 50)
+// with no second solve where it stops infeasible (docs/methods.md, "The thesis' solver, as run").
+enum class SqpBackend { Own, NloptSlsqp, PyoptSlsqp };
 enum class SqpHessian { Bfgs };  // own SQP's Hessian of the Lagrangian: damped BFGS (docs/methods.md says why)
 
 // Kinematic control (thesis 3.1, Algorithm 2).

@@ -7,8 +7,9 @@
 // the command applied is the one this controller returned, otherwise from u_prev at every stage.
 // When the equalities cannot be met in one period the step reports Infeasible and returns the command that
 // minimises their violation within the bounds (the own solver's elastic mode; the NLopt backend hands a step it
-// could not solve to the own solver, from the same warm start), so the loop keeps its feedback. With obstacles the
-// distances d_k >= d_s stay hard, the elastic mode included: the command then tracks as closely as they allow.
+// could not solve to the own solver, from the same warm start; the thesis-like `pyopt_slsqp` backend does not), so the
+// loop keeps its feedback. With obstacles the distances d_k >= d_s stay hard, the elastic mode included: the command
+// then tracks as closely as they allow.
 #include <Eigen/Core>
 #include <memory>
 
@@ -41,7 +42,10 @@ class SqpController final : public Controller {
   HorizonProblem& program() { return nlp_; }
 
  private:
-  void solve() noexcept;  // x_ from the warm start, by the configured backend
+  void solve() noexcept;             // x_ from the warm start, by the configured backend
+  double solve_tolerance() const;    // the tolerance the backend solves to (pyopt_slsqp: its ACC)
+  static constexpr double kPyoptAccuracy = 1e-6;  // pyOpt SLSQP's default ACC
+  static constexpr int kPyoptIterations = 50;     // and MAXIT
 
   task::TrackingProblem problem_;
   SqpSettings settings_;

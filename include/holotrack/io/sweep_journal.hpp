@@ -1,9 +1,9 @@
 #pragma once
 // DIR/sweep.journal: the runs `holotrack sweep` has finished, so that an interrupted sweep resumes (--resume)
-// without recomputing them (docs/reliability.md). Line 1: "holotrack-sweep-journal 1 <fingerprint>", the
+// without recomputing them (docs/reliability.md). Line 1: "holotrack-sweep-journal 2 <fingerprint>", the
 // fingerprint (sweep_fingerprint) of the scenario text, overrides, jobs and feasibility rule; then one line per
-// finished job: "<job index> <feasible> <every field of analysis::Metrics>", doubles in %.17g (they read back
-// bit-identical). A last line cut short by an interruption is ignored; the job is run again.
+// finished job: "<job index> <analysis::Rejection code, 0 = feasible> <every field of analysis::Metrics>", doubles
+// in %.17g (they read back bit-identical). A last line cut short by an interruption is ignored; the job is run again.
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -21,6 +21,7 @@ std::uint64_t sweep_fingerprint(std::string_view text);
 struct JournalEntry {
   analysis::Metrics metrics;
   bool feasible = false;
+  analysis::Rejection rejection = analysis::Rejection::None;
 };
 
 class SweepJournal {
