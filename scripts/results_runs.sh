@@ -17,7 +17,15 @@ done
 sweep() { local name=$1; shift; quiet "$cli" sweep "$@" --out "$out/sweeps/$name"; }
 sweep 4.4_sqp examples/thesis/scleronomic_simulation.yaml --method sqp_a077 --alpha 0:0.01:1
 sweep 4.4_kc examples/thesis/scleronomic_simulation.yaml --method kc_kb5_kr10 --kb 0:50:1000 --kr 0,5,10,20
+sweep 4.4_qp examples/thesis/scleronomic_simulation.yaml --method qp_ab2_ar02 --alpha-b 0:2:10 --alpha-r 0:0.2:1
 sweep 4.5_kc examples/thesis/scleronomic_experiment.yaml --method kc_kb5_kr10 --kb 0:5:1000 --kr 0,5,10
+# KC's W_b against k_b (Figure 4.21) with the thesis' curve-fitted gradients, and pushed through the task null space.
+sweep 4.5_kc_fit examples/thesis/scleronomic_experiment.yaml --method kc_kb5_kr10 \
+  --set methods.kc_kb5_kr10.gradients=thesis_fit --kb 0:50:1000 --kr 0,5,10
+sweep 4.5_kc_task_null_space examples/thesis/scleronomic_experiment.yaml --method kc_kb5_kr10 \
+  --set methods.kc_kb5_kr10.wb_push=task_null_space --kb 0:50:1000 --kr 0,5,10
+sweep 4.5_kc_fit_task_null_space examples/thesis/scleronomic_experiment.yaml --method kc_kb5_kr10 \
+  --set methods.kc_kb5_kr10.gradients=thesis_fit --set methods.kc_kb5_kr10.wb_push=task_null_space --kb 0:50:1000 --kr 0,5,10
 for rule in strict thesis; do
   suffix=$([ $rule = strict ] && echo "" || echo "_thesis_rule")
   sweep 4.5_sqp$suffix examples/thesis/scleronomic_experiment.yaml --method sqp_a090 --alpha 0:0.01:1 --feasible $rule

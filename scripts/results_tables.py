@@ -88,7 +88,8 @@ def sweep_line(directory):
         front = [r for r in pareto if r["label"] == label]
         weight = next(k for k in ("alpha", "k_b", "alpha_b") if runs[0][k] != "")
         distinct = len({(f"{float(r['W_b']):.4g}", f"{float(r['W_r']):.4g}") for r in front})
-        shown = ", ".join(f"{weight}={float(r[weight]):g}" + (f"/k_r={float(r['k_r']):g}" if weight == "k_b" else "")
+        second = {"k_b": "k_r", "alpha_b": "alpha_r"}.get(weight)
+        shown = ", ".join(f"{weight}={float(r[weight]):g}" + (f"/{second}={float(r[second]):g}" if second else "")
                           for r in front[:8])
         rejected = {}
         for r in runs:
@@ -166,6 +167,18 @@ def solver_tables(root, thesis):
         print()
 
 
+def kc_gain_lines(directory):
+    """For a KC gain sweep: per k_r, W_b and W_r at the smallest and the largest k_b (Figure 4.21's trend)."""
+    sweep = [r for r in csv.DictReader(open(directory / "sweep.csv")) if r["kind"] == "kc"]
+    out = []
+    for k_r in sorted({float(r["k_r"]) for r in sweep}):
+        runs = sorted((r for r in sweep if float(r["k_r"]) == k_r), key=lambda r: float(r["k_b"]))
+        lo, hi = runs[0], runs[-1]
+        out.append(f"| {directory.name} | {k_r:g} | {float(lo['k_b']):g} -> {float(hi['k_b']):g} | "
+                   f"{float(lo['W_b']):.3e} -> {float(hi['W_b']):.3e} | {float(lo['W_r']):.3f} -> {float(hi['W_r']):.3f} |")
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=pathlib.Path, required=True, help="folder holding <scenario>/summary.json")
@@ -222,6 +235,10 @@ def print_tables(args):
               "|---|---|---|---|---|---|---|")
         for directory in sorted(p for p in args.sweeps.iterdir() if (p / "sweep.csv").exists()):
             print("\n".join(sweep_line(directory)))
+        print("\n| KC sweep | k_r | k_b | W_b | W_r |\n|---|---|---|---|---|")
+        for directory in sorted(p for p in args.sweeps.iterdir() if (p / "sweep.csv").exists()):
+            for line in kc_gain_lines(directory):
+                print(line)
     return 0
 
 

@@ -30,21 +30,6 @@ nlohmann::json to_json(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return out;
 }
 
-Eigen::VectorXd parse_q(const std::vector<std::string>& texts, const model::Robot& robot) {
-  if (static_cast<int>(texts.size()) != robot.dof())
-    throw Error({"", 0, "--q"}, "expected " + std::to_string(robot.dof()) + " joint values q1,...,qn, got " +
-                                    std::to_string(texts.size()));
-  Eigen::VectorXd q(robot.dof());
-  for (int i = 0; i < robot.dof(); ++i) {
-    const auto value = io::parse_expression(texts[static_cast<std::size_t>(i)]);
-    if (!value || !std::isfinite(*value))
-      throw Error({"", 0, "--q"}, "expected a finite number (or an expression such as pi/6) for joint " +
-                                      std::to_string(i + 1) + ", got '" + texts[static_cast<std::size_t>(i)] + "'");
-    q[i] = *value;
-  }
-  return q;
-}
-
 std::string fixed(double v, int decimals) {
   if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;  // no "-0.00000" for rounding noise
   char buffer[64];
@@ -97,7 +82,7 @@ void run_kin(const KinOptions& options) {
   const io::Scenario s = io::load_scenario(options.scenario, overrides);
   for (const auto& w : s.warnings) warn(s.source + ": " + w);
   const auto& robot = *s.problem.robot;
-  const Eigen::VectorXd q = options.q.empty() ? s.start_q : parse_q(options.q, robot);
+  const Eigen::VectorXd q = options.q.empty() ? s.start_q : parse_joint_values(options.q, robot);
   for (int i = 0; i < robot.dof(); ++i)
     if (q[i] < robot.limits().position_lower[i] || q[i] > robot.limits().position_upper[i])
       warn("--q: joint " + std::to_string(i + 1) + " '" + robot.joint(i).name + "' is outside its limits");
@@ -109,6 +94,21 @@ void run_kin(const KinOptions& options) {
 }
 
 }  // namespace
+
+Eigen::VectorXd parse_joint_values(const std::vector<std::string>& texts, const model::Robot& robot) {
+  if (static_cast<int>(texts.size()) != robot.dof())
+    throw Error({"", 0, "--q"}, "expected " + std::to_string(robot.dof()) + " joint values q1,...,qn, got " +
+                                    std::to_string(texts.size()));
+  Eigen::VectorXd q(robot.dof());
+  for (int i = 0; i < robot.dof(); ++i) {
+    const auto value = io::parse_expression(texts[static_cast<std::size_t>(i)]);
+    if (!value || !std::isfinite(*value))
+      throw Error({"", 0, "--q"}, "expected a finite number (or an expression such as pi/6) for joint " +
+                                      std::to_string(i + 1) + ", got '" + texts[static_cast<std::size_t>(i)] + "'");
+    q[i] = *value;
+  }
+  return q;
+}
 
 nlohmann::json kinematics_report(const io::Scenario& s, const Eigen::VectorXd& q) {
   const auto& robot = *s.problem.robot;

@@ -13,4 +13,7 @@ namespace holotrack::cli {
 // constraint_point_m, w_b, w_r (eqs 2.68-2.69 for the first constraint; null without one), position_only.
 nlohmann::json kinematics_report(const io::Scenario& scenario, const Eigen::VectorXd& q_rad);
 
+// One value per joint from `--q` texts (numbers or expressions such as pi/6); throws holotrack::Error naming --q.
+Eigen::VectorXd parse_joint_values(const std::vector<std::string>& texts, const model::Robot& robot);
+
 }  // namespace holotrack::cli

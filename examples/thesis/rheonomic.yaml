@@ -1,8 +1,8 @@
 # Thesis 4.6: a rheonomic constraint on the real Baxter. The tip tracks eq 4.15 for 12 s from Table 4.9 while
 # the point 50 mm from F4 towards F5 moves along x of its frame at v_d(t) = 0.01 sin(t) m/s (Figures 4.28-4.32,
-# Table 4.11). Only SQP satisfied it in the thesis; KC is here for the comparison the thesis leaves open.
+# Table 4.11). Only SQP satisfied it in the thesis; KC and QP are here for the comparison the thesis leaves open.
 name: rheonomic
-description: "Thesis 4.6: eq 4.15 for 12 s from Table 4.9 with v_d = 0.01 sin(t) m/s on the elbow constraint; SQP alpha = 0.33 and 0.36, and KC."
+description: "Thesis 4.6: eq 4.15 for 12 s from Table 4.9 with v_d = 0.01 sin(t) m/s on the elbow constraint; SQP alpha = 0.33 and 0.36, KC and QP."
 model:
   urdf: ../../models/baxter/baxter_right_arm_thesis.urdf   # Baxter's right arm with Table 4.1 limits
   base_link: base
@@ -48,6 +48,20 @@ methods:
     kp_per_s: [2.5, 3.0, 3.75]   # K_p of thesis 4.2
     k_b: 5                       # the setting of thesis 4.5 (eqs 3.15-3.16)
     k_r: 10
+  # The thesis reports that QP could not satisfy the constraint here and shows no QP run; these are 4.4's two QP
+  # settings (Table 4.7), to check that claim (docs/results.md).
+  - name: qp_ab10_ar0
+    type: qp
+    period_s: 0.012              # the thesis ran its QP at T = 0.012 s
+    k1_per_s: 6.0                # eq 3.28a
+    alpha_b: 10                  # eq 3.27
+    alpha_r: 0
+  - name: qp_ab2_ar02
+    type: qp
+    period_s: 0.012
+    k1_per_s: 6.0
+    alpha_b: 2
+    alpha_r: 0.2
   # Not the thesis' law: the SQP a practitioner would send to a real arm (README, "Which SQP block"). The same
   # program as the blocks above (eq 3.83-3.85) planned over 5 periods, with a motion cost, a gentler trust box, the
   # latency compensated and the measured tip error decayed rather than cancelled in one period.

@@ -1,9 +1,9 @@
 # Thesis 4.5: the real Baxter tracks eq 4.9 for 40 s while a point 50 mm from F4 towards F5 keeps zero
 # velocity along the x axis of its frame (D of eq 4.10, v_d = 0), maximising w_b and w_r (Figures 4.21-4.26,
-# Table 4.8). KC and SQP only: the thesis' QP never satisfied the constraint on the robot.
+# Table 4.8). The thesis' QP never satisfied the constraint on the robot; the QP blocks check that.
 # Run it:  holotrack run examples/thesis/scleronomic_experiment.yaml
 name: scleronomic_experiment
-description: "Thesis 4.5: eq 4.9 for 40 s from Table 4.2 with the scleronomic elbow constraint (eq 4.10); KC and SQP as in Table 4.8."
+description: "Thesis 4.5: eq 4.9 for 40 s from Table 4.2 with the scleronomic elbow constraint (eq 4.10); KC and SQP as in Table 4.8, QP as in 4.4."
 model:
   urdf: ../../models/baxter/baxter_right_arm_thesis.urdf   # Baxter's right arm with Table 4.1 limits
   base_link: base
@@ -54,6 +54,20 @@ methods:
     type: sqp
     alpha: 0.90
     epsilon_radps: 0.5
+  # The thesis reports that QP could not satisfy the constraint here and shows no QP run; these are 4.4's two QP
+  # settings (Table 4.7), to check that claim (docs/results.md).
+  - name: qp_ab10_ar0
+    type: qp
+    period_s: 0.012              # the thesis ran its QP at T = 0.012 s
+    k1_per_s: 6.0                # eq 3.28a
+    alpha_b: 10                  # eq 3.27
+    alpha_r: 0
+  - name: qp_ab2_ar02
+    type: qp
+    period_s: 0.012
+    k1_per_s: 6.0
+    alpha_b: 2
+    alpha_r: 0.2
   # Not the thesis' law: the SQP a practitioner would send to a real arm (README, "Which SQP block"). The same
   # program as the blocks above (eq 3.83-3.85) planned over 5 periods, with a motion cost, a gentler trust box, the
   # latency compensated and the measured tip error decayed rather than cancelled in one period.

@@ -5,7 +5,7 @@ Usage (Debian's matplotlib: the system python, /usr/bin/python3):
     holotrack_report.py DIR [--band-mm 5]
 
 Reads DIR/summary.json and DIR/<label>/log.csv (holotrack run) and DIR/sweep.csv, DIR/pareto.csv
-(holotrack sweep), whichever are present, and writes DIR/figures/<name>.png and .svg and DIR/report.html.
+(holotrack sweep) and DIR/map.csv (holotrack map), whichever are present, and writes DIR/figures/<name>.png and .svg and DIR/report.html.
 Every file is written to a temporary name and renamed, so no reader sees a half-written one; the output is
 deterministic (same inputs, same bytes).
 
@@ -83,14 +83,17 @@ def main(argv):
         fail(EXIT_INPUT, str(e))
     except OSError as e:
         fail(EXIT_INPUT, f"{e.filename}: {e.strerror}")
-    if not data.logged_methods() and data.sweep is None:
-        fail(EXIT_INPUT, f"{directory}: expected summary.json with <label>/log.csv, or sweep.csv, got neither")
+    if not data.logged_methods() and data.sweep is None and data.map is None:
+        fail(EXIT_INPUT, f"{directory}: expected summary.json with <label>/log.csv, sweep.csv or map.csv, got none")
 
     figures_dir = os.path.join(directory, "figures")
     os.makedirs(figures_dir, exist_ok=True)
     figures = []
     for name, caption, fig in report_figures.run_figures(data, 1e-3 * args.band_mm):
         figures.append((name, caption, render(fig, name, figures_dir)))
+    if data.map is not None:
+        for name, caption, fig in report_figures.map_figures(data.map):
+            figures.append((name, caption, render(fig, name, figures_dir)))
     sweep_figure = None
     if data.sweep is not None:
         fig = report_figures.pareto_scatter(data.sweep)

@@ -132,6 +132,30 @@ class Sweep:
                 self.in_pareto.add(i)
 
 
+class ManipulabilityMap:
+    """map.csv of `holotrack map`: two joint axes and an index per column over the N x N grid (x slowest)."""
+
+    def __init__(self, path):
+        header, rows = read_csv(path)
+        if len(header) < 3 or not header[0].startswith("theta_") or not header[1].startswith("theta_"):
+            raise ReportInputError(f"{path}:1: expected theta_<i>_rad,theta_<j>_rad,<index>..., got {','.join(header)}")
+        try:
+            values = [[float(v) for v in row] for row in rows]
+        except ValueError as e:
+            raise ReportInputError(f"{path}: expected numbers: {e}")
+        self.x_name, self.y_name, self.indexes = header[0], header[1], header[2:]
+        self.x = sorted({r[0] for r in values})
+        self.y = sorted({r[1] for r in values})
+        if len(self.x) * len(self.y) != len(values):
+            raise ReportInputError(f"{path}: expected a full grid of {len(self.x)} x {len(self.y)} points, got {len(values)}")
+        self.grid = {name: [[0.0] * len(self.x) for _ in self.y] for name in self.indexes}
+        xi = {v: i for i, v in enumerate(self.x)}
+        yi = {v: j for j, v in enumerate(self.y)}
+        for r in values:
+            for k, name in enumerate(self.indexes):
+                self.grid[name][yi[r[1]]][xi[r[0]]] = r[2 + k]
+
+
 class Directory:
     """Everything of one output directory."""
 
@@ -140,6 +164,10 @@ class Directory:
         self.summary = None
         self.methods = []
         self.sweep = None
+        self.map = None
+        map_path = os.path.join(directory, "map.csv")
+        if os.path.isfile(map_path):
+            self.map = ManipulabilityMap(map_path)
         summary_path = os.path.join(directory, "summary.json")
         if os.path.isfile(summary_path):
             try:

@@ -328,8 +328,27 @@ def pareto_scatter(sweep):
 
 
 # Every figure name the report can draw (run figures in report order, then the sweep's).
+MAP_INDEXES = ("w", "w_b", "w_r")
 FIGURE_NAMES = ("path_3d", "tracking_error", "constraint_velocity", "manipulability", "joint_angles",
-                "joint_commands", "solve_time", "extra_columns", "pareto_scatter")
+                "joint_commands", "solve_time", "extra_columns", "pareto_scatter") + tuple("map_" + i for i in MAP_INDEXES)
+
+
+def map_figures(manipulability_map):
+    """(name, caption, figure) per index of map.csv: the thesis' Figures 4.10-4.11 (dark: near a singularity)."""
+    out = []
+    m = manipulability_map
+    label = {"w": "w of the tip (eq 2.49)", "w_b": "w_b (eq 2.68)", "w_r": "w_r (eq 2.69)"}
+    for name in m.indexes:
+        if name not in MAP_INDEXES:
+            continue
+        fig, ax = plt.subplots(figsize=(7.0, 5.6))
+        mesh = ax.pcolormesh(np.array(m.x), np.array(m.y), np.array(m.grid[name]), shading="nearest", cmap="viridis")
+        fig.colorbar(mesh, ax=ax, label=label[name])
+        ax.set_xlabel(m.x_name.replace("_rad", " (rad)"))
+        ax.set_ylabel(m.y_name.replace("_rad", " (rad)"))
+        ax.set_title(f"{label[name]} over {m.x_name[:-4]} and {m.y_name[:-4]}")
+        out.append(("map_" + name, f"{label[name]} over the grid of map.csv, the other joints fixed (thesis 4.3).", fig))
+    return out
 
 
 def run_figures(directory, band_m=DEFAULT_BAND_M):

@@ -10,6 +10,7 @@
 #include "holotrack/error.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
+#include "holotrack/manipulability/thesis_fits.hpp"
 
 namespace holotrack::control {
 namespace {
@@ -84,6 +85,14 @@ void KinematicControl::check_supported(const task::TrackingProblem& problem, con
                   "set k_b and k_r to 0, or use qp or sqp");
     return;
   }
+  if (settings.gradients == KcGradients::ThesisFit &&
+      (problem.dof() != 7 || problem.constraints.empty() || problem.constraints.front().frame() != 4))
+    throw Error({"", 0, "gradients"},
+                "expected the thesis' arm and constraint for gradients: thesis_fit (7 joints, a constraint on frame 4: the "
+                "fits of eqs 4.11-4.12 hold for Baxter with b = 4 only), got " + std::to_string(problem.dof()) +
+                    " joints" + (problem.constraints.empty() ? std::string(" and no constraint")
+                                                             : " and a constraint on frame " +
+                                                                   std::to_string(problem.constraints.front().frame())));
   for (const auto& c : problem.constraints)
     if (c.frame() != problem.constraints.front().frame())
       throw Error({"", 0, "constraints." + c.name},
@@ -123,6 +132,8 @@ KinematicControl::KinematicControl(const task::TrackingProblem& problem, const K
       uc_(Eigen::VectorXd::Zero(n_ - m_)),
       mu_r_(Eigen::VectorXd::Zero(n_ - m_)),
       mu_b_(Eigen::VectorXd::Zero(b_)),
+      fit_grad_w_b_(Eigen::VectorXd::Zero(n_)),
+      fit_grad_w_r_(Eigen::VectorXd::Zero(n_)),
       grad_beta_(Eigen::VectorXd::Zero(n_)),
       work_n_(Eigen::VectorXd::Zero(n_)),
       work_b_(Eigen::VectorXd::Zero(b_)),
@@ -182,8 +193,12 @@ void KinematicControl::unconstrained_command(const Eigen::Ref<const Eigen::Vecto
 void KinematicControl::constrained_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                                            Eigen::Ref<Eigen::VectorXd> u) {
   auto& cj = *cj_;
-  const bool with_gradients = settings_.k_r != 0.0 || settings_.k_b != 0.0;
+  const bool fits = settings_.gradients == KcGradients::ThesisFit;
+  const bool with_gradients = !fits && (settings_.k_r != 0.0 || settings_.k_b != 0.0);
   cj.compute(kin_, with_gradients);
+  if (fits) manipulability::thesis_fit_gradients(theta, fit_grad_w_b_, fit_grad_w_r_);  // eqs 4.11-4.12
+  const Eigen::VectorXd& grad_w_b = fits ? fit_grad_w_b_ : cj.grad_w_b();
+  const Eigen::VectorXd& grad_w_r = fits ? fit_grad_w_r_ : cj.grad_w_r();
   tip_task_.evaluate(kin_, cj.tip_jacobian(), t_s);
   u_p_ = settings_.kp_per_s.cwiseProduct(tip_task_.error()) + tip_task_.feedforward();  // eq 2.33
   tip_task_.analytic_to_geometric(u_p_, v_p_);
@@ -220,11 +235,11 @@ void KinematicControl::constrained_command(const Eigen::Ref<const Eigen::VectorX
   work_n_.setZero();
   bool push = false;
   if (settings_.k_r != 0.0) {
-    work_n_ += settings_.k_r * cj.grad_w_r();  // eq 3.16
+    work_n_ += settings_.k_r * grad_w_r;  // eq 3.16
     push = true;
   }
   if (settings_.k_b != 0.0 && settings_.wb_push == WbPushMode::TaskNullSpace) {
-    work_n_ += settings_.k_b * cj.grad_w_b();
+    work_n_ += settings_.k_b * grad_w_b;
     push = true;
   }
   if (settings_.k_joint_limits != 0.0) {
@@ -245,7 +260,7 @@ void KinematicControl::constrained_command(const Eigen::Ref<const Eigen::VectorX
   if (settings_.k_b != 0.0 && settings_.wb_push == WbPushMode::JointSpace) {
     kinematics::point_jacobian(*problem_.robot, kin_, frame_b_origin_, Jb_);
     pinv_b_.compute(Jb_.topRows(k_).leftCols(b_));
-    mu_b_ = settings_.k_b * cj.grad_w_b().head(b_);  // eq 3.15
+    mu_b_ = settings_.k_b * grad_w_b.head(b_);  // eq 3.15
     pinv_b_.project_to_null_space(mu_b_, work_b_);
     u.head(b_) += work_b_;  // eqs 3.13-3.14, second term
   }

@@ -12,7 +12,7 @@ namespace {
 using control::MethodKind;
 
 const std::vector<std::string> kCommonKeys{"name", "type", "period_s"};
-const std::vector<std::string> kKcKeys{"kp_per_s", "k_b", "k_r", "wb_push", "k_joint_limits", "velocity_limits", "pinv_tolerance"};
+const std::vector<std::string> kKcKeys{"kp_per_s", "k_b", "k_r", "wb_push", "gradients", "k_joint_limits", "velocity_limits", "pinv_tolerance"};
 const std::vector<std::string> kQpKeys{"k1_per_s", "alpha_b", "alpha_r", "derivatives", "fd_delta_rad", "regularization"};
 const std::vector<std::string> kSqpKeys{"alpha",          "epsilon_radps",    "tolerance", "max_iterations",
                                         "time_budget_us", "smoothing_weight", "backend",   "hessian",
@@ -66,6 +66,9 @@ void read_kc(const YamlNode& b, int task_rows, control::KcSettings& s) {
   if (const auto w = b.find("wb_push"))
     s.wb_push = w->as_enum<control::WbPushMode>(
         {{"joint_space", control::WbPushMode::JointSpace}, {"task_null_space", control::WbPushMode::TaskNullSpace}});
+  if (const auto g = b.find("gradients"))
+    s.gradients = g->as_enum<control::KcGradients>(
+        {{"exact", control::KcGradients::Exact}, {"thesis_fit", control::KcGradients::ThesisFit}});
   number(b, "k_joint_limits", s.k_joint_limits);
   if (const auto v = b.find("velocity_limits"))
     s.velocity_limits = v->as_enum<control::VelocityLimitMode>(

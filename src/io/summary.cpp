@@ -20,6 +20,7 @@ json settings_json(const control::MethodSpec& method) {
       return {{"kp_per_s", std::vector<double>(s.kp_per_s.data(), s.kp_per_s.data() + s.kp_per_s.size())},
               {"k_b", s.k_b},
               {"k_r", s.k_r},
+              {"gradients", s.gradients == control::KcGradients::ThesisFit ? "thesis_fit" : "exact"},
               {"k_joint_limits", s.k_joint_limits},
               {"pinv_tolerance", s.pinv_tolerance}};
     }

@@ -94,7 +94,9 @@ class KinematicControl final : public Controller {
   Pseudoinverse pinv_e_, pinv_r_, pinv_b_, pinv_a_;  // of J_Ae, J_r, S J_b, A
   model::PointOnLink frame_b_origin_;
   kinematics::Matrix6X Jb_;
-  Eigen::VectorXd u_p_, v_p_, vd_, x0_, rhs_, uc_, mu_r_, mu_b_, grad_beta_, work_n_, work_b_, work_k_, work_m_;
+  Eigen::VectorXd u_p_, v_p_, vd_, x0_, rhs_, uc_, mu_r_, mu_b_;
+  Eigen::VectorXd fit_grad_w_b_, fit_grad_w_r_;  // gradients: thesis_fit (eqs 4.11-4.12)
+  Eigen::VectorXd grad_beta_, work_n_, work_b_, work_k_, work_m_;
   bool velocity_limited_ = false;
 };
 

@@ -9,6 +9,7 @@ namespace holotrack::control {
 
 enum class VelocityLimitMode { Clamp, Scale };       // KC: clip each joint (thesis), or scale u uniformly
 enum class WbPushMode { JointSpace, TaskNullSpace };  // KC: eq 3.13 as printed, or through the task null space
+enum class KcGradients { Exact, ThesisFit };          // KC: exact grad w_b, w_r, or of the thesis' fits (eqs 4.11-4.12)
 enum class QpDerivatives { FiniteDifference, Exact }; // QP: eqs 3.25-3.26 with delta, or analytic
 // SQP backend: holotrack's solver; NLopt's SLSQP (Kraft's code) to the block's tolerance; or the same SLSQP stopped as
 // the thesis ran it, pyOpt's SLSQP at its defaults (ACC = 1e-6 on the objective change and the constraints, MAXIT = 50)
@@ -22,6 +23,9 @@ struct KcSettings {
   double k_b = 0.0;                  // eq 3.15 gain on grad w_b
   double k_r = 0.0;                  // eq 3.16 gain on grad w_r
   WbPushMode wb_push = WbPushMode::JointSpace;
+  // The gradients eqs 3.15-3.16 climb: exact, or those of the thesis' curve fits on Baxter (eqs 4.11-4.12 with
+  // Table 4.5, manipulability/thesis_fits.hpp), as the thesis computed them; the fits hold for its arm and constraint.
+  KcGradients gradients = KcGradients::Exact;
   double k_joint_limits = 0.0;       // K_0 on grad beta(theta), Table 3.4
   VelocityLimitMode velocity_limits = VelocityLimitMode::Clamp;
   double pinv_tolerance = 1e-9;      // singular values below tol * sigma_max are dropped
