@@ -1,5 +1,8 @@
 // No motion on directions the SQP's program does not see: for every SQP block of every example scenario, a joint
-// that no row, no inequality and no objective term sees keeps its command from one step to the next.
+// that no row, no inequality and no objective term sees keeps its command from one step to the next, with every
+// backend (own, nlopt_slsqp, pyopt_slsqp). The tie-break is the warm start: each step starts from u_prev (or the
+// shifted plan), and along such a joint the program's gradient and the solver's starting Hessian mu I give no step, so
+// the objective is not changed at all (no term is added), and the optimum among the tied commands is the nearest.
 // Which joints those are is found independently of the solver, by finite differences of the block's own program
 // (HorizonProblem at N = 1, the stage every horizon repeats): f, c and h unchanged to 1e-13 when u_j alone moves by
 // +-0.2 rad/s, at 12 random states. Then a closed loop of the block (its scenario's plant, 4 s) must not move such a
@@ -76,20 +79,27 @@ TEST(UnseenJoints, NoSqpBlockOfTheExamplesMovesAJointItsProgramDoesNotSee) {
       ++blocks;
       const std::vector<int> unseen = unseen_joints(scenario.problem_for(method), method.sqp, rng);
       if (unseen.empty()) continue;
-      const sim::Log log = sim::run(scenario, method, sim::default_controller_factory());
-      for (const int j : unseen) {
-        ++unseen_pairs;
-        double worst = 0.0;
-        for (int k = 1; k < log.rows(); ++k) worst = std::max(worst, std::abs(log.u_radps(j, k) - log.u_radps(j, k - 1)));
-        std::printf("[ measured ] %s %s: joint %d unseen, max |u(k) - u(k-1)| %.2e rad/s\n",
-                    std::filesystem::path(file).filename().c_str(), method.label.c_str(), j + 1, worst);
-        EXPECT_LE(worst, 1e-6) << "joint " << j + 1;
+      // Every backend on the same block: the own SQP, NLopt's SLSQP to the block's tolerance, and stopped as pyOpt's.
+      for (const auto& [backend, name] : {std::pair{control::SqpBackend::Own, "own"},
+                                          std::pair{control::SqpBackend::NloptSlsqp, "nlopt_slsqp"},
+                                          std::pair{control::SqpBackend::PyoptSlsqp, "pyopt_slsqp"}}) {
+        control::MethodSpec run = method;
+        run.sqp.backend = backend;
+        const sim::Log log = sim::run(scenario, run, sim::default_controller_factory());
+        for (const int j : unseen) {
+          ++unseen_pairs;
+          double worst = 0.0;
+          for (int k = 1; k < log.rows(); ++k) worst = std::max(worst, std::abs(log.u_radps(j, k) - log.u_radps(j, k - 1)));
+          std::printf("[ measured ] %s %s (%s): joint %d unseen, max |u(k) - u(k-1)| %.2e rad/s\n",
+                      std::filesystem::path(file).filename().c_str(), method.label.c_str(), name, j + 1, worst);
+          EXPECT_LE(worst, 1e-6) << name << ", joint " << j + 1;
+        }
       }
     }
   }
   EXPECT_GE(blocks, 20);
   // The thesis blocks' wrist joint 7 (the tip on its axis, nothing attached beyond it) at least: the test has cases.
-  EXPECT_GE(unseen_pairs, 8);
+  EXPECT_GE(unseen_pairs, 3 * 8);
 }
 
 }  // namespace
