@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "holotrack/control/constraint_feedback.hpp"
 #include "holotrack/control/sqp_control.hpp"
@@ -54,13 +55,20 @@ task::TrackingProblem every_row_problem() {
 
 // Central differences of F, c and the Jacobian along every variable, at a random plan near the start: the whole
 // lower block-triangular Jacobian of all stages (and its zero upper part), with every kind of row on.
+// Every kind of row at N = 1 (eq 3.83-3.85 with the features), 5 and 10; the simpler variants at N = 3.
 TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
-  for (const int variant : {0, 1, 2}) {
+  for (const int variant : {0, 1, 2})
+  for (const int N : variant == 2 ? std::vector<int>{1, 5, 10} : std::vector<int>{3}) {
     SCOPED_TRACE(variant == 0 ? "no constraint" : variant == 1 ? "with the 4.5 constraint" : "full pose, constraint, feedback, RCM");
+    SCOPED_TRACE(N);
     const auto problem = variant == 2 ? every_row_problem() : test::thesis_4_5_problem(0.05, variant == 1);
-    auto s = horizon_settings(3, 0.5);
+    auto s = horizon_settings(N, 0.5);
     s.smoothing_weight = 0.3;
     s.objective = {1.0, 0.7, 0.5, 0.2, 0.4};  // every term at once
+    if (variant == 2) {  // and the practitioner's settings, which move the targets, not the derivatives
+      s.latency_s = 0.01;
+      s.tracking_gain_per_s = 4.0;
+    }
     control::HorizonProblem nlp(problem, s);
     const int nv = nlp.variables(), ne = nlp.equalities();
     if (variant == 2) {

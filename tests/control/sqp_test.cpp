@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <random>
 
+#include "support/kkt_check.hpp"
 #include "support/thesis_problem.hpp"
 #include "holotrack/control/command_guard.hpp"
 #include "holotrack/control/sqp_control.hpp"
@@ -79,45 +80,6 @@ TEST(SqpStepProblem, DerivativesMatchCentralDifferencesWithARemoteCentre) {
   expect_derivatives_match_central_differences(p);
 }
 
-// KKT at the returned u, checked without the solver's multipliers: grad f = J' lambda + sum over
-// active bounds mu_i e_i solved by least squares. Returns the stationarity residual relative to |grad f|
-// and writes the bound multipliers' worst sign violation (relative, >= 0 when the signs are right).
-struct Kkt {
-  double violation, stationarity, sign;
-};
-
-Kkt kkt_at(control::SqpController& sqp, const Eigen::VectorXd& u) {
-  auto& nlp = sqp.program();
-  const int n = nlp.variables(), m = nlp.equalities();
-  Eigen::VectorXd grad(n), c(m);
-  Eigen::MatrixXd jac(m, n);
-  nlp.evaluate(u, grad, c, jac);
-  std::vector<int> active;
-  std::vector<double> side;
-  const double band = 1e-9;
-  for (int i = 0; i < n; ++i) {
-    if (u[i] <= sqp.last_lower()[i] + band) active.push_back(i), side.push_back(+1.0);
-    else if (u[i] >= sqp.last_upper()[i] - band) active.push_back(i), side.push_back(-1.0);
-  }
-  const int a = static_cast<int>(active.size());
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, m + a);
-  N.leftCols(m) = jac.transpose();
-  for (int k = 0; k < a; ++k) N(active[k], m + k) = 1.0;
-  const Eigen::VectorXd mult = N.colPivHouseholderQr().solve(grad);
-  const double scale = std::max(grad.cwiseAbs().maxCoeff(), 1e-12);
-  double sign = 0.0;  // lower bound: the gradient pushes down (mu >= 0); upper: mu <= 0
-  for (int k = 0; k < a; ++k) sign = std::min(sign, side[k] * mult[m + k] / scale);
-  return {c.lpNorm<Eigen::Infinity>(), (N * mult - grad).lpNorm<Eigen::Infinity>() / scale, sign};
-}
-
-void expect_kkt(control::SqpController& sqp, const Eigen::VectorXd& u) {
-  const Kkt k = kkt_at(sqp, u);
-  EXPECT_LT(k.violation, 1e-9);  // the tolerance is 1e-10; 1e-9 leaves room for the guard's rounding
-  // Stationarity to 1e-6 of the gradient: the SQP stops on |step| <= 1e-10, leaving a small dual residual.
-  EXPECT_LT(k.stationarity, 1e-6);
-  EXPECT_GE(k.sign, -1e-6);
-}
-
 TEST(SqpController, StepsOfAClosedLoopMeetEqualitiesBoundsAndKkt) {
   const auto p = test::thesis_4_5_problem();
   control::SqpController sqp(p, thesis_settings());
@@ -140,7 +102,7 @@ TEST(SqpController, StepsOfAClosedLoopMeetEqualitiesBoundsAndKkt) {
     EXPECT_EQ(cmd.info.constraint_residual, constraint);
     EXPECT_TRUE(((cmd.u - sqp.last_lower()).array() >= -1e-12).all());
     EXPECT_TRUE(((sqp.last_upper() - cmd.u).array() >= -1e-12).all());
-    expect_kkt(sqp, cmd.u);
+    test::expect_kkt(sqp, cmd.u);
     u_prev = cmd.u;
   }
   EXPECT_GE(solved, 18);
@@ -160,8 +122,8 @@ TEST(SqpController, OwnAndNloptBackendsAgree) {
     if (a.info.status != control::StepStatus::Solved || b.info.status != control::StepStatus::Solved) continue;
     // NLopt's SLSQP sometimes stops on its x tolerance before the KKT conditions hold (relative
     // stationarity ~1e-8 seen); there the two answers may differ by more, and only own's KKT is checked.
-    expect_kkt(own, a.u);
-    if (kkt_at(nlopt, b.u).stationarity > 1e-9) continue;
+    test::expect_kkt(own, a.u);
+    if (test::kkt_at(nlopt, b.u).stationarity > 1e-9) continue;
     ++compared;
     // Same optimum: u within 1e-6 scaled by the velocity limits (both stop at 1e-10 in x). Joint 7
     // turns the thesis tool point about its own axis: it moves neither the objective nor the
@@ -314,7 +276,7 @@ TEST(SqpController, BothBackendsReportTheSameActiveBounds) {
     own.step(states[k], k * p.period_s, u_prev, a);
     nlopt.step(states[k], k * p.period_s, u_prev, b);
     if (a.info.status != control::StepStatus::Solved || b.info.status != control::StepStatus::Solved) continue;
-    if (kkt_at(nlopt, b.u).stationarity > 1e-9) continue;
+    if (test::kkt_at(nlopt, b.u).stationarity > 1e-9) continue;
     bool any = false;
     for (int i = 0; i < 6; ++i) {  // joint 7 is free (see OwnAndNloptBackendsAgree)
       const bool lo_a = a.u[i] <= own.last_lower()[i] + 1e-7, lo_b = b.u[i] <= nlopt.last_lower()[i] + 1e-7;
