@@ -120,24 +120,23 @@ void SqpSolver::keep_best(const Eigen::VectorXd& x, const Eigen::VectorXd& c, do
   }
 }
 
-SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
-                           const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept {
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  const double tol = settings_.tolerance;
+// Sizes checked, x clipped into the bounds and evaluated, penalties and the best point reset. false: the problem's
+// sizes differ from the solver's (nothing evaluated).
+bool SqpSolver::begin(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                      const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      double& f) {
   result_ = SqpResult{};
   c_result_valid_ = false;
   rows_ = problem.linear_rows();
   if (problem.variables() != n_ || problem.equalities() != m_ || problem.inequalities() != p_ || rows_.count() != r_ ||
       x.size() != n_ || lower.size() != n_ || upper.size() != n_)
-    return result_;
+    return false;
   bounds_lower_ = lower;
   bounds_upper_ = upper;
   if (p_ > 0 && r_ > 0) qp_rows_.topRows(r_) = *rows_.matrix;
   qp_.settings().warm_start = elastic_qp_.settings().warm_start = settings_.qp_warm_start;
   x_ = x.cwiseMax(lower).cwiseMin(upper);
-  double f = evaluate(problem, x_, grad_, c_, jac_, h_, hjac_);
-  if (!finite(f, grad_, c_, jac_, h_, hjac_)) return finish(SqpStatus::Failed, f, x);
+  f = evaluate(problem, x_, grad_, c_, jac_, h_, hjac_);
   penalties_.setZero();
   row_penalties_.setZero();
   ineq_penalties_.setZero();
@@ -147,6 +146,116 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
   best_violation_ = m_ > 0 ? c_.lpNorm<Eigen::Infinity>() : 0.0;
   best_ineq_ = inequality_violation(h_);
   best_f_ = f;
+  return true;
+}
+
+// Directional derivative of the merit along d_ (at most 0): the linearised violations after the step minus
+// today's.
+double SqpSolver::merit_slope() {
+  double slope = grad_.dot(d_);
+  if (m_ > 0) {
+    if (elastic_) slope += settings_.elastic_weight * c_.dot(jd_);
+    else slope -= penalties_.dot(c_.cwiseAbs());
+  }
+  if (r_ > 0) slope -= row_violation(row_x_);  // R (x + d) meets the merit's rows
+  if (p_ > 0) {
+    hd_.noalias() = hjac_ * d_;
+    slope += ineq_penalties_.dot((-(h_ + hd_)).cwiseMax(0.0) - (-h_).cwiseMax(0.0));
+  }
+  return std::min(slope, 0.0);
+}
+
+// Backtracking on the merit from x_ along d_ with a safeguarded quadratic interpolation and, after a rejected full
+// step, one second-order correction. The test allows the merit's own rounding (a few eps |merit|), which near the
+// solution is all that changes. The trial point is left in x_trial_ and its evaluation in the *_trial_ members.
+SqpSolver::LineSearch SqpSolver::line_search(SmoothProblem& problem, double merit0, double slope, double step,
+                                             double violation) {
+  const double tol = settings_.tolerance;
+  const double roundoff = 16.0 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit0));
+  const auto acceptable = [&](double merit1, double length) {
+    return std::isfinite(merit1) && merit1 <= merit0 + 1e-4 * length * slope + roundoff;
+  };
+  LineSearch out;
+  for (int ls = 0; ls < 30; ++ls) {
+    x_trial_ = x_ + out.length * d_;
+    out.f = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
+    keep_best(x_trial_, c_trial_, out.f, h_trial_);
+    const double merit1 = merit(out.f, c_trial_, h_trial_, x_trial_);
+    if (acceptable(merit1, out.length)) {
+      out.accepted = true;
+      return out;
+    }
+    if (ls == 0) {
+      const double trial_violation =
+          std::max(m_ > 0 ? c_trial_.lpNorm<Eigen::Infinity>() : 0.0, inequality_violation(h_trial_));
+      // Near the solution the merit's change is at rounding level: a tiny full step that does not raise the
+      // violation is taken.
+      if (std::isfinite(merit1) && step <= std::max(1e-6, step_ratio * tol) &&
+          trial_violation <= std::max(violation, tol)) {
+        out.accepted = true;
+        return out;
+      }
+      if (!elastic_ && (m_ > 0 || p_ > 0) && std::isfinite(merit1) && h_trial_.allFinite() &&
+          second_order_correction()) {
+        out.f = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
+        ++result_.corrections;
+        keep_best(x_trial_, c_trial_, out.f, h_trial_);
+        if (acceptable(merit(out.f, c_trial_, h_trial_, x_trial_), 1.0)) {
+          out.accepted = out.corrected = true;
+          return out;
+        }
+      }
+    }
+    const double denom = 2.0 * (merit1 - merit0 - slope * out.length);
+    const double next =
+        (std::isfinite(merit1) && denom > 0.0) ? -slope * out.length * out.length / denom : 0.5 * out.length;
+    out.length = std::clamp(next, 0.1 * out.length, 0.5 * out.length);
+  }
+  return out;
+}
+
+// BFGS on the Lagrangian's gradient change from x_ to the accepted x_trial_. In the elastic mode only with
+// inequalities (whose elastic multipliers carry the curvature that B + rho J'J lacks where an obstacle blocks the
+// path) or where d nearly meets the linearised equalities (|J d + c|_inf <= elastic_update_ratio tolerance): farther
+// off, lambda = -rho (J d + c) measures rho rather than the program, and amplifies the roundoff of Jacobian columns
+// that are zero in exact arithmetic into B (docs/methods.md, "The SQP"). Returns whether x_trial_ is a KKT point.
+bool SqpSolver::update_hessian(const LineSearch& search) {
+  const double tol = settings_.tolerance;
+  if (elastic_ && p_ == 0 && m_ > 0 &&
+      lambda_.lpNorm<Eigen::Infinity>() > settings_.elastic_weight * elastic_update_ratio * tol)
+    return false;
+  s_ = x_trial_ - x_;
+  lagrangian_change();
+  if (search.corrected) Bs_.noalias() = B_ * s_;
+  else Bs_ *= search.length;
+  // KKT at x + d after a full QP step: y - B s is the Lagrangian's gradient there with the QP's multipliers, the
+  // rows and bounds hold with the QP's active set. Small, with c and h met: a first-order point.
+  const bool kkt_point = !elastic_ && !search.corrected && search.length == 1.0 && merit_rows_from_ == 0 &&
+                         (m_ == 0 || c_trial_.lpNorm<Eigen::Infinity>() <= tol) &&
+                         inequality_violation(h_trial_) <= tol &&
+                         (y_ - Bs_).lpNorm<Eigen::Infinity>() <= dual_ratio * tol;
+  bfgs_update();
+  return kkt_point;
+}
+
+// The accepted trial point becomes the iterate.
+void SqpSolver::take_trial() noexcept {
+  x_.swap(x_trial_);
+  grad_.swap(grad_trial_);
+  c_.swap(c_trial_);
+  jac_.swap(jac_trial_);
+  h_.swap(h_trial_);
+  hjac_.swap(hjac_trial_);
+}
+
+SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                           const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> x) noexcept {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const double tol = settings_.tolerance;
+  double f = 0.0;
+  if (!begin(problem, lower, upper, x, f)) return result_;
+  if (!finite(f, grad_, c_, jac_, h_, hjac_)) return finish(SqpStatus::Failed, f, x);
 
   for (int it = 1; it <= settings_.max_iterations; ++it) {
     result_.iterations = it;
@@ -162,92 +271,14 @@ SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen:
 
     penalty_update();
     const double merit0 = merit(f, c_, h_, x_);
-    // Directional derivative of the merit along d: the linearised violations after the step minus today's.
-    double slope = grad_.dot(d_);
-    if (m_ > 0) {
-      if (elastic_) slope += settings_.elastic_weight * c_.dot(jd_);
-      else slope -= penalties_.dot(c_.cwiseAbs());
-    }
-    if (r_ > 0) slope -= row_violation(row_x_);  // R (x + d) meets the merit's rows
-    if (p_ > 0) {
-      hd_.noalias() = hjac_ * d_;
-      slope += ineq_penalties_.dot((-(h_ + hd_)).cwiseMax(0.0) - (-h_).cwiseMax(0.0));
-    }
-    slope = std::min(slope, 0.0);
-
-    // Backtracking on the merit with a safeguarded quadratic interpolation. The test allows the merit's own
-    // rounding (a few eps |merit|), which near the solution is all that changes.
-    const double roundoff = 16.0 * std::numeric_limits<double>::epsilon() * (1.0 + std::abs(merit0));
-    const auto acceptable = [&](double merit1, double length) {
-      return std::isfinite(merit1) && merit1 <= merit0 + 1e-4 * length * slope + roundoff;
-    };
-    double length = 1.0, f_trial = f;
-    bool accepted = false, corrected = false;
-    for (int ls = 0; ls < 30; ++ls) {
-      x_trial_ = x_ + length * d_;
-      f_trial = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
-      keep_best(x_trial_, c_trial_, f_trial, h_trial_);
-      const double merit1 = merit(f_trial, c_trial_, h_trial_, x_trial_);
-      if (acceptable(merit1, length)) {
-        accepted = true;
-        break;
-      }
-      if (ls == 0) {
-        const double trial_violation =
-            std::max(m_ > 0 ? c_trial_.lpNorm<Eigen::Infinity>() : 0.0, inequality_violation(h_trial_));
-        // Near the solution the merit's change is at rounding level: a tiny full step that does not raise the
-        // violation is taken.
-        if (std::isfinite(merit1) && step <= std::max(1e-6, step_ratio * tol) &&
-            trial_violation <= std::max(violation, tol)) {
-          accepted = true;
-          break;
-        }
-        if (!elastic_ && (m_ > 0 || p_ > 0) && std::isfinite(merit1) && h_trial_.allFinite() &&
-            second_order_correction()) {
-          f_trial = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
-          ++result_.corrections;
-          keep_best(x_trial_, c_trial_, f_trial, h_trial_);
-          if (acceptable(merit(f_trial, c_trial_, h_trial_, x_trial_), 1.0)) {
-            accepted = corrected = true;
-            break;
-          }
-        }
-      }
-      const double denom = 2.0 * (merit1 - merit0 - slope * length);
-      const double next = (std::isfinite(merit1) && denom > 0.0) ? -slope * length * length / denom : 0.5 * length;
-      length = std::clamp(next, 0.1 * length, 0.5 * length);
-    }
-    if (!accepted) break;  // no decrease along d: the best point so far
+    const LineSearch search = line_search(problem, merit0, merit_slope(), step, violation);
+    if (!search.accepted) break;  // no decrease along d: the best point so far
     // Every accepted point is checked here (and the start above), so the QP subproblems need not check again.
-    if (!finite(f_trial, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_))
+    if (!finite(search.f, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_))
       return finish(SqpStatus::Failed, f, x);
-
-    // BFGS on the Lagrangian's gradient change. In the elastic mode only with inequalities (whose elastic multipliers
-    // carry the curvature that B + rho J'J lacks where an obstacle blocks the path) or where d nearly meets the
-    // linearised equalities (|J d + c|_inf <= elastic_update_ratio tolerance): farther off, lambda = -rho (J d + c)
-    // measures rho rather than the program, and amplifies the roundoff of Jacobian columns that are zero in exact
-    // arithmetic into B (docs/methods.md, "The SQP").
-    bool kkt_point = false;
-    if (!elastic_ || p_ > 0 || m_ == 0 ||
-        lambda_.lpNorm<Eigen::Infinity>() <= settings_.elastic_weight * elastic_update_ratio * tol) {
-      s_ = x_trial_ - x_;
-      lagrangian_change();
-      if (corrected) Bs_.noalias() = B_ * s_;
-      else Bs_ *= length;
-      // KKT at x + d after a full QP step: y - B s is the Lagrangian's gradient there with the QP's multipliers, the
-      // rows and bounds hold with the QP's active set. Small, with c and h met: a first-order point.
-      kkt_point = !elastic_ && !corrected && length == 1.0 && merit_rows_from_ == 0 &&
-                  (m_ == 0 || c_trial_.lpNorm<Eigen::Infinity>() <= tol) && inequality_violation(h_trial_) <= tol &&
-                  (y_ - Bs_).lpNorm<Eigen::Infinity>() <= dual_ratio * tol;
-      bfgs_update();
-    }
-    x_.swap(x_trial_);
-    grad_.swap(grad_trial_);
-    c_.swap(c_trial_);
-    jac_.swap(jac_trial_);
-    h_.swap(h_trial_);
-    hjac_.swap(hjac_trial_);
-    f = f_trial;
+    const bool kkt_point = update_hessian(search);
+    take_trial();
+    f = search.f;
     if (kkt_point) return finish(SqpStatus::Converged, f, x);
     if (settings_.time_budget_us > 0.0 &&
         std::chrono::duration<double, std::micro>(clock::now() - start).count() >= settings_.time_budget_us)

@@ -114,6 +114,19 @@ class SqpSolver {
   double row_violation(const Eigen::VectorXd& row_x) const;     // sum sigma_i viol_i of the merit's rows at R x
   void penalty_update();
   double merit(double f, const Eigen::VectorXd& c, const Eigen::VectorXd& h, const Eigen::VectorXd& x);
+  // The named steps of solve(): the start, the merit's slope along d_, the line search, the Hessian update and the
+  // move to the accepted point.
+  struct LineSearch {
+    bool accepted = false, corrected = false;  // corrected: by the second-order correction
+    double length = 1.0;                       // alpha
+    double f = 0.0;                            // objective at x_trial_
+  };
+  bool begin(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,
+             const Eigen::Ref<const Eigen::VectorXd>& upper, const Eigen::Ref<const Eigen::VectorXd>& x, double& f);
+  double merit_slope();
+  LineSearch line_search(SmoothProblem& problem, double merit0, double slope, double step, double violation);
+  bool update_hessian(const LineSearch& search);
+  void take_trial() noexcept;
   // The QP subproblem at x_ and its fallbacks (header), d into d_; false when every form failed.
   bool qp_step();
   const Eigen::MatrixXd& qp_rows() const;  // the QP's rows: R, then H(x) with inequalities
