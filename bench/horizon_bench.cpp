@@ -16,19 +16,6 @@
 namespace holotrack::bench {
 namespace {
 
-control::MethodSpec sqp(int horizon, double tolerance, double metric) {
-  control::MethodSpec m;
-  m.label = "sqp";
-  m.kind = control::MethodKind::Sqp;
-  m.sqp.alpha = 0.9;
-  m.sqp.epsilon_radps = 0.1;
-  m.sqp.horizon = horizon;
-  m.sqp.tolerance = tolerance;
-  if (horizon > 1) m.sqp.smoothing_weight = 0.01;
-  m.sqp.horizon_metric = metric;
-  return m;
-}
-
 std::vector<LoopState> loop_states(const task::TrackingProblem& problem, const control::MethodSpec& method, bool kinematic) {
   auto recorder = control::make_controller(problem, method);
   return kinematic ? record_horizon_example_plant_states(*recorder, problem, 400)
@@ -37,7 +24,7 @@ std::vector<LoopState> loop_states(const task::TrackingProblem& problem, const c
 
 void horizon_step(benchmark::State& state, int horizon, double tolerance, bool kinematic = false, double metric = 1.0) {
   const auto problem = thesis_4_5_problem(0.05);
-  const auto method = sqp(horizon, tolerance, metric);
+  const auto method = horizon_example_method(horizon, tolerance, metric);
   const auto states = loop_states(problem, method, kinematic);
   auto controller = control::make_controller(problem, method);
   time_loop_steps(state, *controller, states, 1 << 18);

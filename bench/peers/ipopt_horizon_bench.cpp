@@ -25,18 +25,6 @@ namespace {
 constexpr int kHorizon = 10;
 constexpr double kTolerance = 1e-8;
 
-control::MethodSpec horizon_method() {
-  control::MethodSpec m;
-  m.label = "sqp";
-  m.kind = control::MethodKind::Sqp;
-  m.sqp.alpha = 0.9;
-  m.sqp.epsilon_radps = 0.1;
-  m.sqp.horizon = kHorizon;
-  m.sqp.smoothing_weight = 0.01;
-  m.sqp.tolerance = kTolerance;
-  return m;
-}
-
 std::vector<LoopState> kinematic_states(const task::TrackingProblem& problem, const control::MethodSpec& method) {
   auto recorder = control::make_controller(problem, method);
   return record_horizon_example_plant_states(*recorder, problem, 400);
@@ -79,7 +67,7 @@ void start_from_plan(bool first, const LoopState& s, int n, Eigen::VectorXd& x) 
 
 void own_sqp(benchmark::State& state) {
   const auto problem = thesis_4_5_problem(0.05);
-  const auto method = horizon_method();
+  const auto method = horizon_example_method(kHorizon, kTolerance);
   const auto states = kinematic_states(problem, method);
   control::HorizonProblem nlp(problem, method.sqp);
   solvers::SqpSolverSettings settings;
@@ -114,7 +102,7 @@ void own_sqp(benchmark::State& state) {
 
 void ipopt(benchmark::State& state) {
   const auto problem = thesis_4_5_problem(0.05);
-  const auto method = horizon_method();
+  const auto method = horizon_example_method(kHorizon, kTolerance);
   const auto states = kinematic_states(problem, method);
   control::HorizonProblem nlp(problem, method.sqp);
   Ipopt::SmartPtr<IpoptProgram> program = new IpoptProgram(nlp);

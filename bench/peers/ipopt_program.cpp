@@ -87,11 +87,17 @@ bool IpoptProgram::get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Numb
 bool IpoptProgram::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
                                       Ipopt::Number* z_U, Ipopt::Index, bool init_lambda, Ipopt::Number* lambda) {
   if (init_x) Eigen::Map<Eigen::VectorXd>(x, n_) = x_start_;
+  // Without a previous solve's multipliers every one starts at 0 (setZero on the maps: no temporaries).
   if (init_z) {
-    Eigen::Map<Eigen::VectorXd>(z_L, n_) = have_multipliers_ ? z_lower_ : Eigen::VectorXd::Zero(n_);
-    Eigen::Map<Eigen::VectorXd>(z_U, n_) = have_multipliers_ ? z_upper_ : Eigen::VectorXd::Zero(n_);
+    Eigen::Map<Eigen::VectorXd> lower(z_L, n_), upper(z_U, n_);
+    if (have_multipliers_) lower = z_lower_, upper = z_upper_;
+    else lower.setZero(), upper.setZero();
   }
-  if (init_lambda) Eigen::Map<Eigen::VectorXd>(lambda, lambda_.size()) = have_multipliers_ ? lambda_ : 0.0 * lambda_;
+  if (init_lambda) {
+    Eigen::Map<Eigen::VectorXd> out(lambda, lambda_.size());
+    if (have_multipliers_) out = lambda_;
+    else out.setZero();
+  }
   return true;
 }
 

@@ -73,6 +73,19 @@ std::vector<LoopState> record_states(control::Controller& controller, const task
   return record_loop(controller, problem, start, steps);
 }
 
+control::MethodSpec horizon_example_method(int horizon, double tolerance, double horizon_metric) {
+  control::MethodSpec m;
+  m.label = "sqp";
+  m.kind = control::MethodKind::Sqp;
+  m.sqp.alpha = 0.9;
+  m.sqp.epsilon_radps = 0.1;
+  m.sqp.horizon = horizon;
+  m.sqp.tolerance = tolerance;
+  if (horizon > 1) m.sqp.smoothing_weight = 0.01;
+  m.sqp.horizon_metric = horizon_metric;
+  return m;
+}
+
 std::vector<LoopState> record_horizon_example_plant_states(control::Controller& controller,
                                                            const task::TrackingProblem& problem, int steps) {
   sim::KinematicPlantSettings plant;  // examples/horizon_scleronomic.yaml

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "holotrack/control/controller.hpp"
+#include "holotrack/control/method.hpp"
 #include "holotrack/sim/plant.hpp"
 #include "holotrack/task/problem.hpp"
 
@@ -27,6 +28,9 @@ std::vector<LoopState> record_plant_states(control::Controller& controller, cons
 // 14-bit encoders) at the problem's period.
 std::vector<LoopState> record_horizon_example_plant_states(control::Controller& controller,
                                                            const task::TrackingProblem& problem, int steps);
+// The SQP block of examples/horizon_scleronomic.yaml (alpha = 0.9, trust box epsilon = 0.1 rad/s, smoothing weight
+// 0.01 where N > 1) at horizon N, tolerance and starting Hessian mu I (horizon_metric).
+control::MethodSpec horizon_example_method(int horizon, double tolerance, double horizon_metric = 1.0);
 // The states (theta, t, u_prev) of `steps` periods of `controller` in the ideal plant (theta += u T) from `start`.
 std::vector<LoopState> record_loop(control::Controller& controller, const task::TrackingProblem& problem,
                                    const Eigen::VectorXd& start, int steps);
