@@ -93,7 +93,13 @@ def headers(args):
 
 
 def venv(args):
-    env = fresh(args.work / "venv")
+    # In the system's temporary folder, outside the checkout and its build tree, as a user's environment would be.
+    with tempfile.TemporaryDirectory(prefix="holotrack_venv_") as folder:
+        venv_in(args, pathlib.Path(folder))
+
+
+def venv_in(args, work):
+    env = work / "venv"
     # Debian's python3 with its packages (numpy, pytest, setuptools, pybind11) seen from the venv; pip and the
     # build run without network (--no-build-isolation: the build backend is the venv's own setuptools).
     run([args.python, "-m", "venv", "--system-site-packages", env])
@@ -104,7 +110,8 @@ def venv(args):
     environment["HOLOTRACK_CMAKE_BUILD_DIR"] = str(args.build)
     run([python, "-m", "pip", "install", "--no-build-isolation", "--no-deps", "--no-index", args.source],
         env=environment)
-    outside = fresh(args.work / "outside")
+    outside = work / "outside"
+    outside.mkdir()
     environment["HOLOTRACK_SOURCE_DIR"] = str(args.source)
     environment["HOLOTRACK_CLI"] = str(args.cli)
     located = run([python, "-c", "import holotrack, sys; print(holotrack.__file__); print(holotrack.__version__)"],
