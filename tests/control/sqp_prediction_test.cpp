@@ -3,6 +3,9 @@
 // r^(k+1), r = 1 - k_e T). Both are off in the thesis' law.
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "holotrack/control/command_guard.hpp"
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "support/thesis_problem.hpp"
@@ -93,6 +96,51 @@ TEST(SqpPrediction, TrackingGainDecaysTheMeasuredErrorByRPerPeriod) {
       EXPECT_LT((asked - tip_m(p, theta + T * cmd.u)).norm(), 1e-8);
     }
   }
+}
+
+}  // namespace
+}  // namespace holotrack
+
+namespace holotrack {
+namespace {
+
+// With latency_s the program plans from theta + L u_prev, but the command guard clips u into the one-period box at
+// the measured theta. Stage 0 keeps to both boxes, so the guard never changes the solver's command: over random
+// states with one joint 5-20 mrad inside a limit and u_prev moving it away (the predicted box then allows more
+// speed towards the limit than the measured one), the command lies in the measured box (checked by
+// control::command_box, not by the guard's flag alone) and guard_clipped stays false. Tolerance 1e-12 rad/s: the
+// bounds are met exactly by DenseQp's bound handling, the slack is for the comparison only.
+TEST(SqpPrediction, LatencyCompensatedCommandNeedsNoGuard) {
+  const auto p = test::thesis_4_5_problem();
+  const auto& limits = p.robot->limits();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd lower(7), upper(7);
+  int near_limit_steps = 0;
+  for (const int horizon : {1, 3}) {
+    auto s = tight_settings(horizon);
+    s.latency_s = 0.03;
+    s.epsilon_radps = 2.0;
+    s.tolerance = 1e-8;
+    for (int trial = 0; trial < 60; ++trial) {
+      control::SqpController sqp(p, s);
+      Eigen::VectorXd theta = test::table_4_2_start();
+      const int joint = trial % 7;
+      const bool at_upper = trial % 2 == 0;
+      const double inside = 0.005 + 0.015 * unit(rng);
+      theta[joint] = at_upper ? limits.position_upper[joint] - inside : limits.position_lower[joint] + inside;
+      Eigen::VectorXd u_prev = Eigen::VectorXd::Zero(7);
+      u_prev[joint] = (at_upper ? -1.0 : 1.0) * limits.velocity_max[joint] * (0.3 + 0.5 * unit(rng));
+      control::Command cmd(7);
+      sqp.step(theta, 0.4 + 0.05 * trial, u_prev, cmd);
+      control::command_box(limits, theta, p.period_s, lower, upper);
+      SCOPED_TRACE(testing::Message() << "N " << horizon << " trial " << trial);
+      EXPECT_FALSE(cmd.info.guard_clipped);
+      EXPECT_TRUE((cmd.u.array() >= lower.array() - 1e-12).all() && (cmd.u.array() <= upper.array() + 1e-12).all());
+      if (cmd.u[joint] * (at_upper ? 1.0 : -1.0) > 0.0) ++near_limit_steps;  // commanded towards the limit
+    }
+  }
+  EXPECT_GT(near_limit_steps, 0);  // the box's side towards the limit was reached for, so it was tested
 }
 
 }  // namespace
