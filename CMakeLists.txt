@@ -71,7 +71,8 @@ target_compile_definitions(holotrack PRIVATE HOLOTRACK_VERSION="${PROJECT_VERSIO
 file(GLOB HOLOTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/holotrack/*.cpp)
 add_executable(holotrack_cli ${HOLOTRACK_APP_SOURCES})
 set_target_properties(holotrack_cli PROPERTIES OUTPUT_NAME holotrack)
-target_link_libraries(holotrack_cli PRIVATE holotrack holotrack_warnings CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+target_link_libraries(holotrack_cli PRIVATE holotrack holotrack_warnings CLI11::CLI11 nlohmann_json::nlohmann_json
+  yaml-cpp)
 # The report script (scripts/report, matplotlib): the build-tree CLI runs the source tree's copy; an installed CLI
 # finds its own under share/holotrack/report (apps/holotrack/report_command.hpp).
 target_compile_definitions(holotrack_cli PRIVATE

@@ -4,7 +4,8 @@
 find_package(orocos_kdl QUIET)
 find_library(HOLOTRACK_KDL_PARSER_LIBRARY kdl_parser)
 find_path(HOLOTRACK_KDL_PARSER_INCLUDE kdl_parser/kdl_parser.hpp)
-if(orocos_kdl_FOUND AND HOLOTRACK_KDL_PARSER_LIBRARY AND HOLOTRACK_KDL_PARSER_INCLUDE AND NOT TARGET holotrack::kdl_oracle)
+if(orocos_kdl_FOUND AND HOLOTRACK_KDL_PARSER_LIBRARY AND HOLOTRACK_KDL_PARSER_INCLUDE
+   AND NOT TARGET holotrack::kdl_oracle)
   add_library(holotrack::kdl_oracle INTERFACE IMPORTED)
   find_library(HOLOTRACK_KDL_LIBRARY orocos-kdl)
   set_target_properties(holotrack::kdl_oracle PROPERTIES
