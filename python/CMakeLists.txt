@@ -21,7 +21,13 @@ target_compile_options(holotrack PRIVATE -fno-semantic-interposition)
 target_link_libraries(holotrack_python PRIVATE holotrack holotrack_warnings)
 add_custom_command(TARGET holotrack_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/holotrack/__init__.py
-    ${HOLOTRACK_PYTHON_DIR}/holotrack/__init__.py)
+    ${HOLOTRACK_PYTHON_DIR}/holotrack/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/holotrack/study.py
+    ${HOLOTRACK_PYTHON_DIR}/holotrack/study.py)
+# `holotrack study --scheduler` runs the Dask client of the package (holotrack/study.py) with this interpreter.
+target_compile_definitions(holotrack_cli PRIVATE HOLOTRACK_STUDY_PYTHON="${Python3_EXECUTABLE}"
+  HOLOTRACK_STUDY_PYTHONPATH="${HOLOTRACK_PYTHON_DIR}")
+add_dependencies(holotrack_cli holotrack_python)
 
 # Under the sanitizers the module cannot load into an uninstrumented python3 (the ASan runtime must come first).
 if(HOLOTRACK_BUILD_TESTS AND NOT HOLOTRACK_SANITIZE)
@@ -31,4 +37,8 @@ if(HOLOTRACK_BUILD_TESTS AND NOT HOLOTRACK_SANITIZE)
   set(python_test_environment PYTHONPATH=${HOLOTRACK_PYTHON_DIR} HOLOTRACK_SOURCE_DIR=${PROJECT_SOURCE_DIR}
     HOLOTRACK_CLI=$<TARGET_FILE:holotrack_cli>)
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${python_test_environment}" TIMEOUT 900)
+  # Robustness studies on a real Dask cluster on loopback (dask-scheduler + two dask-worker processes).
+  add_test(NAME study_dask
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/study)
+  set_tests_properties(study_dask PROPERTIES ENVIRONMENT "${python_test_environment}" TIMEOUT 900)
 endif()

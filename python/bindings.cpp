@@ -15,6 +15,9 @@
 #include "holotrack/control/method.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/io/scenario.hpp"
+#include "holotrack/io/study_file.hpp"
+#include "holotrack/io/study_outputs.hpp"
+#include "holotrack/analysis/study.hpp"
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/kinematics/jacobian.hpp"
 #include "holotrack/manipulability/constrained.hpp"
@@ -387,4 +390,47 @@ PYBIND11_MODULE(_core, m) {
 
   m.def("load_scenario", &load, "a scenario file with optional overrides {dotted.key: value} (holotrack run --set)",
         py::arg("path"), py::arg("overrides") = std::map<std::string, std::string>{});
+
+  // Robustness studies (docs/study.md): a chunk is a pure function of (study file, k), so any executor runs it
+  // (python/holotrack/study.py submits them to Dask); the outputs are assembled from the chunk files.
+  m.def(
+      "study_info",
+      [](const std::string& path) {
+        const analysis::Study study = io::load_study(path);
+        py::dict d;
+        d["chunks"] = study.chunks();
+        d["runs"] = study.runs();
+        d["points"] = study.points();
+        d["seeds"] = study.seeds;
+        d["chunk_runs"] = study.chunk_runs;
+        d["header"] = io::study_json_header(study);
+        return d;
+      },
+      "a study file's size: {chunks, runs, points, seeds, chunk_runs, header (the JSON line of runs.csv)}",
+      py::arg("path"));
+  m.def(
+      "study_chunk",
+      [](const std::string& path, std::size_t chunk) {
+        py::gil_scoped_release release;
+        return analysis::run_study_chunk(io::load_study(path), chunk);
+      },
+      "the text of chunk k's file (runs k*chunk_runs ...): the same bytes wherever it runs", py::arg("path"),
+      py::arg("chunk"));
+  m.def(
+      "study_completed_chunks",
+      [](const std::string& path, const std::string& dir) { return io::completed_chunks(io::load_study(path), dir); },
+      "for each chunk, whether DIR/chunks holds it complete for this study", py::arg("path"), py::arg("dir"));
+  m.def(
+      "study_write_chunk", [](const std::string& dir, std::size_t chunk, const std::string& text) {
+        io::write_chunk(dir, chunk, text);
+      },
+      "write chunk k's text to DIR/chunks/chunk_<k>.csv atomically", py::arg("dir"), py::arg("chunk"), py::arg("text"));
+  m.def(
+      "study_assemble",
+      [](const std::string& path, const std::string& dir) {
+        return io::summary_csv(io::assemble_study(io::load_study(path), dir));
+      },
+      "write DIR/runs.csv and DIR/summary.csv from the complete chunks and return summary.csv's text "
+      "(holotrack.Error naming a missing chunk)",
+      py::arg("path"), py::arg("dir"));
 }

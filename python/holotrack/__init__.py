@@ -35,3 +35,6 @@ def sweep(path, method, a, b=(), jobs=1, plant=None, overrides=None, max_abs_err
     if plant is not None:
         overrides["plant.type"] = plant
     return load_scenario(str(path), overrides).sweep(method, list(a), list(b), jobs, max_abs_error_m)
+
+
+from .study import study  # noqa: E402,F401  robustness studies on Dask (docs/study.md)

@@ -1,0 +1,121 @@
+// A run of a study is a function of (grid point, seed): the same row from any chunking, in any order, on any thread;
+// its draws lie in the declared distributions, are shared across grid points (common_plants) or not; and the CLI's
+// outputs do not depend on --jobs or on a resume.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "holotrack/analysis/study.hpp"
+#include "holotrack/io/study_file.hpp"
+#include "holotrack/io/study_outputs.hpp"
+#include "support/cli_process.hpp"
+
+namespace holotrack::analysis {
+namespace {
+
+const std::string kScenario = std::string(HOLOTRACK_SOURCE_DIR) + "/examples/thesis/scleronomic_experiment.yaml";
+
+std::string study_text(int chunk_runs, bool common = true) {
+  return "scenario: " + kScenario +
+         "\nmethod: sqp_a090\nset: [task.duration_s=1.5]\nalpha: 0.2:0.3:0.8\nseeds: 3\nchunk_runs: " +
+         std::to_string(chunk_runs) + "\ncommon_plants: " + (common ? "true" : "false") +
+         "\nplant:\n  latency_s: {uniform: [0, 0.02]}\n  position_disturbance_m: {uniform: [0.002, 0.006]}\n"
+         "  encoder_resolution_rad: {choice: [0, 3.835e-4]}\n  angle_noise_rad: {normal: [1e-4, 5e-5]}\n"
+         "  start_radius_rad: 0.05\n";
+}
+
+// The rows of every chunk, computed in `order`.
+std::string rows_of(const Study& study, const std::vector<std::size_t>& order) {
+  std::vector<std::string> bodies(study.chunks());
+  for (const std::size_t k : order) bodies[k] = *complete_chunk_rows(study, k, run_study_chunk(study, k));
+  std::string all;
+  for (const auto& b : bodies) all += b;
+  return all;
+}
+
+TEST(StudyDeterminism, SameRowsFromAnyChunkingOrderAndThread) {
+  test::TempDirectory dir;
+  const Study by_two = io::load_study(dir.write("two.yaml", study_text(2)));
+  const Study by_five = io::load_study(dir.write("five.yaml", study_text(5)));
+  ASSERT_EQ(by_two.runs(), 9u);
+  ASSERT_EQ(by_two.chunks(), 5u);
+  ASSERT_EQ(by_five.chunks(), 2u);
+  const std::string forward = rows_of(by_two, {0, 1, 2, 3, 4});
+  EXPECT_EQ(rows_of(by_two, {4, 2, 0, 3, 1}), forward);
+  EXPECT_EQ(rows_of(by_five, {1, 0}), forward);
+  // Two chunks on two threads at once, and one run alone.
+  std::string a, b;
+  std::thread other([&] { a = run_study_chunk(by_five, 0); });
+  b = run_study_chunk(by_five, 1);
+  other.join();
+  EXPECT_EQ(*complete_chunk_rows(by_five, 0, a) + *complete_chunk_rows(by_five, 1, b), forward);
+  const StudyRun alone = run_study_run(by_two, 7);
+  std::istringstream lines(forward);
+  std::string line;
+  for (int i = 0; i <= 7; ++i) std::getline(lines, line);
+  EXPECT_EQ(study_run_row(alone, "base", by_two.alpha_of(alone.point)), line);
+  EXPECT_EQ(std::count(forward.begin(), forward.end(), '\n'), 9);
+}
+
+TEST(StudyDeterminism, DrawsLieInTheirDistributionsAndArePairedAcrossPoints) {
+  test::TempDirectory dir;
+  const Study common = io::load_study(dir.write("common.yaml", study_text(2, true)));
+  const Study apart = io::load_study(dir.write("apart.yaml", study_text(2, false)));
+  std::vector<double> latencies;
+  for (std::size_t r = 0; r < common.runs(); ++r) {
+    const PreparedRun p = prepare_run(common, r);
+    const StudyRun& d = p.record;
+    EXPECT_GE(d.latency_s, 0.0);
+    EXPECT_LE(d.latency_s, 0.02);
+    EXPECT_GE(d.position_disturbance_m, 0.002);
+    EXPECT_LE(d.position_disturbance_m, 0.006);
+    EXPECT_TRUE(d.encoder_resolution_rad == 0.0 || d.encoder_resolution_rad == 3.835e-4);
+    EXPECT_GE(d.angle_noise_rad, 0.0);
+    EXPECT_LE(d.start_offset_rad, 0.05 + 1e-15);  // the ball's radius (rounding of the norm only)
+    EXPECT_EQ(p.scenario.plant.latency_s, d.latency_s);
+    EXPECT_EQ(p.method.sqp.alpha, common.alpha_of(d.point));
+    // Seed s draws the same plant at every grid point with common plants, another one at each point without.
+    const PreparedRun first_point = prepare_run(common, r % 3);
+    EXPECT_EQ(d.latency_s, first_point.record.latency_s);
+    EXPECT_EQ(p.scenario.start_q, first_point.scenario.start_q);
+    if (r >= 3) {
+      EXPECT_NE(prepare_run(apart, r).record.latency_s, prepare_run(apart, r % 3).record.latency_s);
+    }
+    latencies.push_back(d.latency_s);
+  }
+  std::sort(latencies.begin(), latencies.end());
+  EXPECT_LT(latencies.front(), latencies.back());  // the seeds draw different plants
+}
+
+TEST(StudyDeterminism, CliOutputsDoNotDependOnJobsOrAResume) {
+  test::TempDirectory dir;
+  const std::string study = dir.write("s.yaml", study_text(2));
+  ASSERT_EQ(test::run_cli(dir.root(), "study s.yaml --out one --jobs 1").code, 0);
+  const auto two = test::run_cli(dir.root(), "study s.yaml --out two --jobs 2");
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_NE(two.out.find("3 grid points x 3 seeds = 9 runs"), std::string::npos) << two.out;
+  const std::string runs = test::read_file(dir.root() / "one" / "runs.csv");
+  const std::string summary = test::read_file(dir.root() / "one" / "summary.csv");
+  EXPECT_EQ(test::read_file(dir.root() / "two" / "runs.csv"), runs);
+  EXPECT_EQ(test::read_file(dir.root() / "two" / "summary.csv"), summary);
+  // A chunk lost or cut short is recomputed by --resume.
+  std::filesystem::remove(dir.root() / "two" / "chunks" / "chunk_000003.csv");
+  {
+    std::ofstream cut(dir.root() / "two" / "chunks" / "chunk_000001.csv", std::ios::trunc);
+    cut << "# holotrack-study-chunk";
+  }
+  const auto resumed = test::run_cli(dir.root(), "study s.yaml --out two --jobs 2 --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(test::read_file(dir.root() / "two" / "runs.csv"), runs);
+  EXPECT_EQ(test::read_file(dir.root() / "two" / "summary.csv"), summary);
+  // runs.csv: the JSON header, the CSV header, 9 rows; summary.csv: a header and 3 points.
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 11);
+  EXPECT_EQ(runs.rfind("# {", 0), 0u);
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 4);
+}
+
+}  // namespace
+}  // namespace holotrack::analysis
