@@ -77,3 +77,4 @@ BENCHMARK_CAPTURE(BM_StudyRuns, sqp_n10, std::string("sqp_n10"))
     ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
+BENCHMARK_MAIN();
