@@ -1,7 +1,8 @@
 // `holotrack study STUDY.yaml [--out DIR] [--jobs N] [--scheduler ADDRESS] [--resume]`: a robustness study
 // (docs/study.md). Without --scheduler the chunks run on N local threads; with it the Python package runs them on
 // the Dask cluster at ADDRESS (python/holotrack/study.py, the interpreter CMake found). Either way each finished
-// chunk is written to DIR/chunks/ atomically and DIR/runs.csv and DIR/summary.csv are assembled from the chunks.
+// chunk is written to DIR/chunks/ atomically, DIR/runs.csv and DIR/summary.csv are assembled from the chunks, and
+// DIR/report.html is drawn (scripts/report/study_report.py) unless --no-report.
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -24,6 +25,7 @@
 #include "holotrack/io/study_file.hpp"
 #include "holotrack/io/study_outputs.hpp"
 #include "interrupt.hpp"
+#include "report_command.hpp"
 
 extern char** environ;
 
@@ -38,7 +40,31 @@ struct StudyOptions {
   int jobs = 0;
   std::string scheduler;
   bool resume = false;
+  bool no_report = false;
 };
+
+// Runs argv (stdout and stderr passed through); its exit code, or -1 when it could not start or was killed.
+int spawn_and_wait(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  pid_t pid = 0;
+  if (::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// DIR/report.html: scripts/report/study_report.py beside the run and sweep report script.
+void study_report(const std::string& dir) {
+  const char* own = std::getenv("HOLOTRACK_PYTHON");
+  const std::string python = own != nullptr && *own != '\0' ? own : "/usr/bin/python3";
+  const std::string script = (fs::path(report_script_path()).parent_path() / "study_report.py").string();
+  if (spawn_and_wait({python, script, dir}) != 0)
+    warn("no report.html written by " + script + " (runs.csv and summary.csv are complete)");
+}
 
 // The chunks not yet on disk, on `threads` threads; stops starting chunks on SIGINT/SIGTERM.
 void run_local(const analysis::Study& study, const std::string& dir, int threads) {
@@ -80,18 +106,7 @@ void run_on_scheduler(const StudyOptions& o, const std::string& dir) {
   const std::string pythonpath =
       std::string(HOLOTRACK_STUDY_PYTHONPATH) + (path != nullptr && *path != '\0' ? ":" + std::string(path) : "");
   ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
-  std::vector<std::string> args{python, "-m", "holotrack.study", o.study, "--out", dir, "--scheduler", o.scheduler};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
-  if (rc != 0) throw Error({"", 0, "--scheduler"}, "cannot run " + python + ": " + std::strerror(rc));
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (spawn_and_wait({python, "-m", "holotrack.study", o.study, "--out", dir, "--scheduler", o.scheduler}) != 0)
     throw Error({"", 0, "--scheduler"}, "the Dask client (" + python + " -m holotrack.study) failed; chunks it "
                                         "finished are kept in " + dir + "/chunks (rerun with --resume)");
 #else
@@ -139,6 +154,7 @@ void study_command(const StudyOptions& o) {
               study.seeds, study.runs(), study.method.c_str());
   print_summary(summary);
   std::printf("wrote %s/runs.csv and %s/summary.csv\n", dir.c_str(), dir.c_str());
+  if (!o.no_report) study_report(dir);
 }
 
 }  // namespace
@@ -155,6 +171,7 @@ void add_study_command(CLI::App& app) {
   study->add_option("--scheduler", o->scheduler,
                     "run the chunks on the Dask cluster at this address (tcp://host:port) through the Python package")
       ->type_name("ADDRESS");
+  study->add_flag("--no-report", o->no_report, "do not draw DIR/report.html (scripts/report/study_report.py DIR)");
   study->add_flag("--resume", o->resume, "keep the complete chunks of DIR/chunks and run only the others");
   study->callback([o] { study_command(*o); });
 }
