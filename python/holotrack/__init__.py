@@ -8,6 +8,7 @@ s) as the names say. Rows of logged arrays are samples t_k = k T.
     J = s.robot.jacobian(s.start_q)               # 6 x n, base frame
     logs = s.run()                                # {label: {"t_s", "e_m", "theta_rad", ..., "metrics"}}
     u, info = s.controller("sqp").step(s.start_q, 0.0, 0 * s.start_q)
+    holotrack.study("examples/study/scleronomic_latency_offset.yaml", out="out/study")  # on Dask (docs/study.md)
 """
 from ._core import (  # noqa: F401
     Controller,
