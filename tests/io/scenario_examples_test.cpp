@@ -32,6 +32,7 @@ TEST(ScenarioExamples, EveryExampleLoads) {
   int count = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(HOLOTRACK_SOURCE_DIR) + "/examples")) {
     if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().parent_path().filename() == "study") continue;  // study files: tests/study/study_file_test.cpp
     SCOPED_TRACE(entry.path().string());
     ++count;
     const auto s = io::load_scenario(entry.path().string());

@@ -1,6 +1,8 @@
 // Reading a study file: what it yields, and each error naming the file, the line and the key.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "holotrack/error.hpp"
 #include "holotrack/io/study_file.hpp"
 #include "support/cli_process.hpp"
@@ -80,6 +82,19 @@ TEST(StudyFile, ErrorsNameFileLineAndKey) {
     EXPECT_EQ(e.where().line, c.line) << c.body << " -> " << e.what();
     EXPECT_NE(e.message().find(c.message), std::string::npos) << c.body << " -> " << e.what();
   }
+}
+
+TEST(StudyFile, EveryExampleStudyLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(HOLOTRACK_SOURCE_DIR) + "/examples/study")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    ++count;
+    const auto study = load_study(entry.path().string());
+    EXPECT_GE(study.runs(), 2u);
+    EXPECT_EQ(study.scenarios.size(), study.variants.size());
+  }
+  EXPECT_GE(count, 1);
 }
 
 TEST(StudyFile, AMissingScenarioIsNamed) {
