@@ -10,8 +10,9 @@ namespace holotrack::cli {
 // At most this many logged steps go into frames.json (every stride-th row, and the last one).
 constexpr int kMaxFrameSamples = 600;
 
-// The origins of the joint frames F_0..F_n, the tip point and the first constraint point at every stride-th row
-// of the log (true joint angles), in m; written atomically.
+// At every stride-th row of the log (true joint angles): the joint frames F_0..F_n, the logged tip p_e - d, every
+// constraint point with its row directions, the tool shaft, the body capsules and the tip's manipulability
+// ellipsoid, and the fixed obstacles and trocar (SceneSampler), in m; written atomically.
 void write_frames_json(const io::Scenario& scenario, const sim::Log& log, const std::string& path);
 
 }  // namespace holotrack::cli

@@ -113,16 +113,17 @@ std::string report_script_path() {
   return HOLOTRACK_REPORT_SCRIPT;  // the source tree's, from CMake
 }
 
-ReportResult write_report(const std::string& dir, double band_mm, bool figures) {
+namespace {
+
+// The script on dir with these arguments after it.
+ReportResult run_script(const std::string& dir, const std::vector<std::string>& arguments) {
   const std::string script = report_script_path();
   std::error_code ec;
   if (!fs::exists(script, ec))
     return {false, "the report script " + script + " does not exist (set HOLOTRACK_REPORT_SCRIPT)"};
-  char band[32];
-  std::snprintf(band, sizeof band, "%.17g", band_mm);
   std::string captured, problem;
-  std::vector<std::string> args{python_interpreter(), script, dir, "--band-mm", band};
-  if (figures) args.emplace_back("--figures");
+  std::vector<std::string> args{python_interpreter(), script, dir};
+  args.insert(args.end(), arguments.begin(), arguments.end());
   const int code = spawn(args, captured, problem);
   if (code == 0) return {true, {}};
   if (code < 0) return {false, problem};
@@ -132,6 +133,18 @@ ReportResult write_report(const std::string& dir, double band_mm, bool figures) 
     message = "the report script failed: " + message;
   return {false, message};
 }
+
+}  // namespace
+
+ReportResult write_report(const std::string& dir, double band_mm, bool figures) {
+  char band[32];
+  std::snprintf(band, sizeof band, "%.17g", band_mm);
+  std::vector<std::string> arguments{"--band-mm", band};
+  if (figures) arguments.emplace_back("--figures");
+  return run_script(dir, arguments);
+}
+
+ReportResult write_view_page(const std::string& dir) { return run_script(dir, {"--view"}); }
 
 void report_after_command(const std::string& dir) {
   const ReportResult r = write_report(dir);

@@ -19,6 +19,9 @@ std::string report_script_path();
 // (--figures). The script's "wrote ..." line goes to stdout; its error line becomes ReportResult::problem.
 ReportResult write_report(const std::string& dir, double band_mm = 5.0, bool figures = false);
 
+// `holotrack view`: DIR/view.html, the 3D view of DIR/view_frames.json alone (the script's --view).
+ReportResult write_view_page(const std::string& dir);
+
 // For the end of `run` and `sweep`: writes the report, and when it cannot, warns on stderr and carries on (the
 // run's own files are written already; `holotrack report DIR` can draw it later).
 void report_after_command(const std::string& dir);

@@ -3,13 +3,15 @@ its figures.
 
 Usage (the system python, /usr/bin/python3, where Debian's packages are importable):
     holotrack_report.py DIR [--band-mm 5] [--figures]
+    holotrack_report.py DIR --view
 
 Reads DIR/summary.json, DIR/<label>/log.csv and DIR/<label>/frames.json (holotrack run), DIR/sweep.csv and
 DIR/pareto.csv (holotrack sweep) and DIR/map.csv (holotrack map), whichever are present, and writes DIR/report.html:
 the headline table, then plots and a 3D view of the arm that the browser draws from the data embedded in the page
 with the inlined dygraphs and three.js of Debian (libjs-dygraphs, libjs-three). With --figures (or --static) it
 also draws DIR/figures/<name>.png and .svg with matplotlib and puts them in the page; a map directory always gets
-its map figures. Every file is written to a temporary name and renamed, so no reader sees a half-written one; the
+its map figures. With --view it writes DIR/view.html, the 3D view alone, from DIR/view_frames.json (holotrack
+view). Every file is written to a temporary name and renamed, so no reader sees a half-written one; the
 output is deterministic (same inputs, same bytes).
 
 Exit codes: 0 written; 2 the directory holds nothing to report or a file cannot be read (one line on stderr
@@ -62,6 +64,19 @@ def draw_figures(directory, band_mm, run_figures):
     return report_static.draw(read_directory(directory), band_mm, run_figures)
 
 
+def write_view(directory):
+    import report_view_page
+
+    try:
+        view = report_view_page.read(directory)
+    except report_view_page.ViewInputError as e:
+        fail(EXIT_INPUT, str(e))
+    path = os.path.join(directory, "view.html")
+    report_data.write_atomically(path, report_view_page.page(view).encode("utf-8"))
+    print(f"wrote {path}")
+    return 0
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     parser.add_argument("directory")
@@ -69,8 +84,12 @@ def main(argv):
                         help="half-width of the band drawn around the tracking error (default 5 mm)")
     parser.add_argument("--figures", "--static", action="store_true",
                         help="also draw DIR/figures/*.png and *.svg (matplotlib) and show them in the page")
+    parser.add_argument("--view", action="store_true",
+                        help="write DIR/view.html from DIR/view_frames.json (holotrack view) instead")
     args = parser.parse_args(argv)
     directory = args.directory
+    if args.view:
+        return write_view(directory)
     data = read_directory(directory, keep=report_series.wanted)
     static = None
     if args.figures or data.map is not None:

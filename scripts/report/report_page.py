@@ -60,7 +60,7 @@ def _interactive(data, missing):
                 f'(apt-get install {" ".join(missing)}), then holotrack report DIR.</p>')
     if not data.logged_methods():
         return ""
-    return _read(os.path.join(HERE, "report_page.html"))
+    return _read(os.path.join(HERE, "report_page.html")) + _read(os.path.join(HERE, "report_view3d.html"))
 
 
 def page(title, data, band_mm, static):

@@ -1,17 +1,23 @@
 #!/usr/bin/env python3
-"""Opens a report.html in headless Chromium with the network switched off and prints, as JSON, what its
-interactive part did: console errors, resources fetched, the headline table's cells, the pixels of the first
-method's colour in the tracking-error plot with only that method shown, and with it switched off too, how many
-pixels of the 3D view change between two slider positions, and where the drawn tip (magenta) is at the last
-frame together with the view's camera, so tests/report/report_page_test.cpp can project the logged tip itself.
+"""Opens report.html pages (or view.html pages of `holotrack view`) in one headless Chromium with the network
+switched off and prints, as JSON, one object per page with what its interactive part did: console errors,
+resources fetched, the headline table's cells, the pixels of the first method's colour in the tracking-error plot
+with only that method shown, and with it switched off too; how many pixels of the 3D view change between two
+slider positions, and where the drawn tip (magenta) is at the last frame together with the view's camera, so
+tests/report/report_page_test.cpp can project the logged tip itself; the cursor after moving the slider (the
+plots' selected times) and after hovering the tracking-error plot (the view's time and slider); the objects the 3D
+view holds by name. A view page has no plots: only the console, resources, the 3D view and its objects.
 
-Usage: report_interactive.py REPORT.html
+Usage: report_interactive.py PAGE.html...
 """
+import base64
 import io
 import json
+import os
 import sys
 
 from PIL import Image
+from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 
 import chromium_session
@@ -33,9 +39,54 @@ return {projection: c.projectionMatrix.elements, inverse_world: c.matrixWorldInv
         width: r.width, height: r.height, method: v.methods[0].label, tip: v.tipOnCanvas()};
 """
 
+# The scene's named objects (obstacles, trocar) and, per part of the shown chain, how many meshes it has.
+OBJECTS = """
+const v = window.holotrackReport.view, names = [];
+v.scene.traverse(o => { if (o.name) names.push(o.name); });
+const c = v.methods[v.shown()].chain;
+return {names: names, constraint_points: c.constraints.length,
+        constraint_rows: c.constraints.map(k => k.rows.map(m => m.type)), shaft: c.shaft !== null,
+        bodies: c.bodies.length, ellipsoid: c.ellipsoid !== null};
+"""
+
+# Moves the slider as a user does (its value, then an input event); returns the view's time and, per plot, the
+# time of its selected row (null: none).
+SLIDER = """
+const s = document.getElementById('view3d-time');
+s.value = arguments[0];
+s.dispatchEvent(new Event('input'));
+const r = window.holotrackReport, out = {time: r.view.state.time, plots: {}};
+for (const id of Object.keys(r.graphs)) {
+  if (id === 'plot-sweep') continue;
+  const row = r.graphs[id].getSelection();
+  out.plots[id] = row < 0 ? null : r.times[row];
+}
+return out;
+"""
+
+AFTER_HOVER = """
+const r = window.holotrackReport, g = r.graphs['plot-error'], out = {plots: {}};
+const row = g.getSelection();
+out.hovered = row < 0 ? null : r.times[row];
+out.time = r.view.state.time;
+out.slider = Number(document.getElementById('view3d-time').value);
+for (const id of Object.keys(r.graphs)) {
+  if (id === 'plot-sweep') continue;
+  const k = r.graphs[id].getSelection();
+  out.plots[id] = k < 0 ? null : r.times[k];
+}
+return out;
+"""
+
 
 def image(element):
     return Image.open(io.BytesIO(element.screenshot_as_png)).convert("RGB")
+
+
+def canvas_image(driver, canvas):
+    """The WebGL canvas' own pixels (preserveDrawingBuffer), without the plots' legends that may float over it."""
+    url = driver.execute_script("return arguments[0].toDataURL('image/png');", canvas)
+    return Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGB")
 
 
 def near(colour, hex_colour, tolerance=40):
@@ -57,44 +108,78 @@ def centroid(img, hex_colour):
     return [sum(xs) / len(xs), sum(ys) / len(ys), len(xs)] if xs else None
 
 
-def main(path):
+def toggles(driver, out):
+    """The first method alone (the others' lines would cover it), then off too; all back on after."""
+    methods = driver.execute_script("return window.holotrackReport.methods.map(m => [m.label, m.color]);")
+    out["methods"] = methods
+    plot = driver.find_element(By.ID, "plot-error")
+    driver.execute_script("arguments[0].scrollIntoView(true);", plot)
+    label, colour = methods[0]
+    for i in range(1, len(methods)):
+        driver.find_element(By.ID, f"toggle-{i}").click()
+    before = count(image(plot), colour)
+    driver.find_element(By.ID, "toggle-0").click()
+    after = count(image(plot), colour)
+    visibility = driver.execute_script("return window.holotrackReport.graphs['plot-error'].visibility();")
+    out["toggle"] = {"method": label, "colour": colour, "pixels_before": before, "pixels_after": after,
+                     "visibility": visibility}
+    for i in range(len(methods)):
+        driver.find_element(By.ID, f"toggle-{i}").click()
+
+
+def cursor(driver, out):
+    """The slider at 1/4 and the plots' cursor; then the mouse over the tracking-error plot at 70 % of its width."""
+    slider = driver.execute_script(SLIDER, 250)
+    plot = driver.find_element(By.ID, "plot-error")
+    driver.execute_script("arguments[0].scrollIntoView(true);", plot)
+    width = plot.size["width"]
+    ActionChains(driver).move_to_element_with_offset(plot, int(0.2 * width), 0).perform()
+    out["cursor"] = {"slider": slider, "hover": driver.execute_script(AFTER_HOVER)}
+
+
+def view(driver, out, second):
+    """Screenshots at the first time and at `second` (an index of the times), then the tip at the last time."""
+    element = driver.find_element(By.ID, "view3d")
+    driver.execute_script("arguments[0].scrollIntoView(true);", element)
+    times = driver.execute_script("return window.holotrackReport.times;")
+    second = len(times) // 4 if second is None else second
+    canvas = element.find_element(By.TAG_NAME, "canvas")
+    driver.execute_script("window.holotrackReport.setTime(arguments[0]);", times[0])
+    first = canvas_image(driver, canvas)
+    driver.execute_script("window.holotrackReport.setTime(arguments[0]);", times[second])
+    moved = canvas_image(driver, canvas)
+    changed = sum(1 for a, b in zip(first.getdata(), moved.getdata()) if a != b)
+    driver.execute_script("window.holotrackReport.setTime(arguments[0]);", times[-1])
+    last = canvas_image(driver, canvas)
+    out["view"] = {"pixels": first.width * first.height, "changed": changed,
+                   "slider": driver.find_element(By.ID, "view3d-time").get_attribute("value"),
+                   "tip_drawn": centroid(last, "#ff00ff"), "camera": driver.execute_script(CAMERA),
+                   "objects": driver.execute_script(OBJECTS)}
+
+
+def main(paths):
     swiftshader = ["--enable-unsafe-swiftshader"]  # WebGL without a GPU
-    with chromium_session.opened(path, "1280,1000", offline=True, extra_arguments=swiftshader) as driver:
-        out = {"title": driver.title}
-        out["resources"] = driver.execute_script("return performance.getEntriesByType('resource').map(e => e.name);")
-        out["headline"] = driver.execute_script(HEADLINE)
-        methods = driver.execute_script("return window.holotrackReport.methods.map(m => [m.label, m.color]);")
-        out["methods"] = methods
-        plot = driver.find_element(By.ID, "plot-error")
-        driver.execute_script("arguments[0].scrollIntoView(true);", plot)
-        # The first method alone (the others' lines would cover it), then off too.
-        label, colour = methods[0]
-        for i in range(1, len(methods)):
-            driver.find_element(By.ID, f"toggle-{i}").click()
-        before = count(image(plot), colour)
-        driver.find_element(By.ID, "toggle-0").click()
-        after = count(image(plot), colour)
-        visibility = driver.execute_script("return window.holotrackReport.graphs['plot-error'].visibility();")
-        out["toggle"] = {"method": label, "colour": colour, "pixels_before": before, "pixels_after": after,
-                         "visibility": visibility}
-        for i in range(len(methods)):
-            driver.find_element(By.ID, f"toggle-{i}").click()
-        view = driver.find_element(By.ID, "view3d")
-        driver.execute_script("arguments[0].scrollIntoView(true);", view)
-        times = driver.execute_script("return window.holotrackReport.times;")
-        canvas = view.find_element(By.TAG_NAME, "canvas")
-        driver.execute_script("window.holotrackReport.setTime(arguments[0]);", times[0])
-        first = image(canvas)
-        driver.execute_script("window.holotrackReport.setTime(arguments[0]);", times[-1])
-        last = image(canvas)
-        changed = sum(1 for a, b in zip(first.getdata(), last.getdata()) if a != b)
-        out["view"] = {"pixels": first.width * first.height, "changed": changed,
-                       "slider": driver.find_element(By.ID, "view3d-time").get_attribute("value"),
-                       "tip_drawn": centroid(last, "#ff00ff"), "camera": driver.execute_script(CAMERA)}
-        out["console"] = [e for e in driver.get_log("browser") if e.get("level") in ("SEVERE", "ERROR")]
-        json.dump(out, sys.stdout)
+    pages = []
+    with chromium_session.opened(paths[0], "1280,1000", offline=True, extra_arguments=swiftshader) as driver:
+        for i, path in enumerate(paths):
+            if i > 0:
+                driver.get("file://" + os.path.abspath(path))
+            out = {"path": path, "title": driver.title}
+            out["resources"] = driver.execute_script(
+                "return performance.getEntriesByType('resource').map(e => e.name);")
+            is_report = driver.execute_script("return !!document.getElementById('plot-error');")
+            if is_report:
+                out["headline"] = driver.execute_script(HEADLINE)
+                toggles(driver, out)
+            # A report's arm moves over the run; a view page's desired point, which may end where it started.
+            view(driver, out, -1 if is_report else None)
+            if is_report:
+                cursor(driver, out)
+            out["console"] = [e for e in driver.get_log("browser") if e.get("level") in ("SEVERE", "ERROR")]
+            pages.append(out)
+    json.dump(pages, sys.stdout)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1]))
+    sys.exit(main(sys.argv[1:]))

@@ -1,20 +1,18 @@
-// The page `holotrack run` writes (docs/outputs.md, "report.html"): no figures unless asked, frames.json beside each
-// log at the logged tip, and the thesis 4.5 experiment's page opened from disk with the network off in headless
-// Chromium (tests/report/report_interactive.py): no console errors, the headline table equal to summary.json with
-// the best of each row marked, a method's toggle removing its lines, the 3D view moving with the slider and drawing
-// the tip where the logged tip projects.
+// The files behind the 3D view (docs/outputs.md, "frames.json" and "holotrack view"): frames.json beside each log
+// holds the logged tip, constraint row directions the constrained point really moves across, and the tip's
+// velocity ellipsoid whose volume is `kin`'s w; `holotrack view` writes the pose `kin` computes, the scenario's
+// obstacles as written in its file, and the desired path starting at the start tip.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "support/cli_process.hpp"
 #include "support/csv_table.hpp"
-#include "support/report_tools.hpp"
 #include "support/thesis_scenario.hpp"
 
 namespace {
@@ -30,15 +28,12 @@ class ReportPage : public ::testing::Test {
   std::optional<test::TempDirectory> temp_;
 };
 
-// The tip of the last logged row as log.csv has it without the plant's offset: p_e - d = FK(true theta).
-Eigen::Vector3d logged_tip(const fs::path& log) {
-  const test::Csv csv = test::read_csv(log);
-  Eigen::Vector3d p;
-  const char* axes[] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a)
-    p[a] = csv.column(std::string("pe_") + axes[a]).back() - csv.column(std::string("d_") + axes[a]).back();
-  return p;
+Eigen::Vector3d vec(const json& a, std::size_t i = 0) {
+  return {a[i].get<double>(), a[i + 1].get<double>(), a[i + 2].get<double>()};
 }
+
+// frames.json rounds to 10 um (and unit vectors to 1e-5): half of it per coordinate, plus the CSV's %.17g.
+constexpr double kRounding = 6e-6;
 
 TEST_F(ReportPage, RunWritesThePageAndFramesWithoutFigures) {
   temp_->write("short.yaml", test::short_imperfect_scenario("page_short"));
@@ -64,91 +59,131 @@ TEST_F(ReportPage, RunWritesThePageAndFramesWithoutFigures) {
     const int rows = m["rows"];
     ASSERT_EQ(frames["row"].back(), rows - 1);
     ASSERT_EQ(frames["joints_m"].size(), frames["row"].size());
+    ASSERT_EQ(frames["tip_m"].size(), frames["row"].size());
     ASSERT_EQ(frames["joints_m"][0].size(), 3u * frames["frames"].get<std::size_t>());
-    ASSERT_TRUE(frames.contains("constraint_m"));
-    // The tip computed for frames.json from the logged angles is the logged tip, to its 10 um rounding.
-    const Eigen::Vector3d tip = logged_tip(log);
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(frames["tip_m"].back()[a].get<double>(), tip[a], 6e-6) << a;
+    ASSERT_EQ(frames["constraints"].size(), 1u);
+    // Every sampled tip is log.csv's p_e - d of that row, to the rounding.
+    const test::Csv csv = test::read_csv(log);
+    const char* axes[] = {"x", "y", "z"};
+    for (int a = 0; a < 3; ++a) {
+      const std::vector<double> pe = csv.column(std::string("pe_") + axes[a]);
+      const std::vector<double> d = csv.column(std::string("d_") + axes[a]);
+      for (std::size_t s = 0; s < frames["row"].size(); ++s) {
+        const std::size_t k = frames["row"][s];
+        ASSERT_NEAR(frames["tip_m"][s][a].get<double>(), pe[k] - d[k], kRounding) << a << " row " << k;
+      }
+    }
   }
 }
 
-// The projection of a point by the view's camera (three.js matrices, column-major), in CSS pixels of the canvas.
-Eigen::Vector2d project(const json& camera, const Eigen::Vector3d& p) {
-  auto matrix = [](const json& e) {
-    Eigen::Matrix4d m;
-    for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) m(r, c) = e[4 * c + r].get<double>();
-    return m;
-  };
-  const Eigen::Vector4d clip = matrix(camera["projection"]) * matrix(camera["inverse_world"]) * p.homogeneous();
-  const double w = camera["width"], h = camera["height"];
-  return {(clip.x() / clip.w() + 1) / 2 * w, (1 - clip.y() / clip.w()) / 2 * h};
+// The elbow plane of thesis 4.3: one displacement row. The point's motion between samples is across the row's
+// direction (drawn as the plane's normal): for the ideal plant and KC, which meets D V_c = 0 to 1e-15 (its
+// max|vc-vd|), what is left is the curvature of the motion over a sample, below 2 % of the step here, and the
+// rounding of the two points (5 um per coordinate: at most 1.7e-5 m on the step). A direction in the wrong frame
+// (the base's x) gives a median of 28 %.
+TEST_F(ReportPage, ConstraintDirectionsAreWhatThePointMovesAcross) {
+  const test::ProcessResult r = test::run_cli(
+      root(), "run '" HOLOTRACK_SOURCE_DIR "/examples/thesis/scleronomic_simulation.yaml' --method kc_kb5_kr10 "
+              "--set plant.type=ideal --set task.duration_s=10 --out out --no-report");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json frames = json::parse(test::read_file(root() / "out" / "kc_kb5_kr10" / "frames.json"));
+  const json& c = frames["constraints"][0];
+  EXPECT_EQ(c["rows"], json::array({"displacement"}));
+  int checked = 0;
+  for (std::size_t s = 0; s + 1 < c["point_m"].size(); ++s) {
+    const Eigen::Vector3d step = vec(c["point_m"][s + 1]) - vec(c["point_m"][s]);
+    const Eigen::Vector3d n = (vec(c["direction"][s]) + vec(c["direction"][s + 1])).normalized();
+    EXPECT_NEAR(vec(c["direction"][s]).norm(), 1.0, 1e-4);
+    if (step.norm() < 2e-4) continue;  // 20 rounding steps: too short to tell a direction
+    EXPECT_LT(std::abs(step.dot(n)), 0.02 * step.norm() + 2e-5) << "sample " << s;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
 }
 
-TEST_F(ReportPage, TheExperimentsPageWorksOfflineInChromium) {
-  const std::string chromium = test::chromium_path();
-  if (!fs::exists(chromium)) GTEST_SKIP() << chromium << " is not installed (Debian package chromium)";
-  const test::ProcessResult r =
-      test::run_cli(root(), "run '" HOLOTRACK_SOURCE_DIR "/examples/thesis/scleronomic_experiment.yaml' --out exp");
+// `kin --json` at a pose: its tip, constraint point and w (GramVolume), a second path to the same numbers.
+json kin_at(const fs::path& cwd, const std::string& scenario, const std::string& q) {
+  const test::ProcessResult k = test::run_cli(cwd, "kin '" + scenario + "' --json" + (q.empty() ? "" : " --q=" + q));
+  EXPECT_EQ(k.code, 0) << k.err;
+  return json::parse(k.out);
+}
+
+TEST_F(ReportPage, EllipsoidVolumeIsTheTipManipulability) {
+  const std::string scenario = HOLOTRACK_SOURCE_DIR "/examples/thesis/scleronomic_experiment.yaml";
+  const test::ProcessResult r = test::run_cli(root(), "view '" + scenario + "' --q=0.3,-0.7,0.5,1.1,-0.4,0.9,0.2 "
+                                                                            "--out v");
   ASSERT_EQ(r.code, 0) << r.err;
-  const fs::path dir = root() / "exp";
-  const test::ProcessResult b = test::run_shell(
-      root(), "'" + test::report_python() +
-                  "' '" HOLOTRACK_SOURCE_DIR "/tests/report/report_interactive.py' '" + (dir / "report.html").string() +
-                  "'");
-  ASSERT_EQ(b.code, 0) << "the browser harness failed (chromium, chromium-driver, python3-selenium, python3-pil):\n"
-                       << b.err;
-  const json page = json::parse(b.out);
-  EXPECT_TRUE(page["resources"].empty()) << page["resources"];
-  EXPECT_TRUE(page["console"].empty()) << page["console"];
+  const json view = json::parse(test::read_file(root() / "v" / "view_frames.json"));
+  const json kin = kin_at(root(), scenario, "0.3,-0.7,0.5,1.1,-0.4,0.9,0.2");
+  Eigen::Matrix3d axes;
+  for (int i = 0; i < 3; ++i) axes.col(i) = vec(view["tip_ellipsoid_m"][0], 3 * i);
+  // Orthogonal semi-axes sqrt(lambda_i) v_i: |det| = prod sqrt(lambda_i) = sqrt(det J_v J_v') = w (eq 2.49);
+  // each axis is off by its 1e-5 rounding, about 1e-5 relative on axes of order 1 m.
+  EXPECT_NEAR(std::abs(axes.determinant()), kin["w"].get<double>(), 1e-4 * kin["w"].get<double>());
+  EXPECT_NEAR(axes.col(0).dot(axes.col(1)), 0.0, 1e-4);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(view["tip_m"][0][a].get<double>(), kin["tip_position_m"][a].get<double>(), kRounding);
+    EXPECT_NEAR(view["constraints"][0]["point_m"][0][a].get<double>(), kin["constraint_point_m"][a].get<double>(),
+                kRounding);
+  }
+  EXPECT_TRUE(fs::exists(root() / "v" / "view.html"));
+}
 
-  // The headline table: the numbers of summary.json in the units of the row, the best of each row marked.
-  const json summary = json::parse(test::read_file(dir / "summary.json"));
-  const json& methods = summary["methods"];
-  const json& rows = page["headline"]["rows"];
-  ASSERT_EQ(page["headline"]["methods"].size(), methods.size());
-  auto expect_row = [&](const std::string& row, auto value, bool higher_is_better) {
-    ASSERT_TRUE(rows.contains(row)) << row;
-    double best = higher_is_better ? -INFINITY : INFINITY;
-    for (const auto& m : methods) best = higher_is_better ? std::max(best, value(m)) : std::min(best, value(m));
-    for (std::size_t i = 0; i < methods.size(); ++i) {
-      EXPECT_EQ(rows[row][i]["value"].get<double>(), value(methods[i])) << row << " " << i;
-      EXPECT_EQ(rows[row][i]["best"].get<bool>(), value(methods[i]) == best) << row << " " << i;
-    }
-  };
-  expect_row("max_abs_error", [](const json& m) { return 1e3 * m["max_abs_error_m"].get<double>(); }, false);
-  expect_row("max_abs_error_without_offset",
-             [](const json& m) { return 1e3 * m["max_abs_error_without_offset_m"].get<double>(); }, false);
-  expect_row("ise_y", [](const json& m) { return 1e6 * m["ise"][1].get<double>(); }, false);
-  expect_row("W_b", [](const json& m) { return m["W_b"].get<double>(); }, true);
-  expect_row("W_r", [](const json& m) { return m["W_r"].get<double>(); }, true);
-  expect_row("max_abs_vc_error", [](const json& m) {
-    return m[m["kind"] == "sqp" ? "max_abs_vc_end_error" : "max_abs_vc_error"].get<double>();
-  }, false);
-  expect_row("max_velocity_ratio", [](const json& m) { return m["max_velocity_ratio"].get<double>(); }, false);
-  expect_row("steps_not_solved", [](const json& m) {
-    return m["rows"].get<double>() - m["status_counts"]["solved"].get<double>();
-  }, false);
-  expect_row("solve_p99", [](const json& m) { return m["solve_us"]["p99"].get<double>(); }, false);
+TEST_F(ReportPage, ViewWritesTheStartPoseObstaclesAndDesiredPath) {
+  const std::string scenario = HOLOTRACK_SOURCE_DIR "/examples/obstacle.yaml";
+  const test::ProcessResult r = test::run_cli(root(), "view '" + scenario + "' --out v");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("view.html"), std::string::npos) << r.out;
+  const json view = json::parse(test::read_file(root() / "v" / "view_frames.json"));
+  const json kin = kin_at(root(), scenario, "");
+  // The start tip, and eq 4.9 is zero at t = 0: the desired path starts there. 20 s at T = 0.05 s: 401 points.
+  const json& desired = view["desired"];
+  ASSERT_EQ(desired["pd_m"].size(), 401u);
+  EXPECT_DOUBLE_EQ(desired["t_s"].back().get<double>(), 20.0);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(view["tip_m"][0][a].get<double>(), kin["tip_position_m"][a].get<double>(), kRounding);
+    EXPECT_NEAR(desired["pd_m"][0][a].get<double>(), kin["tip_position_m"][a].get<double>(), kRounding);
+  }
+  // The obstacles as examples/obstacle.yaml writes them, in m: the ball, and the table through z = 288.28 mm.
+  const json& obstacles = view["obstacles"];
+  ASSERT_EQ(obstacles.size(), 2u);
+  EXPECT_EQ(obstacles[0]["shape"], "sphere");
+  EXPECT_NEAR(vec(obstacles[0]["center_m"]).x(), 1.07225, 1e-9);
+  EXPECT_NEAR(vec(obstacles[0]["center_m"]).y(), -0.04623, 1e-9);
+  EXPECT_NEAR(obstacles[0]["radius_m"].get<double>(), 0.030, 1e-12);
+  EXPECT_EQ(obstacles[1]["shape"], "plane");
+  EXPECT_NEAR(obstacles[1]["offset_m"].get<double>(), 0.28828, 1e-9);
+  // The bodies: the tool, a sphere at the tip (from == to), and the wrist capsule ending at the tip.
+  const json& bodies = view["bodies"];
+  ASSERT_EQ(bodies.size(), 2u);
+  EXPECT_EQ(bodies[0]["name"], "tool");
+  EXPECT_NEAR(bodies[1]["radius_m"].get<double>(), 0.020, 1e-12);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(bodies[0]["from_m"][0][a].get<double>(), kin["tip_position_m"][a].get<double>(), kRounding);
+    EXPECT_NEAR(bodies[1]["to_m"][0][a].get<double>(), kin["tip_position_m"][a].get<double>(), kRounding);
+  }
+}
 
-  // Toggling the first method off takes its colour out of the tracking-error plot.
-  const json& toggle = page["toggle"];
-  EXPECT_EQ(toggle["method"], methods[0]["label"]);
-  EXPECT_GT(toggle["pixels_before"].get<int>(), 500) << toggle;
-  EXPECT_LT(toggle["pixels_after"].get<int>(), toggle["pixels_before"].get<int>() / 20) << toggle;
-  EXPECT_EQ(toggle["visibility"][0], false);
+TEST_F(ReportPage, ViewOfTheRemoteCentreHasTheTrocarOnTheShaft) {
+  const std::string scenario = HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml";
+  const test::ProcessResult r = test::run_cli(root(), "view '" + scenario + "' --out v");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json rcm = json::parse(test::read_file(root() / "v" / "view_frames.json"))["remote_centre"];
+  ASSERT_TRUE(rcm.is_object());
+  // At the start pose the trocar lies on the shaft (docs/constrained.md): its distance to the segment's line.
+  const Eigen::Vector3d a = vec(rcm["shaft_start_m"][0]), b = vec(rcm["shaft_end_m"][0]), c = vec(rcm["trocar_m"]);
+  const Eigen::Vector3d axis = (b - a).normalized();
+  EXPECT_LT(((c - a) - (c - a).dot(axis) * axis).norm(), 3 * kRounding);
+  EXPECT_GT((b - a).norm(), 1e-3);
+}
 
-  // The 3D view: the first and last slider positions draw different arms; at the last one the drawn tip is where
-  // the camera puts the last logged tip, within 3 px.
-  const json& view = page["view"];
-  EXPECT_GT(view["changed"].get<int>(), 500) << view["changed"];
-  EXPECT_EQ(view["slider"], "1000");
-  ASSERT_FALSE(view["tip_drawn"].is_null());
-  const json& camera = view["camera"];
-  ASSERT_EQ(camera["method"], methods[0]["label"]);
-  const Eigen::Vector2d expected = project(camera, logged_tip(dir / methods[0]["log"].get<std::string>()));
-  EXPECT_NEAR(view["tip_drawn"][0].get<double>(), expected.x(), 3.0) << view;
-  EXPECT_NEAR(view["tip_drawn"][1].get<double>(), expected.y(), 3.0) << view;
+TEST_F(ReportPage, ViewRefusesAWrongPose) {
+  const test::ProcessResult r = test::run_cli(
+      root(), "view '" HOLOTRACK_SOURCE_DIR "/examples/thesis/scleronomic_experiment.yaml' --q=0.1,0.2 --out v");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--q"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expected 7 joint values"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root() / "v" / "view.html"));
 }
 
 }  // namespace

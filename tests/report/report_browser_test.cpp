@@ -1,0 +1,236 @@
+// The pages in headless Chromium with the network off (tests/report/report_interactive.py, one browser for all):
+// the report of every thesis scenario (examples/thesis/*.yaml, shortened) and `holotrack view`'s page. No console
+// errors and nothing fetched; the headline table equal to summary.json with the best of each row marked; a
+// method's toggle removing its lines; the 3D view moving with the slider and drawing the tip where the logged tip
+// projects; the cursor shared by the slider and the plots. Chromium missing is a failure, not a skip.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "support/cli_process.hpp"
+#include "support/csv_table.hpp"
+#include "support/report_tools.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+namespace test = holotrack::test;
+
+const char* const kThesisScenarios[] = {"preliminary", "rheonomic", "scleronomic_experiment",
+                                        "scleronomic_simulation"};
+
+// The tip of the last logged row as log.csv has it without the plant's offset: p_e - d = FK(true theta).
+Eigen::Vector3d logged_tip(const fs::path& log) {
+  const test::Csv csv = test::read_csv(log);
+  Eigen::Vector3d p;
+  const char* axes[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a)
+    p[a] = csv.column(std::string("pe_") + axes[a]).back() - csv.column(std::string("d_") + axes[a]).back();
+  return p;
+}
+
+// The projection of a point by the view's camera (three.js matrices, column-major), in CSS pixels of the canvas:
+// computed here, not by three.js, so the drawn pixels are checked against the logged numbers.
+Eigen::Vector2d project(const json& camera, const Eigen::Vector3d& p) {
+  auto matrix = [](const json& e) {
+    Eigen::Matrix4d m;
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m(r, c) = e[4 * c + r].get<double>();
+    return m;
+  };
+  const Eigen::Vector4d clip = matrix(camera["projection"]) * matrix(camera["inverse_world"]) * p.homogeneous();
+  const double w = camera["width"], h = camera["height"];
+  return {(clip.x() / clip.w() + 1) / 2 * w, (1 - clip.y() / clip.w()) / 2 * h};
+}
+
+class ReportBrowser : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    temp_.emplace("holotrack_report_browser_test");
+    const fs::path root = temp_->root();
+    std::string pages;
+    // 6 s of each scenario: past the start-up of every method (the SQPs' first 2 s), a few seconds of browser work.
+    for (const char* name : kThesisScenarios) {
+      const test::ProcessResult r = test::run_cli(root, std::string("run '" HOLOTRACK_SOURCE_DIR "/examples/thesis/") +
+                                                            name + ".yaml' --set task.duration_s=6 --out " + name);
+      ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+      pages += " '" + (root / name / "report.html").string() + "'";
+    }
+    const test::ProcessResult v =
+        test::run_cli(root, "view '" HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml' --out view");
+    ASSERT_EQ(v.code, 0) << v.err;
+    pages += " '" + (root / "view" / "view.html").string() + "'";
+    const test::ProcessResult b = test::run_shell(
+        root, "'" + test::report_python() + "' '" HOLOTRACK_SOURCE_DIR "/tests/report/report_interactive.py'" + pages);
+    ASSERT_EQ(b.code, 0) << "the browser harness failed (chromium, chromium-driver, python3-selenium, python3-pil):\n"
+                         << b.err;
+    pages_ = json::parse(b.out);
+  }
+  static void TearDownTestSuite() { temp_.reset(); }
+  void SetUp() override {
+    // Without Chromium there is nothing to judge the page by: a failure (the package chromium), never a skip.
+    ASSERT_TRUE(fs::exists(test::chromium_path())) << test::chromium_path() << " is not installed (Debian: chromium)";
+    ASSERT_EQ(pages_.size(), std::size(kThesisScenarios) + 1) << "the harness did not run";
+  }
+  static fs::path dir(const char* name) { return temp_->root() / name; }
+  static inline std::optional<test::TempDirectory> temp_;
+  static inline json pages_;
+};
+
+TEST_F(ReportBrowser, EveryThesisReportLoadsOfflineWithoutErrors) {
+  for (const json& page : pages_) {
+    EXPECT_TRUE(page["resources"].empty()) << page["path"] << page["resources"];
+    EXPECT_TRUE(page["console"].empty()) << page["path"] << page["console"];
+  }
+}
+
+TEST_F(ReportBrowser, TheHeadlineTableIsSummaryJson) {
+  for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
+    SCOPED_TRACE(kThesisScenarios[p]);
+    const json summary = json::parse(test::read_file(dir(kThesisScenarios[p]) / "summary.json"));
+    const json& methods = summary["methods"];
+    const json& rows = pages_[p]["headline"]["rows"];
+    ASSERT_EQ(pages_[p]["headline"]["methods"].size(), methods.size());
+    auto expect_row = [&](const std::string& row, auto value, bool higher_is_better) {
+      ASSERT_TRUE(rows.contains(row)) << row;
+      double best = higher_is_better ? -INFINITY : INFINITY;
+      for (const auto& m : methods) best = higher_is_better ? std::max(best, value(m)) : std::min(best, value(m));
+      for (std::size_t i = 0; i < methods.size(); ++i) {
+        EXPECT_EQ(rows[row][i]["value"].get<double>(), value(methods[i])) << row << " " << i;
+        EXPECT_EQ(rows[row][i]["best"].get<bool>(), value(methods[i]) == best) << row << " " << i;
+      }
+    };
+    expect_row("max_abs_error", [](const json& m) { return 1e3 * m["max_abs_error_m"].get<double>(); }, false);
+    expect_row("ise_y", [](const json& m) { return 1e6 * m["ise"][1].get<double>(); }, false);
+    expect_row("W_r", [](const json& m) { return m["W_r"].get<double>(); }, true);
+    expect_row("max_velocity_ratio", [](const json& m) { return m["max_velocity_ratio"].get<double>(); }, false);
+    expect_row("steps_not_solved", [](const json& m) {
+      return m["rows"].get<double>() - m["status_counts"]["solved"].get<double>();
+    }, false);
+    expect_row("solve_p99", [](const json& m) { return m["solve_us"]["p99"].get<double>(); }, false);
+  }
+}
+
+TEST_F(ReportBrowser, TogglingAMethodOffRemovesItsSeries) {
+  for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
+    const json& toggle = pages_[p]["toggle"];
+    EXPECT_EQ(toggle["method"], pages_[p]["methods"][0][0]) << kThesisScenarios[p];
+    EXPECT_GT(toggle["pixels_before"].get<int>(), 300) << kThesisScenarios[p] << toggle;
+    // Antialiased neighbours of other colours may fall within the colour tolerance: 5 % of the lines' pixels.
+    EXPECT_LT(toggle["pixels_after"].get<int>(), toggle["pixels_before"].get<int>() / 20) << kThesisScenarios[p];
+    EXPECT_EQ(toggle["visibility"][0], false) << kThesisScenarios[p];
+  }
+}
+
+// The first and last slider positions draw different arms; at the last one the drawn tip is where the camera puts
+// the last logged tip, within 3 px (the magenta ball's centroid: 18 mm across, ~15 px; antialiasing and the parts
+// of it that other colours tint move the centroid by about a pixel).
+TEST_F(ReportBrowser, TheArmMovesAndItsTipIsTheLoggedTip) {
+  for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
+    SCOPED_TRACE(kThesisScenarios[p]);
+    const json& view = pages_[p]["view"];
+    EXPECT_GT(view["changed"].get<int>(), 500) << view["changed"];
+    EXPECT_EQ(view["slider"], "1000");
+    ASSERT_FALSE(view["tip_drawn"].is_null());
+    const json& camera = view["camera"];
+    const json summary = json::parse(test::read_file(dir(kThesisScenarios[p]) / "summary.json"));
+    const json& method = summary["methods"][0];
+    ASSERT_EQ(camera["method"], method["label"]);
+    const fs::path log = dir(kThesisScenarios[p]) / method["log"].get<std::string>();
+    const Eigen::Vector2d expected = project(camera, logged_tip(log));
+    EXPECT_NEAR(view["tip_drawn"][0].get<double>(), expected.x(), 3.0) << view;
+    EXPECT_NEAR(view["tip_drawn"][1].get<double>(), expected.y(), 3.0) << view;
+    // A point per constraint of frames.json, a plane (a mesh) per displacement row, an axis (a line) per rotation
+    // row; the thesis' constrained scenarios have one displacement row (eq 4.10), the preliminary none.
+    const json frames = json::parse(test::read_file(log.parent_path() / "frames.json"));
+    json drawn = json::array();
+    for (const auto& c : frames["constraints"]) {
+      json rows = json::array();
+      for (const auto& kind : c["rows"]) rows.push_back(kind == "displacement" ? "Mesh" : "Line");
+      drawn.push_back(rows);
+    }
+    EXPECT_EQ(frames["constraints"].size(), summary["constraint_rows"].get<std::size_t>());
+    const json& objects = view["objects"];
+    EXPECT_EQ(objects["constraint_points"], frames["constraints"].size());
+    EXPECT_EQ(objects["constraint_rows"], drawn);
+    EXPECT_TRUE(objects["ellipsoid"].get<bool>());
+  }
+}
+
+// The slider at 1/4 puts every plot's cursor at the view's time; hovering the tracking-error plot moves the view
+// (its time and slider) and the other plots to the hovered time.
+TEST_F(ReportBrowser, TheCursorIsSharedBySliderAndPlots) {
+  for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
+    SCOPED_TRACE(kThesisScenarios[p]);
+    const json& slider = pages_[p]["cursor"]["slider"];
+    const double t = slider["time"];
+    EXPECT_NEAR(t, 0.25 * 6.0, 0.05);  // 6 s; the slider has 1000 steps, the view snaps to no grid
+    ASSERT_FALSE(slider["plots"].empty());
+    // The plots select the logged time nearest to t: within half the longest period (QP's 0.012 s, SQP's 0.05 s).
+    for (const auto& [id, x] : slider["plots"].items()) {
+      ASSERT_FALSE(x.is_null()) << id;
+      EXPECT_NEAR(x.get<double>(), t, 0.025 + 1e-9) << id;
+    }
+    const json& hover = pages_[p]["cursor"]["hover"];
+    ASSERT_FALSE(hover["hovered"].is_null()) << hover;
+    const double hovered = hover["hovered"];
+    EXPECT_NE(hovered, t);
+    EXPECT_DOUBLE_EQ(hover["time"].get<double>(), hovered) << hover;
+    EXPECT_NEAR(hover["slider"].get<double>(), 1000 * hovered / 6.0, 1.0) << hover;
+    for (const auto& [id, x] : hover["plots"].items()) EXPECT_DOUBLE_EQ(x.get<double>(), hovered) << id;
+  }
+}
+
+// holotrack view of the RCM scenario: the pose drawn with its tip where the start tip projects, the trocar and the
+// shaft drawn, and the slider moving the desired point.
+TEST_F(ReportBrowser, TheViewPageDrawsTheStartPose) {
+  const json& page = pages_.back();
+  const json& view = page["view"];
+  EXPECT_GT(view["changed"].get<int>(), 20) << view["changed"];  // the desired point, ~8 px across, moved
+  ASSERT_FALSE(view["tip_drawn"].is_null());
+  const json frames = json::parse(test::read_file(dir("view") / "view_frames.json"));
+  const test::ProcessResult k =
+      test::run_cli(temp_->root(), "kin '" HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml' --json");
+  ASSERT_EQ(k.code, 0) << k.err;
+  const json kin = json::parse(k.out);
+  const json& tip = kin["tip_position_m"];
+  const Eigen::Vector3d start_tip(tip[0].get<double>(), tip[1].get<double>(), tip[2].get<double>());
+  const Eigen::Vector2d expected = project(view["camera"], start_tip);
+  EXPECT_NEAR(view["tip_drawn"][0].get<double>(), expected.x(), 3.0) << view;
+  EXPECT_NEAR(view["tip_drawn"][1].get<double>(), expected.y(), 3.0) << view;
+  const json& objects = view["objects"];
+  EXPECT_TRUE(objects["shaft"].get<bool>());
+  bool trocar = false;
+  for (const auto& name : objects["names"]) trocar = trocar || name == "trocar";
+  EXPECT_TRUE(trocar) << objects;
+  EXPECT_EQ(frames["constraints"].size(), objects["constraint_points"].get<std::size_t>());
+}
+
+// The README's picture (docs/images/report_3d.png), regenerated from the default run's report at t = 20 s: the
+// arm in the first method's colour with its tip and the ellipsoid, and no console errors.
+TEST(ReportScreenshot, TheReadmesViewOfTheDefaultRun) {
+  ASSERT_TRUE(fs::exists(test::chromium_path())) << test::chromium_path() << " is not installed (Debian: chromium)";
+  test::TempDirectory temp("holotrack_report_screenshot");
+  const test::ProcessResult r = test::run_cli(
+      temp.root(), "run '" HOLOTRACK_SOURCE_DIR "/examples/thesis/scleronomic_experiment.yaml' --out exp");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string png = HOLOTRACK_SOURCE_DIR "/docs/images/report_3d.png";
+  const test::ProcessResult b = test::run_shell(
+      temp.root(), "'" + test::report_python() + "' '" HOLOTRACK_SOURCE_DIR "/tests/report/report_screenshot.py' '" +
+                       (temp.root() / "exp" / "report.html").string() + "' 20 '" + png + "'");
+  ASSERT_EQ(b.code, 0) << b.err;
+  const json shot = json::parse(b.out);
+  EXPECT_TRUE(shot["console"].empty()) << shot["console"];
+  EXPECT_GT(shot["width"].get<int>(), 600);
+  EXPECT_GT(shot["tip_pixels"].get<int>(), 30) << shot;  // the 18 mm ball, ~15 px across, partly covered
+  EXPECT_GT(shot["method_pixels"].get<int>(), 2000) << shot;  // the links of the arm
+  EXPECT_EQ(test::read_file(png).rfind("\x89PNG", 0), 0u);
+}
+
+}  // namespace
