@@ -10,7 +10,6 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <optional>
 
 #include "support/cli_process.hpp"
 #include "support/csv_table.hpp"
@@ -49,54 +48,42 @@ Eigen::Vector2d project(const json& camera, const Eigen::Vector3d& p) {
   return {(clip.x() / clip.w() + 1) / 2 * w, (1 - clip.y() / clip.w()) / 2 * h};
 }
 
-class ReportBrowser : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    temp_.emplace("holotrack_report_browser_test");
-    const fs::path root = temp_->root();
-    std::string pages;
-    // 6 s of each scenario: past the start-up of every method (the SQPs' first 2 s), a few seconds of browser work.
-    for (const char* name : kThesisScenarios) {
-      const test::ProcessResult r = test::run_cli(root, std::string("run '" HOLOTRACK_SOURCE_DIR "/examples/thesis/") +
-                                                            name + ".yaml' --set task.duration_s=6 --out " + name);
-      ASSERT_EQ(r.code, 0) << name << ": " << r.err;
-      pages += " '" + (root / name / "report.html").string() + "'";
-    }
-    const test::ProcessResult v =
-        test::run_cli(root, "view '" HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml' --out view");
-    ASSERT_EQ(v.code, 0) << v.err;
-    pages += " '" + (root / "view" / "view.html").string() + "'";
-    const test::ProcessResult b = test::run_shell(
-        root, "'" + test::report_python() + "' '" HOLOTRACK_SOURCE_DIR "/tests/report/report_interactive.py'" + pages);
-    ASSERT_EQ(b.code, 0) << "the browser harness failed (chromium, chromium-driver, python3-selenium, python3-pil):\n"
-                         << b.err;
-    pages_ = json::parse(b.out);
+// The thesis scenarios' reports and the RCM scenario's view page, written in dir and opened by the harness; the
+// harness' JSON, one object per page (the view page last).
+json pages_in_chromium(const fs::path& dir) {
+  std::string pages;
+  // 6 s of each scenario: past the start-up of every method (the SQPs' first 2 s), a few seconds of browser work.
+  for (const char* name : kThesisScenarios) {
+    const test::ProcessResult r = test::run_cli(dir, std::string("run '" HOLOTRACK_SOURCE_DIR "/examples/thesis/") +
+                                                         name + ".yaml' --set task.duration_s=6 --out " + name);
+    EXPECT_EQ(r.code, 0) << name << ": " << r.err;
+    pages += " '" + (dir / name / "report.html").string() + "'";
   }
-  static void TearDownTestSuite() { temp_.reset(); }
-  void SetUp() override {
-    // Without Chromium there is nothing to judge the page by: a failure (the package chromium), never a skip.
-    ASSERT_TRUE(fs::exists(test::chromium_path())) << test::chromium_path() << " is not installed (Debian: chromium)";
-    ASSERT_EQ(pages_.size(), std::size(kThesisScenarios) + 1) << "the harness did not run";
-  }
-  static fs::path dir(const char* name) { return temp_->root() / name; }
-  static inline std::optional<test::TempDirectory> temp_;
-  static inline json pages_;
-};
+  const test::ProcessResult v =
+      test::run_cli(dir, "view '" HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml' --out view");
+  EXPECT_EQ(v.code, 0) << v.err;
+  pages += " '" + (dir / "view" / "view.html").string() + "'";
+  const test::ProcessResult b = test::run_shell(
+      dir, "'" + test::report_python() + "' '" HOLOTRACK_SOURCE_DIR "/tests/report/report_interactive.py'" + pages);
+  EXPECT_EQ(b.code, 0) << "the browser harness failed (chromium, chromium-driver, python3-selenium, python3-pil):\n"
+                       << b.err;
+  return b.code == 0 ? json::parse(b.out) : json::array();
+}
 
-TEST_F(ReportBrowser, EveryThesisReportLoadsOfflineWithoutErrors) {
-  for (const json& page : pages_) {
+void expect_offline_without_errors(const json& pages) {
+  for (const json& page : pages) {
     EXPECT_TRUE(page["resources"].empty()) << page["path"] << page["resources"];
     EXPECT_TRUE(page["console"].empty()) << page["path"] << page["console"];
   }
 }
 
-TEST_F(ReportBrowser, TheHeadlineTableIsSummaryJson) {
+void expect_headline_is_summary(const json& pages, const fs::path& root) {
   for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
     SCOPED_TRACE(kThesisScenarios[p]);
-    const json summary = json::parse(test::read_file(dir(kThesisScenarios[p]) / "summary.json"));
+    const json summary = json::parse(test::read_file((root / kThesisScenarios[p]) / "summary.json"));
     const json& methods = summary["methods"];
-    const json& rows = pages_[p]["headline"]["rows"];
-    ASSERT_EQ(pages_[p]["headline"]["methods"].size(), methods.size());
+    const json& rows = pages[p]["headline"]["rows"];
+    ASSERT_EQ(pages[p]["headline"]["methods"].size(), methods.size());
     auto expect_row = [&](const std::string& row, auto value, bool higher_is_better) {
       ASSERT_TRUE(rows.contains(row)) << row;
       double best = higher_is_better ? -INFINITY : INFINITY;
@@ -117,10 +104,10 @@ TEST_F(ReportBrowser, TheHeadlineTableIsSummaryJson) {
   }
 }
 
-TEST_F(ReportBrowser, TogglingAMethodOffRemovesItsSeries) {
+void expect_toggle_removes_series(const json& pages) {
   for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
-    const json& toggle = pages_[p]["toggle"];
-    EXPECT_EQ(toggle["method"], pages_[p]["methods"][0][0]) << kThesisScenarios[p];
+    const json& toggle = pages[p]["toggle"];
+    EXPECT_EQ(toggle["method"], pages[p]["methods"][0][0]) << kThesisScenarios[p];
     EXPECT_GT(toggle["pixels_before"].get<int>(), 300) << kThesisScenarios[p] << toggle;
     // Antialiased neighbours of other colours may fall within the colour tolerance: 5 % of the lines' pixels.
     EXPECT_LT(toggle["pixels_after"].get<int>(), toggle["pixels_before"].get<int>() / 20) << kThesisScenarios[p];
@@ -131,18 +118,18 @@ TEST_F(ReportBrowser, TogglingAMethodOffRemovesItsSeries) {
 // The first and last slider positions draw different arms; at the last one the drawn tip is where the camera puts
 // the last logged tip, within 3 px (the magenta ball's centroid: 18 mm across, ~15 px; antialiasing and the parts
 // of it that other colours tint move the centroid by about a pixel).
-TEST_F(ReportBrowser, TheArmMovesAndItsTipIsTheLoggedTip) {
+void expect_arm_moves_to_logged_tip(const json& pages, const fs::path& root) {
   for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
     SCOPED_TRACE(kThesisScenarios[p]);
-    const json& view = pages_[p]["view"];
+    const json& view = pages[p]["view"];
     EXPECT_GT(view["changed"].get<int>(), 500) << view["changed"];
     EXPECT_EQ(view["slider"], "1000");
     ASSERT_FALSE(view["tip_drawn"].is_null());
     const json& camera = view["camera"];
-    const json summary = json::parse(test::read_file(dir(kThesisScenarios[p]) / "summary.json"));
+    const json summary = json::parse(test::read_file((root / kThesisScenarios[p]) / "summary.json"));
     const json& method = summary["methods"][0];
     ASSERT_EQ(camera["method"], method["label"]);
-    const fs::path log = dir(kThesisScenarios[p]) / method["log"].get<std::string>();
+    const fs::path log = (root / kThesisScenarios[p]) / method["log"].get<std::string>();
     const Eigen::Vector2d expected = project(camera, logged_tip(log));
     EXPECT_NEAR(view["tip_drawn"][0].get<double>(), expected.x(), 3.0) << view;
     EXPECT_NEAR(view["tip_drawn"][1].get<double>(), expected.y(), 3.0) << view;
@@ -165,10 +152,10 @@ TEST_F(ReportBrowser, TheArmMovesAndItsTipIsTheLoggedTip) {
 
 // The slider at 1/4 puts every plot's cursor at the view's time; hovering the tracking-error plot moves the view
 // (its time and slider) and the other plots to the hovered time.
-TEST_F(ReportBrowser, TheCursorIsSharedBySliderAndPlots) {
+void expect_shared_cursor(const json& pages) {
   for (std::size_t p = 0; p < std::size(kThesisScenarios); ++p) {
     SCOPED_TRACE(kThesisScenarios[p]);
-    const json& slider = pages_[p]["cursor"]["slider"];
+    const json& slider = pages[p]["cursor"]["slider"];
     const double t = slider["time"];
     EXPECT_NEAR(t, 0.25 * 6.0, 0.05);  // 6 s; the slider has 1000 steps, the view snaps to no grid
     ASSERT_FALSE(slider["plots"].empty());
@@ -177,7 +164,7 @@ TEST_F(ReportBrowser, TheCursorIsSharedBySliderAndPlots) {
       ASSERT_FALSE(x.is_null()) << id;
       EXPECT_NEAR(x.get<double>(), t, 0.025 + 1e-9) << id;
     }
-    const json& hover = pages_[p]["cursor"]["hover"];
+    const json& hover = pages[p]["cursor"]["hover"];
     ASSERT_FALSE(hover["hovered"].is_null()) << hover;
     const double hovered = hover["hovered"];
     EXPECT_NE(hovered, t);
@@ -189,14 +176,13 @@ TEST_F(ReportBrowser, TheCursorIsSharedBySliderAndPlots) {
 
 // holotrack view of the RCM scenario: the pose drawn with its tip where the start tip projects, the trocar and the
 // shaft drawn, and the slider moving the desired point.
-TEST_F(ReportBrowser, TheViewPageDrawsTheStartPose) {
-  const json& page = pages_.back();
+void expect_view_page_draws_start_pose(const json& pages, const fs::path& root) {
+  const json& page = pages.back();
   const json& view = page["view"];
   EXPECT_GT(view["changed"].get<int>(), 20) << view["changed"];  // the desired point, ~8 px across, moved
   ASSERT_FALSE(view["tip_drawn"].is_null());
-  const json frames = json::parse(test::read_file(dir("view") / "view_frames.json"));
-  const test::ProcessResult k =
-      test::run_cli(temp_->root(), "kin '" HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml' --json");
+  const json frames = json::parse(test::read_file((root / "view") / "view_frames.json"));
+  const test::ProcessResult k = test::run_cli(root, "kin '" HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml' --json");
   ASSERT_EQ(k.code, 0) << k.err;
   const json kin = json::parse(k.out);
   const json& tip = kin["tip_position_m"];
@@ -210,6 +196,21 @@ TEST_F(ReportBrowser, TheViewPageDrawsTheStartPose) {
   for (const auto& name : objects["names"]) trocar = trocar || name == "trocar";
   EXPECT_TRUE(trocar) << objects;
   EXPECT_EQ(frames["constraints"].size(), objects["constraint_points"].get<std::size_t>());
+}
+
+// One harness run for all checks (a ctest process per test: a browser session costs tens of seconds). Without
+// Chromium there is nothing to judge the pages by: a failure (the package chromium), never a skip.
+TEST(ReportBrowser, ThesisReportsAndTheViewPageWorkOfflineInChromium) {
+  ASSERT_TRUE(fs::exists(test::chromium_path())) << test::chromium_path() << " is not installed (Debian: chromium)";
+  test::TempDirectory temp("holotrack_report_browser_test");
+  const json pages = pages_in_chromium(temp.root());
+  ASSERT_EQ(pages.size(), std::size(kThesisScenarios) + 1) << "the harness did not run";
+  expect_offline_without_errors(pages);
+  expect_headline_is_summary(pages, temp.root());
+  expect_toggle_removes_series(pages);
+  expect_arm_moves_to_logged_tip(pages, temp.root());
+  expect_shared_cursor(pages);
+  expect_view_page_draws_start_pose(pages, temp.root());
 }
 
 // The README's picture (docs/images/report_3d.png), regenerated from the default run's report at t = 20 s: the
