@@ -1,5 +1,7 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "holotrack/error.hpp"
 #include "holotrack/kinematics/forward.hpp"
@@ -24,12 +26,12 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
       rpy_d_(Eigen::Vector3d::Zero()),
       rpy_rate_(Eigen::Vector3d::Zero()),
       distances_(problem),
+      row_(log_header(problem, 0.0)),
       u_prev_(Eigen::VectorXd::Zero(n_)),
-      theta_meas_(Eigen::VectorXd::Zero(n_)),
-      theta_true_(Eigen::VectorXd::Zero(n_)),
       theta_next_(Eigen::VectorXd::Zero(n_)),
       velocity_(Eigen::VectorXd::Zero(n_)),
       vd_work_(Eigen::VectorXd::Zero(std::max(m_, 1))),
+      tip_offset_m_(Eigen::Vector3d::Zero()),
       pd_(Eigen::Vector3d::Zero()),
       pd_dot_(Eigen::Vector3d::Zero()) {
   if (plant.dof() != n_)
@@ -43,31 +45,43 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
   if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);
 }
 
-Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s) {
+LogHeader log_header(const task::TrackingProblem& problem, double duration_s) {
+  LogHeader h;
+  const std::int64_t rows = row_count_wide(duration_s, problem.period_s);
+  if (rows > std::numeric_limits<int>::max())
+    throw Error({"", 0, "duration_s"}, "expected at most " + std::to_string(std::numeric_limits<int>::max()) +
+                                           " rows (duration_s / period_s + 1), got " + std::to_string(rows));
+  h.rows = static_cast<int>(rows);
+  h.period_s = problem.period_s;
+  const model::Robot& robot = *problem.robot;
+  h.joint_names = robot.joint_names();
+  h.velocity_max = robot.limits().velocity_max;
+  h.dof = problem.dof();
+  h.constraint_rows = problem.constraint_rows();
+  h.remote_centre = problem.remote_centre.has_value();
+  h.orientation = !problem.position_only;
+  const task::ObstacleSet& obstacles = problem.obstacles;
+  for (int k = 0; k < obstacles.pairs(); ++k) h.distance_names.push_back(obstacles.pair_name(k));
+  h.min_distance_m = obstacles.min_distance_m;
+  return h;
+}
+
+LogHeader ClosedLoop::reset(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s) {
+  LogHeader header = log_header(*problem_, duration_s);
+  header.period_s = period_s_;
+  header.label = controller_->name();
+  header.controller = controller_->name();
+  header.plant = plant_->name();
   plant_->reset(theta0_rad);
   controller_->reset();
   u_prev_.setZero();
   drift_.reset();
   orientation_.reset();
-  Log log(row_count(duration_s, period_s_), n_, m_, rcm_rows_.has_value());
-  if (!problem_->position_only) {
-    log.rpy_d_rad.setZero(3, log.rows());
-    log.rpy_e_rad.setZero(3, log.rows());
-    log.e_rpy_rad.setZero(3, log.rows());
-    log.angle_error_rad.setZero(log.rows());
-  }
-  const task::ObstacleSet& obstacles = problem_->obstacles;
-  log.distance_m.setZero(obstacles.pairs(), log.rows());
-  for (int k = 0; k < obstacles.pairs(); ++k) log.distance_names.push_back(obstacles.pair_name(k));
-  log.min_distance_m = obstacles.min_distance_m;
-  log.label = controller_->name();
-  log.controller = controller_->name();
-  log.plant = plant_->name();
-  log.period_s = period_s_;
-  const model::Robot& robot = *problem_->robot;
-  log.joint_names = robot.joint_names();
-  log.velocity_max = robot.limits().velocity_max;
-  return log;
+  return header;
+}
+
+Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s) {
+  return make_log(reset(theta0_rad, duration_s));
 }
 
 void ClosedLoop::compute_constraint_velocity(const kinematics::Workspace& kin, const Eigen::VectorXd& joint_velocity,
@@ -94,116 +108,146 @@ void ClosedLoop::compute_indexes(const kinematics::Workspace& kin, double& w_b, 
   w_r = constrained_.front().w_r();  // eq 2.69
 }
 
-void ClosedLoop::step(Log& log, int row) noexcept {
-  const model::Robot& robot = *problem_->robot;
+// The plant's state at t_k: what the controller will see and what the arm is.
+void ClosedLoop::measure(double t_s) noexcept {
+  row_.t_s = t_s;
+  row_.theta_meas_rad = plant_->measured_theta();
+  row_.theta_rad = plant_->true_theta();
+  tip_offset_m_ = plant_->tip_offset_m();
+  exact_measurement_ = row_.theta_rad == row_.theta_meas_rad;
+}
+
+// The controller's step, and what the model says of it at the measured angles (kin_ is left there).
+void ClosedLoop::command(double t_s) noexcept {
   const model::PointOnLink& tip = problem_->tip;
-  const double T = period_s_;
-  const double t = row * T;
-
-  theta_meas_ = plant_->measured_theta();
-  theta_true_ = plant_->true_theta();
-  const Eigen::Vector3d tip_offset = plant_->tip_offset_m();
-  controller_->step(theta_meas_, t, u_prev_, command_);
-  const Eigen::VectorXd& u = command_.u;
-
-  // What the controller sees: the model at measured theta; the constraint velocity its command asks for.
-  kinematics::compute_forward(robot, theta_meas_, kin_);
-  log.pm_m.col(row) = kinematics::point_position_m(kin_, tip);
+  controller_->step(row_.theta_meas_rad, t_s, u_prev_, command_);
+  kinematics::compute_forward(*problem_->robot, row_.theta_meas_rad, kin_);
+  row_.pm_m = kinematics::point_position_m(kin_, tip);
   if (!problem_->position_only)  // phi_d(t); a held orientation is latched from the measured start, as the controllers do
-    orientation_.desired(t, kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip)), rpy_d_, rpy_rate_);
-  if (m_ > 0) compute_constraint_velocity(kin_, u, log.vc.col(row));
-  const bool exact_measurement = theta_true_ == theta_meas_;
-  if (!exact_measurement) kinematics::compute_forward(robot, theta_true_, kin_);
+    orientation_.desired(t_s, kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip)), rpy_d_, rpy_rate_);
+  if (m_ > 0) compute_constraint_velocity(kin_, command_.u, row_.vc);
+}
+
+// The arm at the true angles: tip, error, drift, RCM, orientation, distances, indexes.
+void ClosedLoop::observe(double t_s) noexcept {
+  const model::PointOnLink& tip = problem_->tip;
+  if (!exact_measurement_) kinematics::compute_forward(*problem_->robot, row_.theta_rad, kin_);
   // The arm: model tip at true theta plus its accuracy offset; e = p_d - p_e (eq 2.32).
-  problem_->trajectory->evaluate(t, pd_, pd_dot_);
-  log.pd_m.col(row) = pd_;
-  log.pe_m.col(row) = kinematics::point_position_m(kin_, tip) + tip_offset;
-  log.e_m.col(row) = pd_ - log.pe_m.col(row);
-  log.d_m.col(row) = tip_offset;
+  problem_->trajectory->evaluate(t_s, pd_, pd_dot_);
+  row_.pd_m = pd_;
+  row_.pe_m = kinematics::point_position_m(kin_, tip) + tip_offset_m_;
+  row_.e_m = pd_ - row_.pe_m;
+  row_.d_m = tip_offset_m_;
   if (m_ > 0) {  // at the true angles
-    drift_.update(kin_, t);
-    log.drift.col(row) = drift_.drift();
+    drift_.update(kin_, t_s);
+    row_.drift = drift_.drift();
   }
   if (rcm_rows_) {
     rcm_rows_->compute(kin_, false);
-    log.rcm_error_m[row] = rcm_rows_->segment_distance_m();
+    row_.rcm_error_m = rcm_rows_->segment_distance_m();
   }
   if (!problem_->position_only) {
     const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip));
-    log.rpy_d_rad.col(row) = rpy_d_;
-    log.rpy_e_rad.col(row) = rpy;
-    for (int i = 0; i < 3; ++i) log.e_rpy_rad(i, row) = control::wrap_angle(rpy_d_[i] - rpy[i]);
-    log.angle_error_rad[row] = control::rotation_angle_between(rpy_d_, rpy);
+    row_.rpy_d_rad = rpy_d_;
+    row_.rpy_e_rad = rpy;
+    for (int i = 0; i < 3; ++i) row_.e_rpy_rad[i] = control::wrap_angle(rpy_d_[i] - rpy[i]);
+    row_.angle_error_rad = control::rotation_angle_between(rpy_d_, rpy);
   }
   if (distances_.pairs() > 0) {  // at true theta
     distances_.compute(kin_, false);
-    log.distance_m.col(row) = distances_.distances();
+    row_.distance_m = distances_.distances();
   }
-  if (exact_measurement && !constrained_.empty()) {  // computed at these angles for vc just above
-    log.w_b[row] = constrained_.front().w_b();       // eq 2.68
-    log.w_r[row] = constrained_.front().w_r();       // eq 2.69
+  if (exact_measurement_ && !constrained_.empty()) {  // computed at these angles for vc in command()
+    row_.w_b = constrained_.front().w_b();            // eq 2.68
+    row_.w_r = constrained_.front().w_r();            // eq 2.69
   } else {
-    compute_indexes(kin_, log.w_b[row], log.w_r[row]);
+    compute_indexes(kin_, row_.w_b, row_.w_r);
   }
+}
 
-  if (m_ > 0) {
-    // End of the period as the controller predicts it: theta + u T.
-    theta_next_ = theta_meas_ + T * u;
-    kinematics::compute_forward(robot, theta_next_, kin_);
-    compute_constraint_velocity(kin_, u, log.vc_end.col(row));
-    int offset = 0;
-    for (const auto& c : problem_->constraints) {
-      c.vd.evaluate(t, vd_work_.head(c.rows()));
-      log.vd.col(row).segment(offset, c.rows()) = vd_work_.head(c.rows());
-      offset += c.rows();
-    }
+// End of the period as the controller predicts it, theta + u T, and the constraints' v_d(t_k).
+void ClosedLoop::predict(double t_s) noexcept {
+  if (m_ == 0) return;
+  theta_next_ = row_.theta_meas_rad + period_s_ * command_.u;
+  kinematics::compute_forward(*problem_->robot, theta_next_, kin_);
+  compute_constraint_velocity(kin_, command_.u, row_.vc_end);
+  int offset = 0;
+  for (const auto& c : problem_->constraints) {
+    c.vd.evaluate(t_s, vd_work_.head(c.rows()));
+    row_.vd.segment(offset, c.rows()) = vd_work_.head(c.rows());
+    offset += c.rows();
   }
+}
 
-  plant_->apply(u, T);
-
+// The plant one period under u; what the arm did over it; the command and its step information.
+void ClosedLoop::advance() noexcept {
+  const Eigen::VectorXd& u = command_.u;
+  plant_->apply(u, period_s_);
+  const Eigen::VectorXd& theta_true = row_.theta_rad;
   if (m_ > 0) {
     // What the arm did: its mean joint velocity over the period, at the mid configuration.
     const Eigen::VectorXd& theta_after = plant_->true_theta();
-    velocity_ = (theta_after - theta_true_) / T;
-    theta_next_ = 0.5 * (theta_true_ + theta_after);
-    kinematics::compute_forward(robot, theta_next_, kin_);
-    compute_constraint_velocity(kin_, velocity_, log.vc_plant.col(row));
+    velocity_ = (theta_after - theta_true) / period_s_;
+    theta_next_ = 0.5 * (theta_true + theta_after);
+    kinematics::compute_forward(*problem_->robot, theta_next_, kin_);
+    compute_constraint_velocity(kin_, velocity_, row_.vc_plant);
   }
-
-  const model::JointLimits& limits = robot.limits();
+  const model::JointLimits& limits = problem_->robot->limits();
   double margin = INFINITY;
   for (int i = 0; i < n_; ++i)
-    margin = std::min({margin, theta_true_[i] - limits.position_lower[i], limits.position_upper[i] - theta_true_[i]});
-  log.t_s[row] = t;
-  log.theta_rad.col(row) = theta_true_;
-  log.theta_meas_rad.col(row) = theta_meas_;
-  log.u_radps.col(row) = u;
+    margin = std::min({margin, theta_true[i] - limits.position_lower[i], limits.position_upper[i] - theta_true[i]});
+  row_.u_radps = u;
   const control::StepInfo& info = command_.info;
-  log.status[static_cast<std::size_t>(row)] = info.status;
-  log.iterations[row] = info.iterations;
-  log.solve_us[row] = info.solve_us;
-  log.tracking_residual_m[row] = info.tracking_residual_m;
-  log.constraint_residual[row] = info.constraint_residual;
-  log.guard_clipped[static_cast<std::size_t>(row)] = info.guard_clipped ? 1 : 0;
-  log.min_joint_margin_rad[row] = margin;
+  row_.status = info.status;
+  row_.iterations = info.iterations;
+  row_.solve_us = info.solve_us;
+  row_.tracking_residual_m = info.tracking_residual_m;
+  row_.constraint_residual = info.constraint_residual;
+  row_.guard_clipped = info.guard_clipped;
+  row_.min_joint_margin_rad = margin;
   u_prev_ = u;
+}
+
+void ClosedLoop::step(int row) noexcept {
+  const double t_s = row * period_s_;
+  measure(t_s);
+  command(t_s);
+  observe(t_s);
+  predict(t_s);
+  advance();
+}
+
+void ClosedLoop::step(Log& log, int row) noexcept {
+  step(row);
+  write_row(row_, log, row);
 }
 
 Log run(const task::TrackingProblem& problem, control::Controller& controller, Plant& plant,
         const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, const Progress& progress,
         const std::atomic<bool>* stop) {
+  LogRecorder recorder;
+  run(problem, controller, plant, theta0_rad, duration_s, recorder, progress, stop);
+  return std::move(recorder.log());
+}
+
+int run(const task::TrackingProblem& problem, control::Controller& controller, Plant& plant,
+        const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, LogSink& sink,
+        const Progress& progress, const std::atomic<bool>* stop) {
   ClosedLoop loop(problem, controller, plant);
-  Log log = loop.start(theta0_rad, duration_s);
-  const int rows = log.rows();
+  const LogHeader header = loop.reset(theta0_rad, duration_s);
+  sink.begin(header);
+  const int rows = header.rows;
   for (int row = 0; row < rows; ++row) {
-    loop.step(log, row);
+    loop.step(row);
+    sink.record(loop.row());
     if (progress) progress(row + 1, rows);
     if (stop && stop->load(std::memory_order_relaxed) && row + 1 < rows) {
-      keep_rows(log, row + 1);
-      break;
+      sink.end(row + 1, true);
+      return row + 1;
     }
   }
-  return log;
+  sink.end(rows, false);
+  return rows;
 }
 
 }  // namespace holotrack::sim

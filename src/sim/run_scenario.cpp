@@ -19,6 +19,23 @@ PlantSettings with_measurement(const io::PlantSpec& spec) {
   return settings;
 }
 
+// Passes the rows on under the method's label.
+class Labelled final : public LogSink {
+ public:
+  Labelled(LogSink& sink, std::string label) : sink_(&sink), label_(std::move(label)) {}
+  void begin(const LogHeader& header) override {
+    LogHeader labelled = header;
+    labelled.label = label_;
+    sink_->begin(labelled);
+  }
+  void record(const LogRow& row) override { sink_->record(row); }
+  void end(int rows, bool partial) override { sink_->end(rows, partial); }
+
+ private:
+  LogSink* sink_;
+  std::string label_;
+};
+
 }  // namespace
 
 std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
@@ -42,14 +59,20 @@ std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot&
   return std::make_unique<IdealPlant>(robot.dof());
 }
 
-Log run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,
-        const Progress& progress, const std::atomic<bool>* stop) {
+int run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,
+        LogSink& sink, const Progress& progress, const std::atomic<bool>* stop) {
   const task::TrackingProblem problem = scenario.problem_for(method);
   const auto controller = factory(problem, method);
   const auto plant = make_plant(scenario.plant, *problem.robot, problem.period_s);
-  Log log = run(problem, *controller, *plant, scenario.start_q, scenario.duration_s, progress, stop);
-  log.label = method.label;
-  return log;
+  Labelled labelled(sink, method.label);
+  return run(problem, *controller, *plant, scenario.start_q, scenario.duration_s, labelled, progress, stop);
+}
+
+Log run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,
+        const Progress& progress, const std::atomic<bool>* stop) {
+  LogRecorder recorder;
+  run(scenario, method, factory, recorder, progress, stop);
+  return std::move(recorder.log());
 }
 
 }  // namespace holotrack::sim
