@@ -13,5 +13,9 @@ constexpr int kMaxFrameSamples = 600;
 // The origins of the joint frames F_0..F_n, the tip point and the first constraint point at every stride-th row
 // of the log (true joint angles), in m; written atomically.
 void write_frames_json(const io::Scenario& scenario, const sim::Log& log, const std::string& path);
+// The same from a log.csv on disk (a streamed run's): the rows counted, then t and theta_1..n of the sampled rows
+// read back (%.17g: the same doubles). Throws holotrack::Error naming the file, line and column it cannot read.
+void write_frames_json(const io::Scenario& scenario, const std::string& label, const std::string& log_csv,
+                       const std::string& path);
 
 }  // namespace holotrack::cli

@@ -2,12 +2,16 @@
 //  [--set key=value]... [--out DIR]`: closed-loop runs of a scenario's methods; writes DIR/<label>/log.csv,
 // DIR/<label>/frames.json and DIR/summary.json (docs/outputs.md), prints one line per method, then draws
 // DIR/report.html (report_command.hpp).
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -17,9 +21,11 @@
 #include "report_command.hpp"
 #include "interrupt.hpp"
 #include "holotrack/analysis/metrics.hpp"
+#include "holotrack/analysis/running_metrics.hpp"
 #include "holotrack/analysis/sweep.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/io/csv_log.hpp"
+#include "holotrack/io/csv_log_stream.hpp"
 #include "holotrack/io/summary.hpp"
 #include "holotrack/sim/run.hpp"
 
@@ -108,6 +114,43 @@ void print_table(const io::Scenario& s, const std::vector<io::SummaryEntry>& ent
   std::printf("wrote %s/summary.json and <method>/log.csv\n", dir.c_str());
 }
 
+// Free bytes where dir is (or would be created). HOLOTRACK_TEST_FREE_BYTES replaces the figure: for the tests of
+// the refusal below only (tests/cli/long_run_test.cpp), not a setting.
+std::int64_t free_bytes(const std::string& dir) {
+  if (const char* injected = std::getenv("HOLOTRACK_TEST_FREE_BYTES")) return std::strtoll(injected, nullptr, 10);
+  std::filesystem::path at = std::filesystem::absolute(dir);
+  std::error_code ec;
+  while (!std::filesystem::exists(at, ec) && at.has_parent_path() && at != at.parent_path()) at = at.parent_path();
+  struct statvfs fs {};
+  if (::statvfs(at.c_str(), &fs) != 0) throw Error({at.string(), 0, ""}, "cannot read the free space of the disk");
+  return static_cast<std::int64_t>(fs.f_bavail) * static_cast<std::int64_t>(fs.f_frsize);
+}
+
+// Before anything runs or is written: every selected method's row count fits an int, and their log.csv files
+// (at the longest a row can print, plus the solve times kept beside it) fit the free space of the output disk.
+void check_log_fits(const io::Scenario& s, const std::vector<std::size_t>& selected, const std::string& dir) {
+  const ErrorLocation where{s.source, 0, "task.duration_s"};
+  const std::string duration = "duration_s = " + number_text(s.duration_s) + " s";
+  std::int64_t needed = 0;
+  for (const std::size_t i : selected) {
+    const control::MethodSpec& method = s.methods[i];
+    const task::TrackingProblem problem = s.problem_for(method);
+    const std::int64_t rows = sim::row_count_wide(s.duration_s, problem.period_s);
+    if (rows > std::numeric_limits<int>::max())
+      throw Error(where, "expected at most " + std::to_string(std::numeric_limits<int>::max()) +
+                             " log rows per method, got " + duration + " at T = " + number_text(problem.period_s) +
+                             " s: " + std::to_string(rows) + " rows for method '" + method.label + "'");
+    const sim::LogHeader header = sim::log_header(problem, s.duration_s);
+    const std::int64_t row_bytes = io::max_log_csv_row_bytes(header) + static_cast<std::int64_t>(sizeof(double));
+    needed += io::log_csv_header_bytes(header) + rows * row_bytes;
+  }
+  const std::int64_t available = free_bytes(dir);
+  if (needed > available)
+    throw Error(where, "expected a run whose logs fit the free space of " + dir + ": " + duration + " needs up to " +
+                           std::to_string(needed) + " bytes of log.csv (" + std::to_string(selected.size()) +
+                           " method(s)), the disk has " + std::to_string(available) + " bytes free");
+}
+
 void run_command(const RunOptions& o) {
   std::vector<std::pair<std::string, std::string>> overrides;
   for (const auto& text : o.sets) overrides.push_back(io::parse_override(text));
@@ -138,19 +181,30 @@ void run_command(const RunOptions& o) {
   for (const auto& w : s.warnings) warn(s.source + ": " + w);
 
   const std::string dir = o.out.empty() ? (std::filesystem::path("out") / s.name).string() : o.out;
+  check_log_fits(s, selected, dir);
   const sim::ControllerFactory factory = sim::default_controller_factory();
   std::vector<io::SummaryEntry> entries;
   for (const std::size_t i : selected) {
     const control::MethodSpec& method = s.methods[i];
     check_directory_name(s, method.label);
-    sim::Log log = [&] {
-      TerminalProgress progress(method.label);
-      return sim::run(s, method, factory, [&](int done, int total) { progress(done, total); }, interrupt_flag());
-    }();
+    // log.csv streamed as the rows are made; the metrics as running sums beside it (docs/outputs.md).
+    const std::filesystem::path method_dir = std::filesystem::path(dir) / method.label;
     const std::string log_file = method.label + "/log.csv";
-    io::write_log_csv(log, (std::filesystem::path(dir) / log_file).string());
-    write_frames_json(s, log, (std::filesystem::path(dir) / method.label / "frames.json").string());
-    entries.push_back({method, log.period_s, log.controller, log_file, analysis::compute_metrics(log), log.partial});
+    io::CsvLogStream csv((method_dir / "log.csv").string());
+    std::error_code ec;
+    std::filesystem::create_directories(method_dir, ec);
+    if (ec) throw Error({method_dir.string(), 0, ""}, "cannot create the directory: " + ec.message());
+    io::FileSamples solve_times((method_dir / "solve_us.tmp").string());
+    analysis::MetricsSink metrics(&solve_times);
+    sim::LogSinks sinks({&csv, &metrics});
+    const int rows = [&] {
+      TerminalProgress progress(method.label);
+      return sim::run(s, method, factory, sinks, [&](int done, int total) { progress(done, total); },
+                      interrupt_flag());
+    }();
+    const sim::LogHeader& header = metrics.header();
+    write_frames_json(s, method.label, (method_dir / "log.csv").string(), (method_dir / "frames.json").string());
+    entries.push_back({method, header.period_s, header.controller, log_file, metrics.metrics(), rows < header.rows});
     if (interrupted()) break;
   }
   io::write_summary((std::filesystem::path(dir) / "summary.json").string(), s, entries, interrupted());

@@ -4,19 +4,9 @@
 #include <cmath>
 #include <vector>
 
+#include "holotrack/analysis/running_metrics.hpp"
+
 namespace holotrack::analysis {
-namespace {
-
-ConstraintError constraint_error(const Eigen::MatrixXd& vc, const Eigen::MatrixXd& vd) {
-  ConstraintError out;
-  if (vc.size() == 0) return out;
-  const Eigen::ArrayXXd diff = (vc - vd).array();
-  out.max_abs = diff.abs().maxCoeff();
-  out.rms = std::sqrt(diff.square().mean());
-  return out;
-}
-
-}  // namespace
 
 double trapezoid(const Eigen::Ref<const Eigen::VectorXd>& t, const Eigen::Ref<const Eigen::VectorXd>& f) {
   double sum = 0.0;
@@ -54,48 +44,15 @@ SolveTimeStats solve_time_stats(const Eigen::Ref<const Eigen::VectorXd>& solve_u
 }
 
 Metrics compute_metrics(const sim::Log& log) {
-  Metrics m;
-  const int rows = log.rows();
-  m.rows = rows;
-  if (rows == 0) return m;
-  const Eigen::VectorXd& t = log.t_s;
-  m.duration_s = t[rows - 1] - t[0];
-  const AxisIntegrals position = axis_integrals(t, log.e_m);  // eqs 4.2-4.6
-  m.ise = position.ise, m.iae = position.iae, m.itae = position.itae, m.itse = position.itse, m.l2 = position.l2;
-  m.max_abs_error_axis_m = position.max_abs;
-  m.max_abs_error_m = m.max_abs_error_axis_m.maxCoeff();
-  m.max_error_norm_m = log.e_m.colwise().norm().maxCoeff();
-  m.max_abs_error_without_offset_m = (log.e_m + log.d_m).cwiseAbs().maxCoeff();
-  m.W_b = trapezoid(t, log.w_b);  // eq 4.13
-  m.W_r = trapezoid(t, log.w_r);  // eq 4.14
-  m.vc = constraint_error(log.vc, log.vd);
-  m.vc_end = constraint_error(log.vc_end, log.vd);
-  m.vc_plant = constraint_error(log.vc_plant, log.vd);
-  if (log.drift.size() > 0) {
-    m.max_abs_drift = log.drift.cwiseAbs().maxCoeff();
-    m.final_abs_drift = log.drift.col(rows - 1).cwiseAbs().maxCoeff();
-    m.rms_drift = std::sqrt(log.drift.squaredNorm() / static_cast<double>(log.drift.size()));
+  MetricsSink sink;
+  sink.begin(sim::header_of(log));
+  sim::LogRow row(sim::header_of(log));
+  for (int k = 0; k < log.rows(); ++k) {
+    sim::read_row(log, k, row);
+    sink.record(row);
   }
-  if (log.rcm_error_m.size() > 0) {
-    m.max_rcm_error_m = log.rcm_error_m.maxCoeff();
-    m.rms_rcm_error_m = std::sqrt(log.rcm_error_m.squaredNorm() / static_cast<double>(log.rcm_error_m.size()));
-  }
-  m.min_joint_margin_rad = log.min_joint_margin_rad.minCoeff();
-  for (int k = 0; k < rows; ++k)
-    for (int i = 0; i < log.dof(); ++i)
-      m.max_velocity_ratio = std::max(m.max_velocity_ratio, std::abs(log.u_radps(i, k)) / log.velocity_max[i]);
-  m.max_abs_command_radps = log.u_radps.cwiseAbs().maxCoeff();
-  if (rows > 1) {
-    const auto change = log.u_radps.rightCols(rows - 1) - log.u_radps.leftCols(rows - 1);
-    m.rms_command_change_radps = std::sqrt(change.squaredNorm() / static_cast<double>(rows - 1));
-  }
-  m.solve_us = solve_time_stats(log.solve_us);
-  for (const auto status : log.status) ++m.status_counts[static_cast<std::size_t>(status)];
-  for (const auto clipped : log.guard_clipped) m.guard_clipped_steps += clipped ? 1 : 0;
-  m.iterations_max = log.iterations.size() > 0 ? log.iterations.maxCoeff() : 0;
-  m.orientation = compute_orientation_metrics(log);
-  m.obstacles = compute_obstacle_metrics(log);
-  return m;
+  sink.end(log.rows(), log.partial);
+  return sink.metrics();
 }
 
 }  // namespace holotrack::analysis

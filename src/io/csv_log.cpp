@@ -67,49 +67,12 @@ void add_axes(std::vector<std::string>& header, const std::string& name) {
 
 std::string log_csv_text(const sim::Log& log) {
   std::string out;
-  append_header(out, log_csv_header(log));
-  const int m = log.constraint_rows(), n = log.dof();
+  const sim::LogHeader header = sim::header_of(log);
+  append_header(out, log_csv_header(header));
+  sim::LogRow row(header);
   for (int k = 0; k < log.rows(); ++k) {
-    append_number(out, log.t_s[k]);
-    auto col3 = [&](const Eigen::Matrix3Xd& x) {
-      for (int a = 0; a < 3; ++a) append_cell(out, x(a, k));
-    };
-    auto col = [&](const Eigen::MatrixXd& x, int count) {
-      for (int i = 0; i < count; ++i) append_cell(out, x(i, k));
-    };
-    auto scalar = [&](double x) { append_cell(out, x); };
-    col3(log.pd_m);
-    col3(log.pe_m);
-    col3(log.pm_m);
-    col3(log.e_m);
-    col3(log.d_m);
-    col(log.vc, m);
-    col(log.vc_end, m);
-    col(log.vc_plant, m);
-    col(log.vd, m);
-    col(log.drift, m);
-    if (log.has_remote_centre()) scalar(log.rcm_error_m[k]);
-    scalar(log.w_b[k]);
-    scalar(log.w_r[k]);
-    col(log.theta_rad, n);
-    col(log.theta_meas_rad, n);
-    col(log.u_radps, n);
-    out.push_back(',');
-    out.append(control::to_string(log.status[static_cast<std::size_t>(k)]));
-    append_cell(out, log.iterations[k]);
-    scalar(log.solve_us[k]);
-    scalar(log.tracking_residual_m[k]);
-    scalar(log.constraint_residual[k]);
-    append_cell(out, static_cast<int>(log.guard_clipped[static_cast<std::size_t>(k)]));
-    scalar(log.min_joint_margin_rad[k]);
-    if (log.has_orientation()) {
-      col3(log.rpy_d_rad);
-      col3(log.rpy_e_rad);
-      col3(log.e_rpy_rad);
-      scalar(log.angle_error_rad[k]);
-    }
-    col(log.distance_m, static_cast<int>(log.distance_m.rows()));
-    out.push_back('\n');
+    sim::read_row(log, k, row);
+    append_log_csv_row(out, header, row);
   }
   return out;
 }
@@ -165,27 +128,27 @@ std::string sweep_row(const analysis::SweepResult& r) {
 
 }  // namespace
 
-std::vector<std::string> log_csv_header(const sim::Log& log) {
+std::vector<std::string> log_csv_header(const sim::LogHeader& log) {
   std::vector<std::string> h{"t"};
   add_axes(h, "pd");
   add_axes(h, "pe");
   add_axes(h, "pm");
   add_axes(h, "e");
   add_axes(h, "d");
-  const int m = log.constraint_rows(), n = log.dof();
+  const int m = log.constraint_rows, n = log.dof;
   add_indexed(h, "vc", m);
   add_indexed(h, "vc_end", m);
   add_indexed(h, "vc_plant", m);
   add_indexed(h, "vd", m);
   add_indexed(h, "drift", m);
-  if (log.has_remote_centre()) h.push_back("rcm_error_m");
+  if (log.remote_centre) h.push_back("rcm_error_m");
   h.insert(h.end(), {"w_b", "w_r"});
   add_indexed(h, "theta", n);
   add_indexed(h, "theta_meas", n);
   add_indexed(h, "u", n);
   h.insert(h.end(), {"status", "iterations", "solve_us", "tracking_residual_m", "constraint_residual", "guard_clipped",
                      "min_joint_margin_rad"});
-  if (log.has_orientation()) {  // full pose: desired and actual RPY, the wrapped RPY error, the rotation angle error
+  if (log.orientation) {  // full pose: desired and actual RPY, the wrapped RPY error, the rotation angle error
     for (const char* axis : {"roll", "pitch", "yaw"}) h.push_back(std::string("rpy_d_") + axis + "_rad");
     for (const char* axis : {"roll", "pitch", "yaw"}) h.push_back(std::string("rpy_e_") + axis + "_rad");
     for (const char* axis : {"roll", "pitch", "yaw"}) h.push_back(std::string(axis) + "_error_rad");
@@ -193,6 +156,53 @@ std::vector<std::string> log_csv_header(const sim::Log& log) {
   }
   h.insert(h.end(), log.distance_names.begin(), log.distance_names.end());  // "<body>_<obstacle>_distance_m"
   return h;
+}
+
+std::vector<std::string> log_csv_header(const sim::Log& log) { return log_csv_header(sim::header_of(log)); }
+
+void append_log_csv_header(std::string& out, const sim::LogHeader& header) { append_header(out, log_csv_header(header)); }
+
+void append_log_csv_row(std::string& out, const sim::LogHeader& header, const sim::LogRow& row) {
+  append_number(out, row.t_s);
+  auto col3 = [&](const Eigen::Vector3d& x) {
+    for (int a = 0; a < 3; ++a) append_cell(out, x[a]);
+  };
+  auto col = [&](const Eigen::VectorXd& x) {
+    for (Eigen::Index i = 0; i < x.size(); ++i) append_cell(out, x[i]);
+  };
+  auto scalar = [&](double x) { append_cell(out, x); };
+  col3(row.pd_m);
+  col3(row.pe_m);
+  col3(row.pm_m);
+  col3(row.e_m);
+  col3(row.d_m);
+  col(row.vc);
+  col(row.vc_end);
+  col(row.vc_plant);
+  col(row.vd);
+  col(row.drift);
+  if (header.remote_centre) scalar(row.rcm_error_m);
+  scalar(row.w_b);
+  scalar(row.w_r);
+  col(row.theta_rad);
+  col(row.theta_meas_rad);
+  col(row.u_radps);
+  out.push_back(',');
+  out.append(control::to_string(row.status));
+  append_cell(out, row.iterations);
+  scalar(row.solve_us);
+  scalar(row.tracking_residual_m);
+  scalar(row.constraint_residual);
+  append_cell(out, row.guard_clipped ? 1 : 0);
+  scalar(row.min_joint_margin_rad);
+  if (header.orientation) {
+    col3(row.rpy_d_rad);
+    col3(row.rpy_e_rad);
+    col3(row.e_rpy_rad);
+    scalar(row.angle_error_rad);
+  }
+  col(row.distance_m);
+  out.push_back('\n');
 }
 
 void write_log_csv(const sim::Log& log, std::ostream& out) { out << log_csv_text(log); }

@@ -19,6 +19,8 @@ void keep_rows(Log& log, int rows) {
   columns(log.vc_end);
   columns(log.vc_plant);
   columns(log.vd);
+  columns(log.drift);
+  if (log.has_remote_centre()) log.rcm_error_m.conservativeResize(r);
   log.w_b.conservativeResize(r);
   log.w_r.conservativeResize(r);
   columns(log.theta_rad);
@@ -31,6 +33,13 @@ void keep_rows(Log& log, int rows) {
   log.constraint_residual.conservativeResize(r);
   log.guard_clipped.resize(static_cast<std::size_t>(rows));
   log.min_joint_margin_rad.conservativeResize(r);
+  if (log.has_orientation()) {
+    columns(log.rpy_d_rad);
+    columns(log.rpy_e_rad);
+    columns(log.e_rpy_rad);
+    log.angle_error_rad.conservativeResize(r);
+  }
+  columns(log.distance_m);
   log.partial = true;
 }
 

@@ -43,7 +43,6 @@ struct OrientationMetrics {
   double max_angle_error_rad = 0.0;  // max_k angle(R_d, R)
   double iae_angle = 0.0;            // int angle dt (rad s)
 };
-OrientationMetrics compute_orientation_metrics(const sim::Log& log);
 
 // Distance constraints: the smallest signed distance of each (body, obstacle) pair over the run (m).
 struct ObstacleMetrics {
@@ -53,7 +52,6 @@ struct ObstacleMetrics {
   double required_m = 0.0;             // d_s the constraints keep
   int rows_below_required = 0;         // log rows where some pair is closer than d_s - 1e-4 m
 };
-ObstacleMetrics compute_obstacle_metrics(const sim::Log& log);
 
 struct Metrics {
   int rows = 0;
@@ -98,6 +96,8 @@ struct Metrics {
   int count(control::StepStatus status) const { return status_counts[static_cast<std::size_t>(status)]; }
 };
 
+// Every metric of the log's rows, through analysis::MetricsSink (running_metrics.hpp): the same bits as a run
+// streamed into one.
 Metrics compute_metrics(const sim::Log& log);
 
 // int f dt by the trapezoidal rule over samples (t_k, f_k); 0 for fewer than 2 samples.

@@ -16,6 +16,10 @@ namespace holotrack::io {
 // theta_meas_1..n, u_1..n, status, iterations, solve_us, tracking_residual_m, constraint_residual,
 // guard_clipped, min_joint_margin_rad.
 std::vector<std::string> log_csv_header(const sim::Log& log);
+std::vector<std::string> log_csv_header(const sim::LogHeader& header);
+// The header line, and one row's line (what write_log_csv writes for it), appended to out.
+void append_log_csv_header(std::string& out, const sim::LogHeader& header);
+void append_log_csv_row(std::string& out, const sim::LogHeader& header, const sim::LogRow& row);
 void write_log_csv(const sim::Log& log, std::ostream& out);
 void write_log_csv(const sim::Log& log, const std::string& path);
 
