@@ -5,6 +5,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -46,6 +47,13 @@ std::string number_text(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
   return buffer;
+}
+
+// The shortest text that reads back to v (0.05, not 0.050000000000000003), for messages.
+std::string short_text(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
 }
 
 // Progress on stderr, only on a terminal and only once a run has lasted a second; at most 10 updates a second.
@@ -130,7 +138,7 @@ std::int64_t free_bytes(const std::string& dir) {
 // (at the longest a row can print, plus the solve times kept beside it) fit the free space of the output disk.
 void check_log_fits(const io::Scenario& s, const std::vector<std::size_t>& selected, const std::string& dir) {
   const ErrorLocation where{s.source, 0, "task.duration_s"};
-  const std::string duration = "duration_s = " + number_text(s.duration_s) + " s";
+  const std::string duration = "duration_s = " + short_text(s.duration_s) + " s";
   std::int64_t needed = 0;
   for (const std::size_t i : selected) {
     const control::MethodSpec& method = s.methods[i];
@@ -138,7 +146,7 @@ void check_log_fits(const io::Scenario& s, const std::vector<std::size_t>& selec
     const std::int64_t rows = sim::row_count_wide(s.duration_s, problem.period_s);
     if (rows > std::numeric_limits<int>::max())
       throw Error(where, "expected at most " + std::to_string(std::numeric_limits<int>::max()) +
-                             " log rows per method, got " + duration + " at T = " + number_text(problem.period_s) +
+                             " log rows per method, got " + duration + " at T = " + short_text(problem.period_s) +
                              " s: " + std::to_string(rows) + " rows for method '" + method.label + "'");
     const sim::LogHeader header = sim::log_header(problem, s.duration_s);
     const std::int64_t row_bytes = io::max_log_csv_row_bytes(header) + static_cast<std::int64_t>(sizeof(double));
@@ -147,8 +155,8 @@ void check_log_fits(const io::Scenario& s, const std::vector<std::size_t>& selec
   const std::int64_t available = free_bytes(dir);
   if (needed > available)
     throw Error(where, "expected a run whose logs fit the free space of " + dir + ": " + duration + " needs up to " +
-                           std::to_string(needed) + " bytes of log.csv (" + std::to_string(selected.size()) +
-                           " method(s)), the disk has " + std::to_string(available) + " bytes free");
+                           std::to_string(needed) + " bytes of log.csv and solve times (" +
+                           std::to_string(selected.size()) + " method(s)), the disk has " + std::to_string(available) + " bytes free");
 }
 
 void run_command(const RunOptions& o) {
@@ -204,7 +212,8 @@ void run_command(const RunOptions& o) {
     }();
     const sim::LogHeader& header = metrics.header();
     write_frames_json(s, method.label, (method_dir / "log.csv").string(), (method_dir / "frames.json").string());
-    entries.push_back({method, header.period_s, header.controller, log_file, metrics.metrics(), rows < header.rows});
+    const bool partial = rows < header.rows;
+    entries.push_back({method, header.period_s, header.controller, log_file, metrics.metrics(), partial});
     if (interrupted()) break;
   }
   io::write_summary((std::filesystem::path(dir) / "summary.json").string(), s, entries, interrupted());
