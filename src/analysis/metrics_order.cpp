@@ -64,7 +64,8 @@ SolveTimeStats solve_time_stats(const SampleStore& samples) {
   if (n == 0) return out;
   // As solve_time_stats(VectorXd): median (mean of the middle two for an even count), nearest-rank p99, max.
   const auto rank = static_cast<std::int64_t>(std::ceil(0.99 * static_cast<double>(n)));
-  const std::vector<double> v = select(samples, {n / 2 - (n % 2 == 0 ? 1 : 0), n / 2, std::clamp<std::int64_t>(rank, 1, n) - 1, n - 1});
+  const std::int64_t lower_middle = n % 2 == 0 ? n / 2 - 1 : n / 2;
+  const std::vector<double> v = select(samples, {lower_middle, n / 2, std::clamp<std::int64_t>(rank, 1, n) - 1, n - 1});
   out.median_us = n % 2 == 1 ? v[1] : 0.5 * (v[0] + v[1]);
   out.p99_us = v[2];
   out.max_us = v[3];

@@ -6,7 +6,9 @@
 // is removed. A crash leaves at most <path>.tmp, never a half-written <path>.
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "holotrack/analysis/running_metrics.hpp"
 #include "holotrack/sim/log_sink.hpp"
