@@ -135,7 +135,7 @@ TEST(LongRun, ADurationWhoseRowsOverflowIsRefusedBeforeItStarts) {
   dir.write("long.yaml", study("1e9"));
   const test::ProcessResult r = test::run_cli(dir.root(), "run " + dir.path("long.yaml") + " --no-report --out out");
   // 1e9 s / 0.05 s + 1 rows.
-  expect_refused(dir, r, "got duration_s = 1000000000 s at T = 0.05 s: 20000000001 rows");
+  expect_refused(dir, r, "got duration_s = 1e+09 s at T = 0.05 s: 20000000001 rows");
 }
 
 TEST(LongRun, ALogLargerThanTheFreeSpaceIsRefusedBeforeItStarts) {
