@@ -14,5 +14,9 @@ constexpr int kMaxFrameSamples = 600;
 // constraint point with its row directions, the tool shaft, the body capsules and the tip's manipulability
 // ellipsoid, and the fixed obstacles and trocar (SceneSampler), in m; written atomically.
 void write_frames_json(const io::Scenario& scenario, const sim::Log& log, const std::string& path);
+// The same from a log.csv on disk (a streamed run's): the rows counted, then t, theta_1..n, p_e and d of the sampled
+// rows read back (%.17g: the same doubles). Throws holotrack::Error naming the file, line and column it cannot read.
+void write_frames_json(const io::Scenario& scenario, const std::string& label, const std::string& log_csv,
+                       const std::string& path);
 
 }  // namespace holotrack::cli
