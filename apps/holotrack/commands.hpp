@@ -9,5 +9,6 @@ void add_run_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_map_command(CLI::App& app);
+void add_schema_command(CLI::App& app);
 
 }  // namespace holotrack::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   holotrack::cli::add_sweep_command(app);
   holotrack::cli::add_report_command(app);
   holotrack::cli::add_map_command(app);
+  holotrack::cli::add_schema_command(app);
 
   holotrack::cli::install_interrupt_handlers();
   return holotrack::cli::run(app, argc, argv);

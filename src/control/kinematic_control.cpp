@@ -20,8 +20,6 @@ constexpr double kMaxCorrectionShare = 0.1;
 
 const task::TrackingProblem& validated(const task::TrackingProblem& problem, const KcSettings& settings) {
   problem.validate("");
-  if (problem.obstacles.constrains())  // docs/obstacles.md: KC's pseudo-inverse solution has no place for inequalities
-    throw Error({"", 0, "obstacles"}, "kc cannot keep distances to obstacles (it has no inequality constraints): use qp or sqp");
   settings.validate(problem.task_rows(), "", "kc");
   KinematicControl::check_supported(problem, settings);
   return problem;
@@ -74,6 +72,8 @@ task::HolonomicConstraint stack_constraints(const task::TrackingProblem& problem
 }  // namespace
 
 void KinematicControl::check_supported(const task::TrackingProblem& problem, const KcSettings& settings) {
+  if (problem.obstacles.constrains())  // docs/obstacles.md: KC's pseudo-inverse solution has no place for inequalities
+    throw Error({"", 0, "obstacles"}, "expected qp or sqp with obstacles: kc has no inequality constraints");
   if (problem.remote_centre) {
     if (!problem.constraints.empty())
       throw Error({"", 0, "constraints." + problem.constraints.front().name},

@@ -33,7 +33,9 @@ std::pair<std::string, std::string> parse_override(const std::string& text) {
 
 namespace {
 
-// TrackingProblem::validate names problem fields without lines: put each where the scenario sets it.
+// TrackingProblem::validate names problem fields without lines: put each where the scenario sets it. The period and
+// the feedback gain never get here: the task section applies their rules (task::period_problem,
+// feedback_gain_problem) at their nodes.
 void validate_problem(const Scenario& s, const YamlNode& root) {
   try {
     s.problem.validate(s.source);
@@ -41,10 +43,8 @@ void validate_problem(const Scenario& s, const YamlNode& root) {
     if (e.where().line > 0) throw;
     const std::string& key = e.where().key;
     const YamlNode task = root.child("task");
-    if (key == "period_s") task.child("period_s").fail(e.message());
     if (key.rfind("constraints", 0) == 0 && task.find("constraints")) task.child("constraints").fail(e.message());
     if (key.rfind("remote_centre", 0) == 0 && task.find("remote_centre")) task.child("remote_centre").fail(e.message());
-    if (key == "constraint_feedback_per_s" && task.find(key)) task.child(key).fail(e.message());
     if (key.rfind("limits", 0) == 0) {
       const YamlNode model = root.child("model");
       const auto limits = model.find("limits");
@@ -68,7 +68,9 @@ void check_method_support(const Scenario& s, const YamlNode& root) {
     try {
       control::KinematicControl::check_supported(s.problem, method.kc);
     } catch (const Error& e) {
-      items[i].renamed("methods." + method.label).child("type").fail(e.message() + " (task." + e.where().key + ")");
+      const std::string& key = e.where().key;  // a task key, or the top-level obstacles
+      items[i].renamed("methods." + method.label).child("type").fail(e.message() + " (" +
+                                                                    (key == "obstacles" ? key : "task." + key) + ")");
     }
   }
 }
@@ -101,13 +103,6 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
 
   validate_problem(s, root);
   check_method_support(s, root);
-  const auto methods = root.find("methods");
-  if (s.problem.obstacles.constrains() && methods && !methods->is_null()) {  // docs/methods.md: kc refuses them
-    const auto items = methods->named_items();
-    for (std::size_t i = 0; i < s.methods.size() && i < items.size(); ++i)
-      if (s.methods[i].kind == control::MethodKind::Kc)
-        items[i].child("type").fail("expected qp or sqp with obstacles: kc has no inequality constraints");
-  }
   return s;
 }
 

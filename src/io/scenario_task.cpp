@@ -6,6 +6,7 @@
 
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/manipulability/constrained.hpp"
+#include "holotrack/task/problem_rules.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
 #include "scenario_sections.hpp"
 
@@ -251,7 +252,7 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
 
   const YamlNode period = task_node.child("period_s");
   problem.period_s = period.as_number();
-  if (!(problem.period_s > 0.0)) period.fail("expected a sampling period T > 0 s, got " + format_number(problem.period_s));
+  if (const auto bad = task::period_problem(problem.period_s)) period.fail(*bad);
   const YamlNode duration = task_node.child("duration_s");
   out.duration_s = duration.as_number();
   if (!(out.duration_s > 0.0)) duration.fail("expected a duration > 0 s, got " + format_number(out.duration_s));
@@ -261,9 +262,8 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   if (const auto p = task_node.find("position_only")) problem.position_only = p->as_bool();
   problem.constraint_feedback_per_s.reset();  // default: k_c = 0.2 / T of the method that runs
   if (const auto k = task_node.find("constraint_feedback_per_s")) {
-    const double value = k->as_number();
-    if (!(value >= 0.0)) k->fail("expected a constraint feedback gain k_c >= 0 1/s (0: off), got " + format_number(value));
-    problem.constraint_feedback_per_s = value;
+    problem.constraint_feedback_per_s = k->as_number();
+    if (const auto bad = task::feedback_gain_problem(*problem.constraint_feedback_per_s)) k->fail(*bad);
   }
 
   // p(0) = FK(theta(0)) (eqs 4.9, 4.15): every trajectory is placed relative to the start tip position.

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "holotrack/control/settings_fields.hpp"
 #include "holotrack/io/csv_log.hpp"
 #include "holotrack/version.hpp"
 
@@ -14,42 +15,23 @@ json axes(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
 json values(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
+// Every field of a settings table that holds a value, under its SI key (Custom fields are left out).
+template <class S>
+json fields_json(const FieldTable<S>& table, const S& s) {
+  json out = json::object();
+  for (const auto& f : table)
+    if (f.get) std::visit([&](const auto& value) { out[f.si_key()] = value; }, f.get(s));
+  return out;
+}
+
 json settings_json(const control::MethodSpec& method) {
   switch (method.kind) {
-    case control::MethodKind::Kc: {
-      const auto& s = method.kc;
-      return {{"kp_per_s", std::vector<double>(s.kp_per_s.data(), s.kp_per_s.data() + s.kp_per_s.size())},
-              {"k_b", s.k_b},
-              {"k_r", s.k_r},
-              {"gradients", s.gradients == control::KcGradients::ThesisFit ? "thesis_fit" : "exact"},
-              {"k_joint_limits", s.k_joint_limits},
-              {"pinv_tolerance", s.pinv_tolerance}};
-    }
-    case control::MethodKind::Qp: {
-      const auto& s = method.qp;
-      return {{"k1_per_s", s.k1_per_s},
-              {"alpha_b", s.alpha_b},
-              {"alpha_r", s.alpha_r},
-              {"fd_delta_rad", s.fd_delta_rad},
-              {"regularization", s.regularization}};
-    }
+    case control::MethodKind::Kc: return fields_json(control::kc_fields(), method.kc);
+    case control::MethodKind::Qp: return fields_json(control::qp_fields(), method.qp);
     case control::MethodKind::Sqp: {
-      const auto& s = method.sqp;
-      return {{"alpha", s.alpha},
-              {"epsilon_radps", s.epsilon_radps},
-              {"tolerance", s.tolerance},
-              {"max_iterations", s.max_iterations},
-              {"time_budget_us", s.time_budget_us},
-              {"smoothing_weight", s.smoothing_weight},
-              {"horizon", s.horizon},
-              {"latency_s", s.latency_s},
-              {"tracking_gain_per_s", s.tracking_gain_per_s},
-              {"objective",
-               {{"thesis", s.objective.thesis},
-                {"tip_manipulability", s.objective.tip_manipulability},
-                {"joint_limit_distance", s.objective.joint_limit_distance},
-                {"velocity_norm", s.objective.velocity_norm},
-                {"relative_manipulability", s.objective.relative_manipulability}}}};
+      json out = fields_json(control::sqp_fields(), method.sqp);
+      out["objective"] = fields_json(control::sqp_objective_fields(), method.sqp.objective);
+      return out;
     }
   }
   return json::object();

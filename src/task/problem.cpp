@@ -3,8 +3,20 @@
 #include <cmath>
 
 #include "holotrack/error.hpp"
+#include "holotrack/io/field_table.hpp"
+#include "holotrack/task/problem_rules.hpp"
 
 namespace holotrack::task {
+
+std::optional<std::string> period_problem(double period_s) {
+  if (std::isfinite(period_s) && period_s > 0.0) return std::nullopt;
+  return "expected a sampling period T > 0 s, got " + io::format_field_number(period_s);
+}
+
+std::optional<std::string> feedback_gain_problem(double gain_per_s) {
+  if (std::isfinite(gain_per_s) && gain_per_s >= 0.0) return std::nullopt;
+  return "expected a constraint feedback gain k_c >= 0 1/s (0: off), got " + io::format_field_number(gain_per_s);
+}
 
 int TrackingProblem::constraint_rows() const {
   int m = 0;
@@ -15,8 +27,7 @@ int TrackingProblem::constraint_rows() const {
 void TrackingProblem::validate(const std::string& source) const {
   if (!robot) throw Error({source, 0, "model"}, "no robot");
   if (!trajectory) throw Error({source, 0, "trajectory"}, "no trajectory");
-  if (!std::isfinite(period_s) || !(period_s > 0.0))
-    throw Error({source, 0, "period_s"}, "expected a sampling period T > 0 s, got " + std::to_string(period_s));
+  if (const auto problem = period_problem(period_s)) throw Error({source, 0, "period_s"}, *problem);
   if (orientation_rpy && position_only)
     throw Error({source, 0, "orientation"}, "a desired orientation needs the full-pose task (position_only: false)");
   for (const auto& c : constraints) task::validate(c, position_only, source);
@@ -41,9 +52,9 @@ void TrackingProblem::validate(const std::string& source) const {
     throw Error({source, 0, "constraints"}, "expected fewer constraint rows than joints (thesis 2.5: m < n), got " +
                                                 std::to_string(rows) + " for " + std::to_string(dof()) +
                                                 (remote_centre ? " (the remote centre counts 2)" : ""));
-  if (constraint_feedback_per_s && !(std::isfinite(*constraint_feedback_per_s) && *constraint_feedback_per_s >= 0.0))
-    throw Error({source, 0, "constraint_feedback_per_s"},
-                "expected a constraint feedback gain k_c >= 0 1/s, got " + std::to_string(*constraint_feedback_per_s));
+  if (constraint_feedback_per_s)
+    if (const auto problem = feedback_gain_problem(*constraint_feedback_per_s))
+      throw Error({source, 0, "constraint_feedback_per_s"}, *problem);
   obstacles.validate(source);
   for (int i = 0; i < dof(); ++i)
     if (!std::isfinite(robot->limits().velocity_max[i]))

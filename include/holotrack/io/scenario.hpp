@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "holotrack/control/method.hpp"
+#include "holotrack/io/field_table.hpp"
 #include "holotrack/task/problem.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
 
@@ -31,6 +32,9 @@ struct PlantSpec {
   double timestep_s = 0.001;              // largest MuJoCo step inside a period
   Eigen::VectorXd kv;                     // servo gains per joint (N m s/rad); empty: from bandwidth_hz
   bool gravity_compensation = true;       // the drive adds gravity (and Coriolis) torques
+  static const FieldTable<PlantSpec>& fields();  // scenario_plant.cpp; `mjcf` is a Custom field (a path)
+  // The table's rules (kv: none or one gain per joint); throws holotrack::Error naming "<key>.<field>".
+  void validate(int dof, const std::string& source, const std::string& key = "plant") const;
 };
 
 struct Scenario {
