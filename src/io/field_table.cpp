@@ -1,6 +1,7 @@
 // The field tables' shared pieces: ranges, unit spellings, number text (include/holotrack/io/field_table.hpp).
 #include "holotrack/io/field_table.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <numbers>
 
@@ -9,9 +10,18 @@
 namespace holotrack::io {
 
 std::string format_field_number(double x) {
+  if (x == std::floor(x) && std::abs(x) < 1e15) return std::to_string(static_cast<long long>(x));  // 100000, not 1e+05
   char buffer[32];
   const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);  // shortest round trip
-  return ec == std::errc() ? std::string(buffer, end) : std::to_string(x);
+  if (ec != std::errc()) return std::to_string(x);
+  std::string text(buffer, end);
+  const std::size_t e = text.find('e');  // "1e-09" -> "1e-9", "1e+06" -> "1e6"
+  if (e == std::string::npos) return text;
+  std::string exponent = text.substr(e + 1);
+  const bool negative = exponent[0] == '-';
+  if (exponent[0] == '-' || exponent[0] == '+') exponent.erase(0, 1);
+  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  return text.substr(0, e + 1) + (negative ? "-" : "") + exponent;
 }
 
 std::string Range::text() const {

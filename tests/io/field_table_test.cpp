@@ -84,8 +84,11 @@ TEST(FieldTables, UnknownKeysAndWrongUnitsAreRefusedAtTheirLine) {
   // A unit the quantity has no spelling for, and two spellings of one quantity.
   test::expect_load_error(with_plant("  seed: 3\n  angle_noise_mm: 1\n"), "plant.angle_noise_mm", "angle_noise_mm",
                           "did you mean 'angle_noise_rad'?");
-  test::expect_load_error(with_plant("  position_disturbance_mm: 5\n  bandwidth_hz: 10\n  position_disturbance_m: 0.005\n"),
-                          "plant.position_disturbance_m", "position_disturbance_m:", "got both 'position_disturbance_mm'");
+  // (at the later spelling of the table's, naming the line of the other)
+  const std::string both = with_plant("  position_disturbance_mm: 5\n  bandwidth_hz: 10\n  position_disturbance_m: 0.005\n");
+  test::expect_load_error(both, "plant.position_disturbance_mm", "position_disturbance_mm:",
+                          "got both 'position_disturbance_m' (line " +
+                              std::to_string(test::line_of(both, "position_disturbance_m:")) + ")");
   // A word outside the field's words, a list for a number.
   test::expect_load_error(with_block("kc", "    k_b: 1\n    velocity_limits: clip\n"), "methods.m.velocity_limits",
                           "velocity_limits", "expected one of clamp | scale");
@@ -141,8 +144,11 @@ std::string every_key(const io::FieldTable<S>& table, const std::string& indent,
 template <class S>
 void expect_all_changed(const io::FieldTable<S>& table, const S& read) {
   const S defaults{};
-  for (const auto& f : table)
-    if (f.get) EXPECT_NE(f.get(read), f.get(defaults)) << f.key;
+  for (const auto& f : table) {
+    if (f.get) {
+      EXPECT_NE(f.get(read), f.get(defaults)) << f.key;
+    }
+  }
 }
 
 TEST(FieldTables, EveryMemberTheReaderSetsHasItsKey) {
