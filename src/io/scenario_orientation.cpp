@@ -2,6 +2,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "holotrack/task/problem_rules.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
 #include "scenario_sections.hpp"
 
@@ -41,15 +42,13 @@ std::shared_ptr<const task::Trajectory> read_rpy_waypoints(const YamlNode& node,
   const auto points = node.child_unit(angle_keys("points"));
   const bool relative = node.find("relative") ? node.child("relative").as_bool() : true;
   std::vector<task::Waypoint> waypoints;
-  for (const auto& item : points.node.items()) {
+  const auto items = points.node.items();
+  for (const auto& item : items) {
     const Eigen::VectorXd row = item.as_vector(4);  // [t_s, roll, pitch, yaw]
-    task::Waypoint w{row[0], points.to_si * row.tail<3>()};
-    if (!waypoints.empty() && !(w.t_s > waypoints.back().t_s))
-      item.fail("expected times that increase strictly, got t = " + format_number(w.t_s) + " s after " +
-                format_number(waypoints.back().t_s) + " s");
-    waypoints.push_back(w);
+    waypoints.push_back({row[0], points.to_si * row.tail<3>()});
   }
   if (waypoints.empty()) points.node.fail("expected at least one waypoint [t_s, roll, pitch, yaw], got none");
+  if (const auto bad = task::waypoint_times_problem(waypoints)) items[bad->first].fail(bad->second);
   std::shared_ptr<const task::Trajectory> out;
   at_node(points.node, [&] {
     out = std::make_shared<task::WaypointTrajectory>(waypoints, relative ? start_rpy : Eigen::Vector3d::Zero());

@@ -52,15 +52,13 @@ std::shared_ptr<const task::Trajectory> read_sinusoids(const YamlNode& node, con
 
 std::vector<task::Waypoint> read_points(const YamlNode& points, double to_si) {
   std::vector<task::Waypoint> out;
-  for (const auto& item : points.items()) {
+  const auto items = points.items();
+  for (const auto& item : items) {
     const Eigen::VectorXd row = item.as_vector(4);  // [t_s, x, y, z]
-    task::Waypoint w{row[0], to_si * row.tail<3>()};
-    if (!out.empty() && !(w.t_s > out.back().t_s))
-      item.fail("expected times that increase strictly, got t = " + format_number(w.t_s) + " s after " +
-                format_number(out.back().t_s) + " s");
-    out.push_back(w);
+    out.push_back({row[0], to_si * row.tail<3>()});
   }
   if (out.empty()) points.fail("expected at least one waypoint [t_s, x, y, z], got none");
+  if (const auto bad = task::waypoint_times_problem(out)) items[bad->first].fail(bad->second);
   return out;
 }
 

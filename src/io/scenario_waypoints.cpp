@@ -4,6 +4,7 @@
 
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/io/yaml_reader.hpp"
+#include "holotrack/task/problem_rules.hpp"
 
 namespace holotrack::io {
 namespace {
@@ -29,6 +30,7 @@ std::vector<task::Waypoint> read_waypoints_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error({path, 0, ""}, "cannot read the waypoint file");
   std::vector<task::Waypoint> out;
+  std::vector<int> lines;  // the file line of each waypoint
   std::vector<std::string> header;
   double to_si = 1.0;
   std::string line;
@@ -59,14 +61,12 @@ std::vector<task::Waypoint> read_waypoints_csv(const std::string& path) {
         throw Error({path, number, header[c]}, "expected a finite number, got '" + cells[c] + "'");
       v[c] = *value;
     }
-    task::Waypoint w{v[0], to_si * Eigen::Vector3d(v[1], v[2], v[3])};
-    if (!out.empty() && !(w.t_s > out.back().t_s))
-      throw Error({path, number, "t_s"}, "expected times that increase strictly, got " + cells[0] + " s after " +
-                                             std::to_string(out.back().t_s) + " s");
-    out.push_back(w);
+    out.push_back({v[0], to_si * Eigen::Vector3d(v[1], v[2], v[3])});
+    lines.push_back(number);
   }
   if (header.empty()) throw Error({path, 0, "header"}, "expected the header t_s,x_m,y_m,z_m, got an empty file");
   if (out.empty()) throw Error({path, number, ""}, "expected at least one waypoint after the header, got none");
+  if (const auto bad = task::waypoint_times_problem(out)) throw Error({path, lines[bad->first], "t_s"}, bad->second);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "holotrack/error.hpp"
+#include "holotrack/task/problem_rules.hpp"
 
 namespace holotrack::task {
 
@@ -17,12 +18,11 @@ WaypointTrajectory::WaypointTrajectory(const std::vector<Waypoint>& waypoints, c
     const Waypoint& w = waypoints[static_cast<std::size_t>(k)];
     const std::string key = "waypoints[" + std::to_string(k + 1) + "]";
     if (!std::isfinite(w.t_s) || !w.position_m.allFinite()) throw Error({"", 0, key}, "expected finite time and position");
-    if (k > 0 && !(w.t_s > t_[static_cast<std::size_t>(k - 1)]))
-      throw Error({"", 0, key}, "expected times that increase strictly, got " + std::to_string(w.t_s) + " s after " +
-                                    std::to_string(t_[static_cast<std::size_t>(k - 1)]) + " s");
     t_[static_cast<std::size_t>(k)] = w.t_s;
     p_.col(k) = origin_m + w.position_m;
   }
+  if (const auto bad = waypoint_times_problem(waypoints))
+    throw Error({"", 0, "waypoints[" + std::to_string(bad->first + 1) + "]"}, bad->second);
   if (n < 2) return;
 
   // Second derivatives M_k of the clamped cubic spline (s'(t_0) = s'(t_{n-1}) = 0): the tridiagonal system

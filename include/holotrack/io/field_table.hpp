@@ -2,7 +2,7 @@
 // One table per settings struct: each scalar setting once, with its YAML key, the member it sets, the unit
 // spellings the reader accepts, its rule, and a one-line meaning; the default is read from a default-constructed
 // struct. The struct's validate(), the scenario reader (key checks, reads, errors at the YAML node), summary.json's
-// `settings` and docs/scenario.md's schema tables (holotrack_schema_markdown) all iterate the table.
+// `settings` and docs/scenario.md's schema tables (holotrack schema) all iterate the table.
 // Free of YAML: the control layer validates its structs with it (docs/scenario.md, "Adding a scenario key").
 #include <Eigen/Core>
 #include <cmath>
