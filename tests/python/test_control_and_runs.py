@@ -92,7 +92,7 @@ def test_errors_name_the_key():
     with pytest.raises(holotrack.Error, match="plant.type"):
         holotrack.run(THESIS / "scleronomic_experiment.yaml", plant="gazebo")
     path = str(THESIS / "scleronomic_experiment.yaml")
-    with pytest.raises(holotrack.Error, match=r"plant.kv: expected 7 values, got 2"):
+    with pytest.raises(holotrack.Error, match=r"plant.kv: expected 7 gains \(one per joint\), got 2"):
         holotrack.load_scenario(path, {"plant.type": "mujoco", "plant.kv": "[1, 2]"})
     with pytest.raises(holotrack.Error, match=r"plant.mjcf: no MuJoCo model"):
         holotrack.load_scenario(path, {"plant.type": "mujoco", "plant.mjcf": "nope.xml"})
