@@ -21,8 +21,9 @@ const FieldTable<KcSettings>& kc_fields() {
                                     "eq 3.13 as printed, or through the task's null space"),
       io::word_field<S, KcGradients>("gradients", &S::gradients,
                                      {{"exact", KcGradients::Exact}, {"thesis_fit", KcGradients::ThesisFit}},
-                                     "the gradients of w_b and w_r eqs 3.15-3.16 climb: exact, or of the thesis' curve "
-                                     "fits (eqs 4.11-4.12, Table 4.5; Baxter with the thesis' constraint, b = 4, only)"),
+                                     "the gradients of w_b and w_r eqs 3.15-3.16 climb: exact, or of the thesis' "
+                                     "curve fits (eqs 4.11-4.12, Table 4.5; Baxter with the thesis' constraint, b = 4, "
+                                     "only)"),
       io::number_field("k_joint_limits", &S::k_joint_limits, io::non_negative("a gain >= 0"), "",
                        "K_0 on grad beta(theta) (Table 3.4)"),
       io::word_field<S, VelocityLimitMode>("velocity_limits", &S::velocity_limits,
@@ -57,7 +58,8 @@ namespace {
 // null_space_manipulability's joints: at least one, indices >= 0, distinct (eq 2.67).
 std::optional<FieldProblem> failed_joints_rule(const SqpObjectiveWeights& w, const io::FieldContext&) {
   if (!(w.null_space_manipulability > 0.0)) return std::nullopt;
-  if (w.failed_joints.empty()) return FieldProblem{"expected at least one failed joint for null_space_manipulability, got none"};
+  if (w.failed_joints.empty())
+    return FieldProblem{"expected at least one failed joint for null_space_manipulability, got none"};
   for (std::size_t i = 0; i < w.failed_joints.size(); ++i) {
     const int j = w.failed_joints[i];
     if (j < 0) return FieldProblem{"expected joint indices >= 0, got " + std::to_string(j), static_cast<int>(i)};

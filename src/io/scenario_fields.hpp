@@ -45,7 +45,8 @@ void read_fields(const YamlNode& block, const FieldTable<S>& table, const FieldC
       }
       case FieldKind::Gains: {  // one number for all, or a list (its length is the rule's)
         const int size = f.per_joint ? context.dof : context.task_rows;
-        const Eigen::VectorXd g = node.is_scalar() ? Eigen::VectorXd::Constant(size, node.as_number()) : node.as_vector(-1);
+        const Eigen::VectorXd g =
+            node.is_scalar() ? Eigen::VectorXd::Constant(size, node.as_number()) : node.as_vector(-1);
         f.set(s, std::vector<double>(g.data(), g.data() + g.size()));
         break;
       }

@@ -104,7 +104,8 @@ std::string with_schema_tables(const std::string& markdown, const std::string& s
       open_line = number;
       const auto names = schema_table_names();
       if (std::find(names.begin(), names.end(), open_name) == names.end())
-        throw Error({source, number, ""}, "unknown schema table '" + open_name + "'; expected one of: " + join(names, ", "));
+        throw Error({source, number, ""},
+                    "unknown schema table '" + open_name + "'; expected one of: " + join(names, ", "));
     }
   }
   if (!open_name.empty()) throw Error({source, open_line, ""}, "expected '" + end + "' after this line, got none");

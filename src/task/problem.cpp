@@ -21,8 +21,9 @@ std::optional<std::string> feedback_gain_problem(double gain_per_s) {
 std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints) {
   for (std::size_t k = 1; k < waypoints.size(); ++k)
     if (!(waypoints[k].t_s > waypoints[k - 1].t_s))
-      return std::pair{k, "expected times that increase strictly, got t = " + io::format_field_number(waypoints[k].t_s) +
-                              " s after " + io::format_field_number(waypoints[k - 1].t_s) + " s"};
+      return std::pair{k, "expected times that increase strictly, got t = " +
+                              io::format_field_number(waypoints[k].t_s) + " s after " +
+                              io::format_field_number(waypoints[k - 1].t_s) + " s"};
   return std::nullopt;
 }
 

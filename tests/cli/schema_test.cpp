@@ -23,7 +23,8 @@ TEST(SchemaCommand, UpdateRewritesOnlyTheTables) {
   const std::string path = dir.write("doc.md", "# Doc\n\n<!-- schema:kc -->\n| stale |\n<!-- /schema -->\n\nprose\n");
   const test::ProcessResult r = test::run_cli(dir.root(), "schema --update doc.md");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(test::read_file(path), "# Doc\n\n<!-- schema:kc -->\n" + io::schema_table("kc") + "<!-- /schema -->\n\nprose\n");
+  EXPECT_EQ(test::read_file(path),
+            "# Doc\n\n<!-- schema:kc -->\n" + io::schema_table("kc") + "<!-- /schema -->\n\nprose\n");
   dir.write("bad.md", "<!-- schema:nope -->\n<!-- /schema -->\n");
   const test::ProcessResult bad = test::run_cli(dir.root(), "schema --update bad.md");
   EXPECT_EQ(bad.code, 2) << bad.err;

@@ -85,14 +85,16 @@ TEST(FieldTables, UnknownKeysAndWrongUnitsAreRefusedAtTheirLine) {
   test::expect_load_error(with_plant("  seed: 3\n  angle_noise_mm: 1\n"), "plant.angle_noise_mm", "angle_noise_mm",
                           "did you mean 'angle_noise_rad'?");
   // (at the later spelling of the table's, naming the line of the other)
-  const std::string both = with_plant("  position_disturbance_mm: 5\n  bandwidth_hz: 10\n  position_disturbance_m: 0.005\n");
+  const std::string both =
+      with_plant("  position_disturbance_mm: 5\n  bandwidth_hz: 10\n  position_disturbance_m: 0.005\n");
   test::expect_load_error(both, "plant.position_disturbance_mm", "position_disturbance_mm:",
                           "got both 'position_disturbance_m' (line " +
                               std::to_string(test::line_of(both, "position_disturbance_m:")) + ")");
   // A word outside the field's words, a list for a number.
   test::expect_load_error(with_block("kc", "    k_b: 1\n    velocity_limits: clip\n"), "methods.m.velocity_limits",
                           "velocity_limits", "expected one of clamp | scale");
-  test::expect_load_error(with_block("qp", "    alpha_b: [1, 2]\n"), "methods.m.alpha_b", "alpha_b", "expected a number");
+  test::expect_load_error(with_block("qp", "    alpha_b: [1, 2]\n"), "methods.m.alpha_b", "alpha_b",
+                          "expected a number");
   // A default that the task makes wrong: 3 gains of K_p for a full pose; at the block, named "(the default value)".
   std::string pose = with_block("kc", "    k_b: 1\n");
   pose = test::replace(pose, "  position_only: true\n", "  position_only: false\n");
