@@ -11,5 +11,6 @@ void add_report_command(CLI::App& app);
 void add_map_command(CLI::App& app);
 void add_study_command(CLI::App& app);
 void add_view_command(CLI::App& app);
+void add_schema_command(CLI::App& app);
 
 }  // namespace holotrack::cli
