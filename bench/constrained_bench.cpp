@@ -50,7 +50,9 @@ void constrained(benchmark::State& state, What what) {
 
 BENCHMARK_CAPTURE(constrained, fk_only, What::FkOnly)->Iterations(400000)->Unit(benchmark::kNanosecond);
 BENCHMARK_CAPTURE(constrained, w_b_w_r, What::Indexes)->Iterations(400000)->Unit(benchmark::kNanosecond);
-BENCHMARK_CAPTURE(constrained, w_b_w_r_with_gradients, What::WithGradients)->Iterations(400000)->Unit(benchmark::kNanosecond);
+BENCHMARK_CAPTURE(constrained, w_b_w_r_with_gradients, What::WithGradients)
+    ->Iterations(400000)
+    ->Unit(benchmark::kNanosecond);
 
 }  // namespace
 }  // namespace holotrack::bench

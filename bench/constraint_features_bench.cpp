@@ -35,7 +35,8 @@ task::TrackingProblem problem_of(Variant variant) {
   q << M_PI / 6, -M_PI / 6, M_PI / 3, M_PI / 4, -M_PI / 3, M_PI / 4, 0.0;
   kinematics::Workspace ws(*p.robot);
   kinematics::compute_forward(*p.robot, q, ws);
-  const Eigen::Vector3d a = kinematics::point_position_m(ws, rcm.shaft_start), b = kinematics::point_position_m(ws, rcm.shaft_end);
+  const Eigen::Vector3d a = kinematics::point_position_m(ws, rcm.shaft_start),
+                        b = kinematics::point_position_m(ws, rcm.shaft_end);
   rcm.trocar_m = a + 0.15 * (b - a).normalized();
   p.remote_centre = rcm;
   p.tip = rcm.shaft_end;
@@ -62,7 +63,10 @@ void step(benchmark::State& state, control::MethodKind kind, Variant variant) {
 }
 
 #define HOLOTRACK_FEATURE_BENCH(name, kind, variant) \
-  BENCHMARK_CAPTURE(step, name, kind, variant)->Repetitions(10)->ComputeStatistics("p99", p99)->Unit(benchmark::kMicrosecond)
+  BENCHMARK_CAPTURE(step, name, kind, variant)       \
+      ->Repetitions(10)                              \
+      ->ComputeStatistics("p99", p99)                \
+      ->Unit(benchmark::kMicrosecond)
 
 HOLOTRACK_FEATURE_BENCH(kc_thesis, control::MethodKind::Kc, Variant::Thesis);
 HOLOTRACK_FEATURE_BENCH(kc_feedback, control::MethodKind::Kc, Variant::Feedback);

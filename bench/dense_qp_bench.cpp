@@ -46,8 +46,15 @@ std::vector<Problem> drifting_sequence(int n, int m_eq, int m_in, int ticks, uns
     const double angle = 2.0 * std::numbers::pi * t / ticks;
     const VectorXd x = x0 + 0.2 * (phase.array() + angle).sin().matrix();
     const VectorXd target = x + (pull.array() + 0.5 * (phase.array() + 2.0 * angle).cos()).matrix();
-    Problem p{H, Ae, Ai, -H * target, Ae * x, Ai * x - VectorXd::Constant(m_in, 0.3),
-              Ai * x + VectorXd::Constant(m_in, 0.3), x - VectorXd::Constant(n, 0.5), x + VectorXd::Constant(n, 0.5)};
+    Problem p{H,
+              Ae,
+              Ai,
+              -H * target,
+              Ae * x,
+              Ai * x - VectorXd::Constant(m_in, 0.3),
+              Ai * x + VectorXd::Constant(m_in, 0.3),
+              x - VectorXd::Constant(n, 0.5),
+              x + VectorXd::Constant(n, 0.5)};
     sequence.push_back(std::move(p));
   }
   return sequence;
@@ -84,8 +91,8 @@ void solve_sequence(benchmark::State& state, int n, int m_eq, int m_in, bool war
 }
 
 void configure(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"warm"})->Arg(0)->Arg(1)->Iterations(20000)->Repetitions(5)->ReportAggregatesOnly(true)
-      ->Unit(benchmark::kMicrosecond);
+  b->ArgNames({"warm"})->Arg(0)->Arg(1)->Iterations(20000)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(
+      benchmark::kMicrosecond);
 }
 
 void BM_DenseQp_n7_eq3_bounds14(benchmark::State& state) { solve_sequence(state, 7, 3, 0, state.range(0) != 0); }

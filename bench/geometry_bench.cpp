@@ -86,7 +86,8 @@ void qp_obstacle_step(benchmark::State& state) {
   StepTimer timer(1 << 20);
   int k = 0;
   for (auto _ : state) {
-    const Eigen::VectorXd u_prev = k > 0 ? Eigen::VectorXd(log.u_radps.col(k - 1)) : Eigen::VectorXd::Zero(s.problem.dof());
+    const Eigen::VectorXd u_prev =
+        k > 0 ? Eigen::VectorXd(log.u_radps.col(k - 1)) : Eigen::VectorXd::Zero(s.problem.dof());
     const Eigen::VectorXd theta = log.theta_rad.col(k);
     timer.time([&] { controller->step(theta, log.t_s[k], u_prev, cmd); });
     benchmark::DoNotOptimize(cmd.u.data());
@@ -120,8 +121,10 @@ void sqp_obstacle_step(benchmark::State& state) {
   std::vector<double> fastest_us(static_cast<std::size_t>(log.rows()), std::numeric_limits<double>::infinity());
   int k = 0, infeasible = 0, steps = 0;
   for (auto _ : state) {
-    if (k > 0) u_prev = log.u_radps.col(k - 1);
-    else u_prev.setZero();
+    if (k > 0)
+      u_prev = log.u_radps.col(k - 1);
+    else
+      u_prev.setZero();
     theta = log.theta_rad.col(k);
     const auto start = std::chrono::steady_clock::now();
     timer.time([&] { controller->step(theta, log.t_s[k], u_prev, cmd); });

@@ -1,11 +1,11 @@
 // One step of the SQP (control/sqp_control.hpp) at horizons N = 1, 5, 10, 20 on the thesis 4.5 problem (Baxter, b = 4,
 // alpha = 0.9, T = 0.05 s) with the trust box epsilon = 0.1 rad/s and smoothing weight 0.01 (examples/
-// horizon_scleronomic.yaml), at N = 5, 10, 20 and tolerances 1e-10 (default) and 1e-6, beside the one-step SQP of eq 3.83 at the same epsilon. Each
-// benchmark cycles through the 400 states of a real 20 s closed loop of the same controller (ideal plant), so the
-// warm start by shifting sees the states it would see in the loop; per-step median_us / p99_us from StepTimer.
-// The kinematic_* cases cycle the states of the same loop on the example's kinematic plant (10 Hz velocity loop,
-// 10 ms latency, 14-bit encoders): the measured angles are not where the plan put them, so the shifted start
-// misses the equalities by ~1e-4 m and a step takes more SQP iterations.
+// horizon_scleronomic.yaml), at N = 5, 10, 20 and tolerances 1e-10 (default) and 1e-6, beside the one-step SQP of
+// eq 3.83 at the same epsilon. Each benchmark cycles through the 400 states of a real 20 s closed loop of the same
+// controller (ideal plant), so the warm start by shifting sees the states it would see in the loop; per-step median_us
+// / p99_us from StepTimer. The kinematic_* cases cycle the states of the same loop on the example's kinematic plant (10
+// Hz velocity loop, 10 ms latency, 14-bit encoders): the measured angles are not where the plan put them, so the
+// shifted start misses the equalities by ~1e-4 m and a step takes more SQP iterations.
 //   build/bench/horizon_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
@@ -16,7 +16,8 @@
 namespace holotrack::bench {
 namespace {
 
-std::vector<LoopState> loop_states(const task::TrackingProblem& problem, const control::MethodSpec& method, bool kinematic) {
+std::vector<LoopState> loop_states(const task::TrackingProblem& problem, const control::MethodSpec& method,
+                                   bool kinematic) {
   auto recorder = control::make_controller(problem, method);
   return kinematic ? record_horizon_example_plant_states(*recorder, problem, 400)
                    : record_states(*recorder, problem, 400);
@@ -30,21 +31,23 @@ void horizon_step(benchmark::State& state, int horizon, double tolerance, bool k
   time_loop_steps(state, *controller, states, 1 << 18);
 }
 
-BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-10, 1, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e-10, 5, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e-10, 10, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-10, 20, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-6, 1, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e-6, 5, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e-6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_5_tol1e-6, 5, 1e-6, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6, 10, 1e-6, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6, 20, 1e-6, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-8, 10, 1e-8, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e - 10, 1, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e - 10, 5, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e - 10, 10, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e - 10, 20, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e - 6, 1, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e - 6, 5, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e - 6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e - 6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_5_tol1e - 6, 5, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e - 6, 10, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e - 6, 20, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e - 8, 10, 1e-8, true)->Unit(benchmark::kMicrosecond);
 // The starting Hessian mu I of the horizon before the merge (horizon_metric 1e-3), for docs/methods.md's choice.
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6_metric1e-3, 10, 1e-6, true, 1e-3)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6_metric1e-3, 20, 1e-6, true, 1e-3)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e - 6_metric1e-3, 10, 1e-6, true, 1e-3)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e - 6_metric1e-3, 20, 1e-6, true, 1e-3)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace holotrack::bench

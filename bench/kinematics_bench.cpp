@@ -43,7 +43,8 @@ struct Fixture {
     for (int k = 0; k < kConfigurations; ++k) {
       Eigen::VectorXd q(robot.dof());
       for (int i = 0; i < robot.dof(); ++i)
-        q[i] = std::uniform_real_distribution<double>(robot.limits().position_lower[i], robot.limits().position_upper[i])(rng);
+        q[i] = std::uniform_real_distribution<double>(robot.limits().position_lower[i],
+                                                      robot.limits().position_upper[i])(rng);
       configurations.push_back(q);
     }
   }
@@ -168,8 +169,12 @@ void BM_FkJacobian_kdl(benchmark::State& state) {
 }
 #endif
 
-#define HOLOTRACK_KIN_BENCH(fn) \
-  BENCHMARK(fn)->Repetitions(20)->ReportAggregatesOnly(true)->ComputeStatistics("p99", p99)->Unit(benchmark::kNanosecond)
+#define HOLOTRACK_KIN_BENCH(fn)       \
+  BENCHMARK(fn)                       \
+      ->Repetitions(20)               \
+      ->ReportAggregatesOnly(true)    \
+      ->ComputeStatistics("p99", p99) \
+      ->Unit(benchmark::kNanosecond)
 
 HOLOTRACK_KIN_BENCH(BM_Fk_holotrack);
 HOLOTRACK_KIN_BENCH(BM_FkJacobian_holotrack);
@@ -185,8 +190,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& reports) override {
     for (const auto& r : reports)
-      if (r.run_type == Run::RT_Aggregate && !r.error_occurred)
-      {
+      if (r.run_type == Run::RT_Aggregate && !r.error_occurred) {
         stats[r.run_name.function_name][r.aggregate_name] = r.GetAdjustedRealTime();
         stats[r.run_name.function_name]["cpu_" + r.aggregate_name] = r.GetAdjustedCPUTime();
       }
@@ -216,7 +220,8 @@ int main(int argc, char** argv) {
                 get(name, "cpu_median"), get(name, "cpu_p99"));
   for (const std::string what : {"Fk", "FkJacobian"}) {
     const double ours = get("BM_" + what + "_holotrack", "median"), kdl = get("BM_" + what + "_kdl", "median");
-    const double ours_cpu = get("BM_" + what + "_holotrack", "cpu_median"), kdl_cpu = get("BM_" + what + "_kdl", "cpu_median");
+    const double ours_cpu = get("BM_" + what + "_holotrack", "cpu_median"),
+                 kdl_cpu = get("BM_" + what + "_kdl", "cpu_median");
     if (ours > 0 && kdl > 0)
       std::printf("KDL / holotrack, %-12s median ratio %.1fx (real time), %.1fx (cpu time)\n", what.c_str(), kdl / ours,
                   kdl_cpu / ours_cpu);

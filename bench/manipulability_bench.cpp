@@ -92,8 +92,8 @@ void BM_TipPositionWithGradient(benchmark::State& state) {
   manipulability::ManipulabilityWorkspace ws(3, f.robot.dof());
   Eigen::VectorXd grad(f.robot.dof());
   timed_loop(state, [&](const Eigen::VectorXd& q) {
-    const double w = manipulability::point_manipulability(f.robot, q, kin, f.tip,
-                                                          manipulability::JacobianRows::Position, grad, ws);
+    const double w =
+        manipulability::point_manipulability(f.robot, q, kin, f.tip, manipulability::JacobianRows::Position, grad, ws);
     benchmark::DoNotOptimize(grad.data());
     return w;
   });

@@ -25,7 +25,7 @@ control::SqpSettings settings(Term term) {
   s.alpha = 0.9;
   auto& w = s.objective;
   if (term != Term::Thesis) w.thesis = 0.0;
-  w.failed_joints = {4};                  // right_w0
+  w.failed_joints = {4};                   // right_w0
   w.avoidance_link = "right_lower_elbow";  // F4
   switch (term) {
     case Term::Thesis: break;
@@ -67,8 +67,8 @@ void index_term(benchmark::State& state, Term term) {
   }
 }
 
-#define HOLOTRACK_OBJECTIVE(name, term)                                                              \
-  BENCHMARK_CAPTURE(objective_step, name, term)->Unit(benchmark::kMicrosecond);                      \
+#define HOLOTRACK_OBJECTIVE(name, term)                                         \
+  BENCHMARK_CAPTURE(objective_step, name, term)->Unit(benchmark::kMicrosecond); \
   BENCHMARK_CAPTURE(index_term, name, term)->Unit(benchmark::kNanosecond)
 
 BENCHMARK_CAPTURE(objective_step, thesis_eq_3_83, Term::Thesis)->Unit(benchmark::kMicrosecond);

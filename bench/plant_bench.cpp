@@ -16,8 +16,9 @@ namespace {
 using namespace holotrack;
 
 const model::Robot& baxter() {
-  static const model::Robot robot = model::load_urdf(
-      std::string(HOLOTRACK_SOURCE_DIR) + "/models/baxter/baxter_right_arm_thesis.urdf", {"base", "thesis_end_effector"});
+  static const model::Robot robot =
+      model::load_urdf(std::string(HOLOTRACK_SOURCE_DIR) + "/models/baxter/baxter_right_arm_thesis.urdf",
+                       {"base", "thesis_end_effector"});
   return robot;
 }
 

@@ -110,7 +110,8 @@ void register_all() {
   for (const char* method : {"kc", "qp", "sqp", "sqp_nlopt"}) {
     for (int n : {7, 14, 28, 56}) {
       for (int m : {1, 2, 3}) {
-        const std::string name = std::string("scaling/") + method + "/n:" + std::to_string(n) + "/m:" + std::to_string(m);
+        const std::string name =
+            std::string("scaling/") + method + "/n:" + std::to_string(n) + "/m:" + std::to_string(m);
         const int passes = std::string(method) == "sqp_nlopt" ? 2 : 10;
         benchmark::RegisterBenchmark(name.c_str(), scaling_step, std::string(method), n, m)
             ->Iterations(passes * kStates)

@@ -81,8 +81,8 @@ void closed_loop(benchmark::State& state, Variant v) {
   solvers::SqpSolver solver(n, nlp.equalities(), ss);
   Eigen::VectorXd theta0(n), theta(n), u = Eigen::VectorXd::Zero(n), lower(n), upper(n);
   Eigen::VectorXd history[3] = {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
-  theta0 << std::numbers::pi / 6, -std::numbers::pi / 6, std::numbers::pi / 3, std::numbers::pi / 4, -std::numbers::pi / 3,
-      std::numbers::pi / 4, 0.0;  // Table 4.2
+  theta0 << std::numbers::pi / 6, -std::numbers::pi / 6, std::numbers::pi / 3, std::numbers::pi / 4,
+      -std::numbers::pi / 3, std::numbers::pi / 4, 0.0;  // Table 4.2
   theta = theta0;
   StepTimer timer;
   long steps = 0, total_iterations = 0, histogram[11] = {};
@@ -101,7 +101,8 @@ void closed_loop(benchmark::State& state, Variant v) {
     solvers::SqpResult r;
     timer.time([&] {
       nlp.set_step(theta, k * problem.period_s, u, lower, upper);
-      if (v.extrapolate && k >= 3) u = (3.0 * history[0] - 3.0 * history[1] + history[2]).cwiseMax(lower).cwiseMin(upper);
+      if (v.extrapolate && k >= 3)
+        u = (3.0 * history[0] - 3.0 * history[1] + history[2]).cwiseMax(lower).cwiseMin(upper);
       r = solver.solve(recording, lower, upper, u);
       history[2].swap(history[1]);
       history[1].swap(history[0]);
@@ -118,7 +119,8 @@ void closed_loop(benchmark::State& state, Variant v) {
       // The best evaluated point by the solver's rule; the returned command must be it (or as good).
       int arg = 0;
       for (int i = 1; i < recording.count; ++i) {
-        const double vi = std::max(recording.violations[i], v.tolerance), va = std::max(recording.violations[arg], v.tolerance);
+        const double vi = std::max(recording.violations[i], v.tolerance),
+                     va = std::max(recording.violations[arg], v.tolerance);
         if (vi < va || (vi == va && recording.values[i] < recording.values[arg])) arg = i;
       }
       const double v_best = std::max(recording.violations[arg], v.tolerance);
@@ -145,7 +147,9 @@ void closed_loop(benchmark::State& state, Variant v) {
 
 void register_all() {
   auto add = [](const std::string& name, Variant v) {
-    benchmark::RegisterBenchmark(("sqp_loop/" + name).c_str(), closed_loop, v)->Iterations(4 * kSteps)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("sqp_loop/" + name).c_str(), closed_loop, v)
+        ->Iterations(4 * kSteps)
+        ->Unit(benchmark::kMicrosecond);
   };
   for (double tol : {1e-10, 1e-6}) {
     const std::string t = tol < 1e-8 ? "_tol1e-10" : "_tol1e-6";

@@ -39,8 +39,7 @@ const analysis::Study& study(const std::string& method) {
                  "scenario: %s/examples/thesis/scleronomic_experiment.yaml\nmethod: %s\nset: [%s]\nseeds: %d\n"
                  "plant:\n  latency_s: {uniform: [0, 0.02]}\n  position_disturbance_m: {uniform: [0.0025, 0.0075]}\n",
                  HOLOTRACK_SOURCE_DIR, block.c_str(),
-                 method == "kc" ? "task.duration_s=40" : ("methods.sqp_recommended.horizon=" + horizon).c_str(),
-                 kRuns);
+                 method == "kc" ? "task.duration_s=40" : ("methods.sqp_recommended.horizon=" + horizon).c_str(), kRuns);
     std::fclose(f);
   }
   return cache.emplace(method, io::load_study(path)).first->second;
@@ -72,9 +71,15 @@ void BM_StudyRuns(benchmark::State& state, const std::string& method) {
 
 BENCHMARK_CAPTURE(BM_StudyRuns, kc, std::string("kc"))->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StudyRuns, sqp_n1, std::string("sqp_n1"))
-    ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StudyRuns, sqp_n10, std::string("sqp_n10"))
-    ->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 BENCHMARK_MAIN();

@@ -184,33 +184,41 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = holotrack::version();  // the file VERSION
   py::register_exception<Error>(m, "Error", PyExc_ValueError);
 
-  py::class_<PyRobot>(m, "Robot", "A serial chain from URDF (immutable). Points are (link, offset_m in the link frame).")
-      .def_property_readonly("name", [](const PyRobot& r) { return r.robot->name(); }, "the robot's name in its URDF")
-      .def_property_readonly("dof", [](const PyRobot& r) { return r.robot->dof(); },
-                                   "n, the number of joints of the chain")
-      .def_property_readonly("joint_names",
-                             [](const PyRobot& r) {
-                               std::vector<std::string> names;
-                               for (const auto& j : r.robot->joints()) names.push_back(j.name);
-                               return names;
-                             },
-                             "the n joint names, base to tip (the order of q)")
-      .def_property_readonly("link_names",
-                             [](const PyRobot& r) {
-                               std::vector<std::string> names;
-                               for (const auto& l : r.robot->links()) names.push_back(l.link);
-                               return names;
-                             },
-                             "every link of the chain (fixed ones too), base to tip")
-      .def_property_readonly("base_link", [](const PyRobot& r) { return r.robot->base_link(); },
-                                   "the chain's first link (the base frame)")
-      .def_property_readonly("tip_link", [](const PyRobot& r) { return r.robot->tip_link(); }, "the chain's last link")
-      .def_property_readonly("position_lower", [](const PyRobot& r) { return Vector(r.robot->limits().position_lower); },
-                                   "lower joint limits (rad, m for prismatic), n values")
-      .def_property_readonly("position_upper", [](const PyRobot& r) { return Vector(r.robot->limits().position_upper); },
-                                   "upper joint limits (rad, m for prismatic), n values")
-      .def_property_readonly("velocity_max", [](const PyRobot& r) { return Vector(r.robot->limits().velocity_max); },
-                                   "joint velocity limits (rad/s, m/s for prismatic), n values")
+  py::class_<PyRobot>(m, "Robot",
+                      "A serial chain from URDF (immutable). Points are (link, offset_m in the link frame).")
+      .def_property_readonly(
+          "name", [](const PyRobot& r) { return r.robot->name(); }, "the robot's name in its URDF")
+      .def_property_readonly(
+          "dof", [](const PyRobot& r) { return r.robot->dof(); }, "n, the number of joints of the chain")
+      .def_property_readonly(
+          "joint_names",
+          [](const PyRobot& r) {
+            std::vector<std::string> names;
+            for (const auto& j : r.robot->joints()) names.push_back(j.name);
+            return names;
+          },
+          "the n joint names, base to tip (the order of q)")
+      .def_property_readonly(
+          "link_names",
+          [](const PyRobot& r) {
+            std::vector<std::string> names;
+            for (const auto& l : r.robot->links()) names.push_back(l.link);
+            return names;
+          },
+          "every link of the chain (fixed ones too), base to tip")
+      .def_property_readonly(
+          "base_link", [](const PyRobot& r) { return r.robot->base_link(); }, "the chain's first link (the base frame)")
+      .def_property_readonly(
+          "tip_link", [](const PyRobot& r) { return r.robot->tip_link(); }, "the chain's last link")
+      .def_property_readonly(
+          "position_lower", [](const PyRobot& r) { return Vector(r.robot->limits().position_lower); },
+          "lower joint limits (rad, m for prismatic), n values")
+      .def_property_readonly(
+          "position_upper", [](const PyRobot& r) { return Vector(r.robot->limits().position_upper); },
+          "upper joint limits (rad, m for prismatic), n values")
+      .def_property_readonly(
+          "velocity_max", [](const PyRobot& r) { return Vector(r.robot->limits().velocity_max); },
+          "joint velocity limits (rad/s, m/s for prismatic), n values")
       .def("pose", &PyRobot::pose, "4x4 base-frame pose of the point at q (rad)", py::arg("q"), py::arg("link") = "",
            py::arg("offset_m") = Vector::Zero(3))
       .def("position", &PyRobot::position, "base-frame position (m) of the point at q", py::arg("q"),
@@ -235,37 +243,46 @@ PYBIND11_MODULE(_core, m) {
   py::class_<PyController>(m, "Controller", "One method of a scenario: step(theta, t, u_prev) -> (u, info)")
       .def_readonly("label", &PyController::label, "the method block's label")
       .def_readonly("period_s", &PyController::period_s, "T of the method (s): the block's own period_s or the task's")
-      .def_property_readonly("name", [](const PyController& c) { return c.controller->name(); },
-                                   "the controller's kind and settings in one line")
+      .def_property_readonly(
+          "name", [](const PyController& c) { return c.controller->name(); },
+          "the controller's kind and settings in one line")
       .def("step", &PyController::step,
            "u (rad/s) for the measured theta (rad) at t (s), u_prev the command of the last period; info has the "
            "status, iterations, residuals and the solve time",
            py::arg("theta"), py::arg("t_s"), py::arg("u_prev"))
-      .def("reset", [](PyController& c) { c.controller->reset(); }, "forget warm-start state");
+      .def(
+          "reset", [](PyController& c) { c.controller->reset(); }, "forget warm-start state");
 
   py::class_<PyScenario>(m, "Scenario", "A scenario file, loaded and validated (docs/scenario.md)")
-      .def_property_readonly("name", [](const PyScenario& s) { return s.scenario->name; }, "the scenario's name")
-      .def_property_readonly("source", [](const PyScenario& s) { return s.scenario->source; },
-                                   "the file it was loaded from")
-      .def_property_readonly("robot", [](const PyScenario& s) { return PyRobot{s.scenario->problem.robot}; },
-                                   "the scenario's Robot (its model.urdf chain)")
-      .def_property_readonly("start_q", [](const PyScenario& s) { return Vector(s.scenario->start_q); },
-                                   "theta(0), the start configuration (rad)")
-      .def_property_readonly("period_s", [](const PyScenario& s) { return s.scenario->problem.period_s; },
-                                   "T, the control period of task.period_s (s)")
-      .def_property_readonly("duration_s", [](const PyScenario& s) { return s.scenario->duration_s; },
-                                   "the run's duration (s)")
-      .def_property_readonly("plant", [](const PyScenario& s) { return std::string(io::to_string(s.scenario->plant.kind)); },
-                                   "plant.type: ideal, kinematic or mujoco")
-      .def_property_readonly("tip_link", [](const PyScenario& s) { return s.scenario->problem.robot->tip_link(); },
-                                   "the link of the end-effector point")
-      .def_property_readonly("methods",
-                             [](const PyScenario& s) {
-                               std::vector<std::string> labels;
-                               for (const auto& mth : s.scenario->methods) labels.push_back(mth.label);
-                               return labels;
-                             },
-                             "the labels of the method blocks, in file order")
+      .def_property_readonly(
+          "name", [](const PyScenario& s) { return s.scenario->name; }, "the scenario's name")
+      .def_property_readonly(
+          "source", [](const PyScenario& s) { return s.scenario->source; }, "the file it was loaded from")
+      .def_property_readonly(
+          "robot", [](const PyScenario& s) { return PyRobot{s.scenario->problem.robot}; },
+          "the scenario's Robot (its model.urdf chain)")
+      .def_property_readonly(
+          "start_q", [](const PyScenario& s) { return Vector(s.scenario->start_q); },
+          "theta(0), the start configuration (rad)")
+      .def_property_readonly(
+          "period_s", [](const PyScenario& s) { return s.scenario->problem.period_s; },
+          "T, the control period of task.period_s (s)")
+      .def_property_readonly(
+          "duration_s", [](const PyScenario& s) { return s.scenario->duration_s; }, "the run's duration (s)")
+      .def_property_readonly(
+          "plant", [](const PyScenario& s) { return std::string(io::to_string(s.scenario->plant.kind)); },
+          "plant.type: ideal, kinematic or mujoco")
+      .def_property_readonly(
+          "tip_link", [](const PyScenario& s) { return s.scenario->problem.robot->tip_link(); },
+          "the link of the end-effector point")
+      .def_property_readonly(
+          "methods",
+          [](const PyScenario& s) {
+            std::vector<std::string> labels;
+            for (const auto& mth : s.scenario->methods) labels.push_back(mth.label);
+            return labels;
+          },
+          "the labels of the method blocks, in file order")
       .def(
           "desired",
           [](const PyScenario& s, double t) {
@@ -356,13 +373,23 @@ PYBIND11_MODULE(_core, m) {
             }
             const auto n = static_cast<Eigen::Index>(results.size());
             Vector first(n), second(n), W_b(n), W_r(n), error(n), error_no_offset(n);
-            Eigen::Matrix<bool, Eigen::Dynamic, 1> feasible(n), pareto = Eigen::Matrix<bool, Eigen::Dynamic, 1>::Zero(n);
+            Eigen::Matrix<bool, Eigen::Dynamic, 1> feasible(n),
+                pareto = Eigen::Matrix<bool, Eigen::Dynamic, 1>::Zero(n);
             for (Eigen::Index i = 0; i < n; ++i) {
               const auto& r = results[static_cast<std::size_t>(i)];
               switch (r.method.kind) {
-                case control::MethodKind::Sqp: first[i] = r.method.sqp.alpha; second[i] = 0.0; break;
-                case control::MethodKind::Kc: first[i] = r.method.kc.k_b; second[i] = r.method.kc.k_r; break;
-                case control::MethodKind::Qp: first[i] = r.method.qp.alpha_b; second[i] = r.method.qp.alpha_r; break;
+                case control::MethodKind::Sqp:
+                  first[i] = r.method.sqp.alpha;
+                  second[i] = 0.0;
+                  break;
+                case control::MethodKind::Kc:
+                  first[i] = r.method.kc.k_b;
+                  second[i] = r.method.kc.k_r;
+                  break;
+                case control::MethodKind::Qp:
+                  first[i] = r.method.qp.alpha_b;
+                  second[i] = r.method.qp.alpha_r;
+                  break;
               }
               W_b[i] = r.metrics.W_b;
               W_r[i] = r.metrics.W_r;
@@ -421,9 +448,8 @@ PYBIND11_MODULE(_core, m) {
       [](const std::string& path, const std::string& dir) { return io::completed_chunks(io::load_study(path), dir); },
       "for each chunk, whether DIR/chunks holds it complete for this study", py::arg("path"), py::arg("dir"));
   m.def(
-      "study_write_chunk", [](const std::string& dir, std::size_t chunk, const std::string& text) {
-        io::write_chunk(dir, chunk, text);
-      },
+      "study_write_chunk",
+      [](const std::string& dir, std::size_t chunk, const std::string& text) { io::write_chunk(dir, chunk, text); },
       "write chunk k's text to DIR/chunks/chunk_<k>.csv atomically", py::arg("dir"), py::arg("chunk"), py::arg("text"));
   m.def(
       "study_assemble",

@@ -1,6 +1,7 @@
 #pragma once
 // How a holotrack command ends: results on stdout; problems as one line "holotrack: ..." on stderr and an
-// exit code (docs/scenario.md, "The command line"). Subcommand callbacks only throw; run() turns what they throw into the line and code.
+// exit code (docs/scenario.md, "The command line"). Subcommand callbacks only throw; run() turns what they throw into
+// the line and code.
 #include <CLI/CLI.hpp>
 #include <string>
 

@@ -61,8 +61,9 @@ void print_table(const io::Scenario& s, const nlohmann::json& r) {
     std::cout << "constraint       none\n";
   } else {
     const auto& c = r["constraint_point_m"];
-    std::cout << "constraint       " << r["constraint"].get<std::string>() << " at " << fixed(1e3 * c[0].get<double>(), 2)
-              << "  " << fixed(1e3 * c[1].get<double>(), 2) << "  " << fixed(1e3 * c[2].get<double>(), 2) << " mm\n"
+    std::cout << "constraint       " << r["constraint"].get<std::string>() << " at "
+              << fixed(1e3 * c[0].get<double>(), 2) << "  " << fixed(1e3 * c[1].get<double>(), 2) << "  "
+              << fixed(1e3 * c[2].get<double>(), 2) << " mm\n"
               << "w_b              " << r["w_b"].get<double>() << "\n"
               << "w_r              " << r["w_r"].get<double>() << "\n";
   }
@@ -127,7 +128,8 @@ nlohmann::json kinematics_report(const io::Scenario& s, const Eigen::VectorXd& q
   r["q_rad"] = to_json(q);
   r["tip_link"] = robot.tip_link();
   r["tip_position_m"] = to_json(kinematics::point_position_m(ws, s.problem.tip));
-  r["tip_rpy_rad"] = to_json(kinematics::rpy_from_rotation(kinematics::point_rotation(ws, s.problem.tip)));  // eqs 2.15-2.17
+  r["tip_rpy_rad"] =
+      to_json(kinematics::rpy_from_rotation(kinematics::point_rotation(ws, s.problem.tip)));  // eqs 2.15-2.17
   r["jacobian"] = nlohmann::json::array();
   for (int row = 0; row < 6; ++row) r["jacobian"].push_back(to_json(J.row(row).transpose()));
   r["w"] = w;
@@ -151,15 +153,19 @@ nlohmann::json kinematics_report(const io::Scenario& s, const Eigen::VectorXd& q
 
 void add_kin_command(CLI::App& app) {
   auto options = std::make_shared<KinOptions>();
-  CLI::App* kin = app.add_subcommand("kin", "Kinematics of one configuration: tip pose, Jacobian, manipulability indexes");
-  kin->add_option("scenario", options->scenario, "scenario file (docs/scenario.md)")->required()->type_name("SCENARIO.yaml");
+  CLI::App* kin =
+      app.add_subcommand("kin", "Kinematics of one configuration: tip pose, Jacobian, manipulability indexes");
+  kin->add_option("scenario", options->scenario, "scenario file (docs/scenario.md)")
+      ->required()
+      ->type_name("SCENARIO.yaml");
   kin->add_option("--q", options->q,
                   "joint values q1,...,qn in rad (m for prismatic joints); numbers or expressions such as -pi/6; "
                   "default: the scenario's start. Write --q=-0.5,... when the first value is negative")
       ->delimiter(',')
       ->allow_extra_args(false)  // one comma-separated word, so that a positional may follow
       ->type_name("Q1,...,QN");
-  kin->add_option("--set", options->sets, "override a scenario key before loading, e.g. --set model.tool_offset_m=[0,0,0.1]")
+  kin->add_option("--set", options->sets,
+                  "override a scenario key before loading, e.g. --set model.tool_offset_m=[0,0,0.1]")
       ->allow_extra_args(false)  // one override per --set; repeat --set for more
       ->type_name("KEY=VALUE");
   kin->add_flag("--json", options->json, "print one JSON object instead of the table");

@@ -6,7 +6,6 @@
 #include "holotrack/version.hpp"
 #include "interrupt.hpp"
 
-
 int main(int argc, char** argv) {
   CLI::App app{"Real-time trajectory tracking of redundant robot arms under holonomic constraints.", "holotrack"};
   app.set_version_flag("--version", std::string("holotrack ") + holotrack::version());  // the file VERSION

@@ -77,7 +77,8 @@ void run_map(const MapOptions& o) {
   for (const auto& w : s.warnings) warn(s.source + ": " + w);
   const auto& robot = *s.problem.robot;
   const Axis x = parse_axis(o.x, robot, "--x"), y = parse_axis(o.y, robot, "--y");
-  if (x.joint == y.joint) throw Error({"", 0, "--y"}, "expected a joint other than --x's, got joint " + std::to_string(y.joint + 1));
+  if (x.joint == y.joint)
+    throw Error({"", 0, "--y"}, "expected a joint other than --x's, got joint " + std::to_string(y.joint + 1));
   Eigen::VectorXd q = o.q.empty() ? s.start_q : parse_joint_values(o.q, robot);
   const int n = robot.dof(), N = o.steps;
   kinematics::Workspace ws(robot);
@@ -85,9 +86,10 @@ void run_map(const MapOptions& o) {
   manipulability::GramVolume tip_volume(3, n);
   std::unique_ptr<manipulability::ConstrainedJacobian> constrained;
   if (!s.problem.constraints.empty())
-    constrained = std::make_unique<manipulability::ConstrainedJacobian>(robot, s.problem.tip, s.problem.constraints.front(),
-                                                                          s.problem.position_only);
-  const std::string xs = "theta_" + std::to_string(x.joint + 1) + "_rad", ys = "theta_" + std::to_string(y.joint + 1) + "_rad";
+    constrained = std::make_unique<manipulability::ConstrainedJacobian>(
+        robot, s.problem.tip, s.problem.constraints.front(), s.problem.position_only);
+  const std::string xs = "theta_" + std::to_string(x.joint + 1) + "_rad",
+                    ys = "theta_" + std::to_string(y.joint + 1) + "_rad";
   std::string text = xs + "," + ys + ",w" + (constrained ? ",w_b,w_r" : "") + "\n";
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) {
@@ -102,10 +104,12 @@ void run_map(const MapOptions& o) {
       }
       text += "\n";
     }
-  const std::filesystem::path dir = o.out.empty() ? std::filesystem::path("out") / (s.name + "_map") : std::filesystem::path(o.out);
+  const std::filesystem::path dir =
+      o.out.empty() ? std::filesystem::path("out") / (s.name + "_map") : std::filesystem::path(o.out);
   io::write_file_atomically((dir / "map.csv").string(), text);
-  std::printf("map of %s over joints %d (%g to %g rad) and %d (%g to %g rad), %d x %d points\nwrote %s\n", s.name.c_str(),
-              x.joint + 1, x.lo, x.hi, y.joint + 1, y.lo, y.hi, N, N, (dir / "map.csv").string().c_str());
+  std::printf("map of %s over joints %d (%g to %g rad) and %d (%g to %g rad), %d x %d points\nwrote %s\n",
+              s.name.c_str(), x.joint + 1, x.lo, x.hi, y.joint + 1, y.lo, y.hi, N, N,
+              (dir / "map.csv").string().c_str());
   if (!o.no_report) report_after_command(dir.string());
 }
 
@@ -120,7 +124,9 @@ void add_map_command(CLI::App& app) {
       ->required()
       ->type_name("J[:LO:HI]");
   map->add_option("--y", o->y, "the second joint, the same way")->required()->type_name("J[:LO:HI]");
-  map->add_option("--steps", o->steps, "grid points per joint (default 121)")->check(CLI::Range(2, 2001))->type_name("N");
+  map->add_option("--steps", o->steps, "grid points per joint (default 121)")
+      ->check(CLI::Range(2, 2001))
+      ->type_name("N");
   map->add_option("--q", o->q, "the other joints (default: the scenario's start), q1,...,qn in rad")
       ->delimiter(',')
       ->type_name("Q");

@@ -148,8 +148,9 @@ ReportResult write_view_page(const std::string& dir) { return run_script(dir, {"
 
 void report_after_command(const std::string& dir) {
   const ReportResult r = write_report(dir);
-  if (!r.written) warn("no report.html written: " + r.problem + " (the run's files are complete; `holotrack report " +
-                       dir + "` draws it later)");
+  if (!r.written)
+    warn("no report.html written: " + r.problem + " (the run's files are complete; `holotrack report " + dir +
+         "` draws it later)");
 }
 
 void add_report_command(CLI::App& app) {

@@ -1,4 +1,5 @@
-// `holotrack run SCENARIO.yaml [--method M]... [--plant ideal|kinematic|mujoco] [--alpha A] [--epsilon E] [--tolerance TOL]
+// `holotrack run SCENARIO.yaml [--method M]... [--plant ideal|kinematic|mujoco] [--alpha A] [--epsilon E] [--tolerance
+// TOL]
 //  [--set key=value]... [--out DIR]`: closed-loop runs of a scenario's methods; writes DIR/<label>/log.csv,
 // DIR/<label>/frames.json and DIR/summary.json (docs/outputs.md), prints one line per method, then draws
 // DIR/report.html (report_command.hpp).
@@ -156,7 +157,8 @@ void check_log_fits(const io::Scenario& s, const std::vector<std::size_t>& selec
   if (needed > available)
     throw Error(where, "expected a run whose logs fit the free space of " + dir + ": " + duration + " needs up to " +
                            std::to_string(needed) + " bytes of log.csv and solve times (" +
-                           std::to_string(selected.size()) + " method(s)), the disk has " + std::to_string(available) + " bytes free");
+                           std::to_string(selected.size()) + " method(s)), the disk has " + std::to_string(available) +
+                           " bytes free");
 }
 
 void run_command(const RunOptions& o) {
@@ -207,8 +209,8 @@ void run_command(const RunOptions& o) {
     sim::LogSinks sinks({&csv, &metrics});
     const int rows = [&] {
       TerminalProgress progress(method.label);
-      return sim::run(s, method, factory, sinks, [&](int done, int total) { progress(done, total); },
-                      interrupt_flag());
+      return sim::run(
+          s, method, factory, sinks, [&](int done, int total) { progress(done, total); }, interrupt_flag());
     }();
     const sim::LogHeader& header = metrics.header();
     write_frames_json(s, method.label, (method_dir / "log.csv").string(), (method_dir / "frames.json").string());

@@ -27,16 +27,18 @@ json arrays(std::size_t count) { return json(std::vector<json>(count, json::arra
 
 json obstacle_json(const task::Obstacle& obstacle) {
   json out{{"name", obstacle.name}};
-  std::visit([&](const auto& s) {
-    using S = std::decay_t<decltype(s)>;
-    if constexpr (std::is_same_v<S, geometry::Sphere>) {
-      out.update({{"shape", "sphere"}, {"center_m", point(s.center_m)}, {"radius_m", s.radius_m}});
-    } else if constexpr (std::is_same_v<S, geometry::Capsule>) {
-      out.update({{"shape", "capsule"}, {"a_m", point(s.a_m)}, {"b_m", point(s.b_m)}, {"radius_m", s.radius_m}});
-    } else {
-      out.update({{"shape", "plane"}, {"normal", point(s.normal)}, {"offset_m", s.offset_m}});
-    }
-  }, obstacle.shape);
+  std::visit(
+      [&](const auto& s) {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, geometry::Sphere>) {
+          out.update({{"shape", "sphere"}, {"center_m", point(s.center_m)}, {"radius_m", s.radius_m}});
+        } else if constexpr (std::is_same_v<S, geometry::Capsule>) {
+          out.update({{"shape", "capsule"}, {"a_m", point(s.a_m)}, {"b_m", point(s.b_m)}, {"radius_m", s.radius_m}});
+        } else {
+          out.update({{"shape", "plane"}, {"normal", point(s.normal)}, {"offset_m", s.offset_m}});
+        }
+      },
+      obstacle.shape);
   return out;
 }
 
@@ -109,15 +111,17 @@ void SceneSampler::add(double t_s, int row, const Eigen::Ref<const Eigen::Vector
 }
 
 nlohmann::json SceneSampler::document(const std::string& label, int stride) const {
-  json doc{{"label", label}, {"frames", problem_.dof() + 1}, {"stride", stride}, {"row", rows_}, {"t_s", t_},
-           {"joints_m", joints_}, {"tip_m", tip_}, {"tip_ellipsoid_m", ellipsoid_}};
+  json doc{{"label", label}, {"frames", problem_.dof() + 1}, {"stride", stride}, {"row", rows_},
+           {"t_s", t_},      {"joints_m", joints_},          {"tip_m", tip_},    {"tip_ellipsoid_m", ellipsoid_}};
   json constraints = json::array();
   for (std::size_t c = 0; c < problem_.constraints.size(); ++c) {
     const task::HolonomicConstraint& constraint = problem_.constraints[c];
     json kinds = json::array();
     for (int r = 0; r < constraint.rows(); ++r)
       kinds.push_back(displacement_row(constraint.D, r) ? "displacement" : "rotation");
-    constraints.push_back({{"name", constraint.name}, {"rows", kinds}, {"point_m", constraint_points_[c]},
+    constraints.push_back({{"name", constraint.name},
+                           {"rows", kinds},
+                           {"point_m", constraint_points_[c]},
                            {"direction", constraint_directions_[c]}});
   }
   doc["constraints"] = std::move(constraints);
@@ -130,8 +134,8 @@ nlohmann::json SceneSampler::document(const std::string& label, int stride) cons
   json bodies = json::array();
   for (std::size_t b = 0; b < problem_.obstacles.bodies.size(); ++b) {
     const task::BodyCapsule& body = problem_.obstacles.bodies[b];
-    bodies.push_back({{"name", body.name}, {"radius_m", body.radius_m}, {"from_m", body_from_[b]},
-                      {"to_m", body_to_[b]}});
+    bodies.push_back(
+        {{"name", body.name}, {"radius_m", body.radius_m}, {"from_m", body_from_[b]}, {"to_m", body_to_[b]}});
   }
   doc["bodies"] = std::move(bodies);
   json obstacles = json::array();

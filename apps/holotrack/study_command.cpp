@@ -107,13 +107,16 @@ void run_on_scheduler(const StudyOptions& o, const std::string& dir) {
       std::string(HOLOTRACK_STUDY_PYTHONPATH) + (path != nullptr && *path != '\0' ? ":" + std::string(path) : "");
   ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
   if (spawn_and_wait({python, "-m", "holotrack.study", o.study, "--out", dir, "--scheduler", o.scheduler}) != 0)
-    throw Error({"", 0, "--scheduler"}, "the Dask client (" + python + " -m holotrack.study) failed; chunks it "
-                                        "finished are kept in " + dir + "/chunks (rerun with --resume)");
+    throw Error({"", 0, "--scheduler"}, "the Dask client (" + python +
+                                            " -m holotrack.study) failed; chunks it "
+                                            "finished are kept in " +
+                                            dir + "/chunks (rerun with --resume)");
 #else
   (void)o;
   (void)dir;
-  throw Error({"", 0, "--scheduler"}, "expected a build with the Python module (HOLOTRACK_BUILD_PYTHON=ON), got one "
-                                      "without it");
+  throw Error({"", 0, "--scheduler"},
+              "expected a build with the Python module (HOLOTRACK_BUILD_PYTHON=ON), got one "
+              "without it");
 #endif
 }
 
@@ -124,8 +127,8 @@ void print_summary(const std::vector<io::PointSummary>& summary) {
     char wb[64], wr[64];
     std::snprintf(wb, sizeof wb, "%.5f [%.5f, %.5f]", s.stats[0].mean, s.stats[0].lo, s.stats[0].hi);
     std::snprintf(wr, sizeof wr, "%.3f [%.3f, %.3f]", s.stats[1].mean, s.stats[1].lo, s.stats[1].hi);
-    std::printf("%-10s %6g %26s %26s %8.2f %8.2f %7s %9.3f\n", s.variant.c_str(), s.alpha, wb, wr,
-                s.p_feasible_strict, s.p_feasible_thesis, s.pareto ? "yes" : "", s.stability);
+    std::printf("%-10s %6g %26s %26s %8.2f %8.2f %7s %9.3f\n", s.variant.c_str(), s.alpha, wb, wr, s.p_feasible_strict,
+                s.p_feasible_thesis, s.pareto ? "yes" : "", s.stability);
   }
 }
 
@@ -142,8 +145,8 @@ void study_command(const StudyOptions& o) {
     if (interrupted()) {
       std::size_t done = 0;
       for (const bool d : io::completed_chunks(study, dir)) done += d ? 1 : 0;
-      std::printf("partial: %zu of %zu chunks in %s/chunks; holotrack study --resume continues\n", done,
-                  study.chunks(), dir.c_str());
+      std::printf("partial: %zu of %zu chunks in %s/chunks; holotrack study --resume continues\n", done, study.chunks(),
+                  dir.c_str());
       exit_if_interrupted();
     }
   } else {
@@ -168,8 +171,9 @@ void add_study_command(CLI::App& app) {
   study->add_option("--jobs", o->jobs, "local worker threads (default: the hardware's); results do not depend on it")
       ->check(CLI::PositiveNumber)
       ->type_name("N");
-  study->add_option("--scheduler", o->scheduler,
-                    "run the chunks on the Dask cluster at this address (tcp://host:port) through the Python package")
+  study
+      ->add_option("--scheduler", o->scheduler,
+                   "run the chunks on the Dask cluster at this address (tcp://host:port) through the Python package")
       ->type_name("ADDRESS");
   study->add_flag("--no-report", o->no_report, "do not draw DIR/report.html (scripts/report/study_report.py DIR)");
   study->add_flag("--resume", o->resume, "keep the complete chunks of DIR/chunks and run only the others");

@@ -71,15 +71,11 @@ std::vector<control::MethodSpec> block_jobs(const control::MethodSpec& block, co
   // The weights come from the command line: validate them as the scenario's own values are.
   for (const auto& job : jobs) {
     switch (job.kind) {
-      case control::MethodKind::Sqp:
-        job.sqp.validate(source, "methods." + job.label);
-        break;
+      case control::MethodKind::Sqp: job.sqp.validate(source, "methods." + job.label); break;
       case control::MethodKind::Kc:
         job.kc.validate(static_cast<int>(job.kc.kp_per_s.size()), source, "methods." + job.label);
         break;
-      case control::MethodKind::Qp:
-        job.qp.validate(source, "methods." + job.label);
-        break;
+      case control::MethodKind::Qp: job.qp.validate(source, "methods." + job.label); break;
     }
   }
   return jobs;
@@ -88,12 +84,8 @@ std::vector<control::MethodSpec> block_jobs(const control::MethodSpec& block, co
 std::string weights(const control::MethodSpec& m) {
   char buffer[96];
   switch (m.kind) {
-    case control::MethodKind::Sqp:
-      std::snprintf(buffer, sizeof buffer, "alpha=%g", m.sqp.alpha);
-      break;
-    case control::MethodKind::Kc:
-      std::snprintf(buffer, sizeof buffer, "k_b=%g k_r=%g", m.kc.k_b, m.kc.k_r);
-      break;
+    case control::MethodKind::Sqp: std::snprintf(buffer, sizeof buffer, "alpha=%g", m.sqp.alpha); break;
+    case control::MethodKind::Kc: std::snprintf(buffer, sizeof buffer, "k_b=%g k_r=%g", m.kc.k_b, m.kc.k_r); break;
     case control::MethodKind::Qp:
       std::snprintf(buffer, sizeof buffer, "alpha_b=%g alpha_r=%g", m.qp.alpha_b, m.qp.alpha_r);
       break;
@@ -113,10 +105,10 @@ analysis::FeasibilityRule feasibility_rule(const SweepOptions& o, const io::Scen
   rule.window_start_s = o.feasible_start_s;
   rule.window_end_s = o.feasible_end_s;
   if (rule.kind == analysis::FeasibilityKind::Thesis && !(o.feasible_start_s + o.feasible_end_s < s.duration_s))
-    throw Error({"", 0, "--feasible-start-s"},
-                "expected a window [start, duration - end] that holds part of the " + std::to_string(s.duration_s) +
-                    " s run, got start " + std::to_string(o.feasible_start_s) + " s and end " +
-                    std::to_string(o.feasible_end_s) + " s");
+    throw Error({"", 0, "--feasible-start-s"}, "expected a window [start, duration - end] that holds part of the " +
+                                                   std::to_string(s.duration_s) + " s run, got start " +
+                                                   std::to_string(o.feasible_start_s) + " s and end " +
+                                                   std::to_string(o.feasible_end_s) + " s");
   return rule;
 }
 
@@ -124,13 +116,15 @@ analysis::FeasibilityRule feasibility_rule(const SweepOptions& o, const io::Scen
 std::string rule_text(const analysis::FeasibilityRule& rule) {
   char buffer[200];
   if (rule.kind == analysis::FeasibilityKind::Thesis)
-    std::snprintf(buffer, sizeof buffer, "thesis: from %g s to %g s before the end, max|e + d| <= %g mm, max|vc - vd| <= %g on the arm",
+    std::snprintf(buffer, sizeof buffer,
+                  "thesis: from %g s to %g s before the end, max|e + d| <= %g mm, max|vc - vd| <= %g on the arm",
                   rule.window_start_s, rule.window_end_s, 1e3 * rule.max_abs_error_m, rule.max_abs_vc_error);
   else if (std::isfinite(rule.max_abs_vc_error))
     std::snprintf(buffer, sizeof buffer, "strict: no infeasible/fallback step, max|e + d| <= %g mm, max|vc-vd| <= %g",
                   1e3 * rule.max_abs_error_m, rule.max_abs_vc_error);
   else
-    std::snprintf(buffer, sizeof buffer, "strict: no infeasible/fallback step, max|e + d| <= %g mm", 1e3 * rule.max_abs_error_m);
+    std::snprintf(buffer, sizeof buffer, "strict: no infeasible/fallback step, max|e + d| <= %g mm",
+                  1e3 * rule.max_abs_error_m);
   return buffer;
 }
 
@@ -171,7 +165,8 @@ void sweep_command(const SweepOptions& o) {
   };
   const std::filesystem::path dir =
       o.out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(o.out);
-  const SweepOutcome outcome = run_resumable_sweep(s, jobs, threads, rule, progress, {o.scenario, overrides, dir, o.resume});
+  const SweepOutcome outcome =
+      run_resumable_sweep(s, jobs, threads, rule, progress, {o.scenario, overrides, dir, o.resume});
   const auto& results = outcome.results;
   if (shown) std::cerr << "\r\033[K" << std::flush;
 
@@ -198,7 +193,8 @@ void sweep_command(const SweepOptions& o) {
     int in_front = 0;
     for (const std::size_t i : front) in_front += results[i].method.label == label ? 1 : 0;
     std::string rejected;
-    for (const auto& [test, n] : counts.rejected) rejected += (rejected.empty() ? " (rejected: " : ", ") + test + " " + std::to_string(n);
+    for (const auto& [test, n] : counts.rejected)
+      rejected += (rejected.empty() ? " (rejected: " : ", ") + test + " " + std::to_string(n);
     if (!rejected.empty()) rejected += ")";
     std::printf("%s: %d runs, %d feasible%s, %d in the Pareto set\n", label.c_str(), counts.runs, counts.feasible,
                 rejected.c_str(), in_front);

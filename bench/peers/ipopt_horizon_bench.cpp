@@ -86,7 +86,10 @@ void own_sqp(benchmark::State& state) {
     const bool first = k % states.size() == 0;
     nlp.set_step(s.theta, s.t_s, s.u_prev, lower, upper);
     start_from_plan(first, s, n, x);
-    if (first) solver.reset_hessian(); else solver.shift_hessian(n);
+    if (first)
+      solver.reset_hessian();
+    else
+      solver.shift_hessian(n);
     x = x.cwiseMax(lower).cwiseMin(upper);
     solvers::SqpResult r;
     timer.time([&] { r = solver.solve(nlp, lower, upper, x); });

@@ -90,13 +90,17 @@ bool IpoptProgram::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* 
   // Without a previous solve's multipliers every one starts at 0 (setZero on the maps: no temporaries).
   if (init_z) {
     Eigen::Map<Eigen::VectorXd> lower(z_L, n_), upper(z_U, n_);
-    if (have_multipliers_) lower = z_lower_, upper = z_upper_;
-    else lower.setZero(), upper.setZero();
+    if (have_multipliers_)
+      lower = z_lower_, upper = z_upper_;
+    else
+      lower.setZero(), upper.setZero();
   }
   if (init_lambda) {
     Eigen::Map<Eigen::VectorXd> out(lambda, lambda_.size());
-    if (have_multipliers_) out = lambda_;
-    else out.setZero();
+    if (have_multipliers_)
+      out = lambda_;
+    else
+      out.setZero();
   }
   return true;
 }

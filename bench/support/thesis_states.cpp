@@ -11,8 +11,9 @@ namespace holotrack::bench {
 task::TrackingProblem thesis_4_5_problem(double period_s) {
   using std::numbers::pi;
   task::TrackingProblem p;
-  p.robot = std::make_shared<const model::Robot>(model::load_urdf(
-      std::string(HOLOTRACK_SOURCE_DIR) + "/models/baxter/baxter_right_arm_thesis.urdf", {"base", "thesis_end_effector"}));
+  p.robot = std::make_shared<const model::Robot>(
+      model::load_urdf(std::string(HOLOTRACK_SOURCE_DIR) + "/models/baxter/baxter_right_arm_thesis.urdf",
+                       {"base", "thesis_end_effector"}));
   p.tip = p.robot->point_on_link("tip", "thesis_end_effector", Eigen::Vector3d::Zero());
   p.period_s = period_s;
   p.constraint_feedback_per_s = 0.0;  // the thesis' law (eqs 3.8, 3.28b, 3.84b): no constraint feedback

@@ -22,7 +22,7 @@ namespace {
 struct LoopResult {
   int steps = 0;
   std::array<int, holotrack::control::step_status_count> status_counts{};
-  double max_abs_error_m = 0.0;      // max over samples and axes of |p_d(t_k) - p(theta_k)|
+  double max_abs_error_m = 0.0;  // max over samples and axes of |p_d(t_k) - p(theta_k)|
   double max_abs_command_radps = 0.0;
 };
 
@@ -68,8 +68,7 @@ int main(int argc, char** argv) {
   try {
     const io::Scenario scenario = io::load_scenario(argv[1]);
     const std::vector<std::string> wanted(argv + 2, argv + argc);
-    std::printf("holotrack %s, %s: %d joints\n", holotrack::version(), scenario.name.c_str(),
-                scenario.problem.dof());
+    std::printf("holotrack %s, %s: %d joints\n", holotrack::version(), scenario.name.c_str(), scenario.problem.dof());
     for (const control::MethodSpec& method : scenario.methods) {
       if (!wanted.empty() && std::find(wanted.begin(), wanted.end(), method.label) == wanted.end()) continue;
       const LoopResult r = run_loop(scenario, method);

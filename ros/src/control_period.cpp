@@ -21,7 +21,8 @@ ControlPeriod::ControlPeriod(const task::TrackingProblem& problem, control::Cont
       pd_dot_(Eigen::Vector3d::Zero()),
       tip_error_m_(Eigen::Vector3d::Zero()) {
   if (!(watchdog_periods >= 1.0) || !std::isfinite(watchdog_periods))
-    throw Error({"", 0, "watchdog_periods"}, "expected a number of periods >= 1, got " + std::to_string(watchdog_periods));
+    throw Error({"", 0, "watchdog_periods"},
+                "expected a number of periods >= 1, got " + std::to_string(watchdog_periods));
 }
 
 void ControlPeriod::reset() noexcept {

@@ -26,7 +26,8 @@ ControllerNode::ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   start_tolerance_rad_ = private_nh.param("start_tolerance_rad", start_tolerance_rad_);
   baxter_ = private_nh.param("baxter", baxter_);
   const int min_subscribers = private_nh.param("min_subscribers", 1);
-  if (min_subscribers < 0) throw Error({"", 0, "~min_subscribers"}, "expected a count >= 0, got " + std::to_string(min_subscribers));
+  if (min_subscribers < 0)
+    throw Error({"", 0, "~min_subscribers"}, "expected a count >= 0, got " + std::to_string(min_subscribers));
   min_subscribers_ = static_cast<unsigned>(min_subscribers);
   log_path_ = private_nh.param<std::string>("log", "");
   log_ = std::make_unique<ControlLog>(sim::row_count(duration_s_, problem.period_s) + 1, state_.joint_names());
@@ -114,9 +115,9 @@ int ControllerNode::run() {
   ros::AsyncSpinner spinner(1);  // callbacks on their own thread; this one keeps the periods
   spinner.start();
   const double T = setup_.problem.period_s;
-  std::cout << "holotrack_ros: " << setup_.scenario.name << " / " << setup_.method.label << " ("
-            << controller_->name() << "), T = " << T << " s for " << duration_s_ << " s, watchdog "
-            << period_->watchdog_s() << " s" << std::endl;
+  std::cout << "holotrack_ros: " << setup_.scenario.name << " / " << setup_.method.label << " (" << controller_->name()
+            << "), T = " << T << " s for " << duration_s_ << " s, watchdog " << period_->watchdog_s() << " s"
+            << std::endl;
   if (!wait_for_first_state()) {
     publish(Eigen::VectorXd::Zero(setup_.problem.dof()));
     return ros::ok() ? 3 : 0;
@@ -146,8 +147,8 @@ int ControllerNode::run() {
     if (stopped) {
       ++stops;
       if (!was_stopped)
-        ROS_WARN("holotrack_ros: watchdog: no fresh JointState for %.3f s (> %.3f s), commanding zero velocity",
-                 age_s, period_->watchdog_s());
+        ROS_WARN("holotrack_ros: watchdog: no fresh JointState for %.3f s (> %.3f s), commanding zero velocity", age_s,
+                 period_->watchdog_s());
     } else {
       if (was_stopped && row > 0) ROS_INFO("holotrack_ros: JointState back, control resumed");
       max_error_m = std::max(max_error_m, period_->tip_error_m().norm());
@@ -157,7 +158,7 @@ int ControllerNode::run() {
                  theta_, u, period_->tip_error_m());
   }
   publish(Eigen::VectorXd::Zero(setup_.problem.dof()));  // the arm holds still after the run
-  ros::WallDuration(0.05).sleep();                         // let the last command leave
+  ros::WallDuration(0.05).sleep();                       // let the last command leave
 
   long received = 0, rejected = 0;
   {
@@ -166,8 +167,7 @@ int ControllerNode::run() {
     rejected = states_rejected_;
   }
   std::cout << "holotrack_ros: " << row << " periods, " << stops << " watchdog stops, max |p_d - FK(theta)| "
-            << max_error_m * 1e3 << " mm, " << received << " JointStates used, " << rejected << " ignored"
-            << std::endl;
+            << max_error_m * 1e3 << " mm, " << received << " JointStates used, " << rejected << " ignored" << std::endl;
   if (!log_path_.empty()) {
     log_->write_csv(log_path_);
     std::cout << "holotrack_ros: wrote " << log_path_ << std::endl;

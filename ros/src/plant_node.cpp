@@ -25,8 +25,8 @@ PlantNode::PlantNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh)
   state_msg_.name = command_.joint_names();
   state_msg_.position.assign(static_cast<std::size_t>(robot.dof()), 0.0);
 
-  state_pub_ = nh.advertise<sensor_msgs::JointState>(
-      private_nh.param<std::string>("state_topic", "/robot/joint_states"), 1);
+  state_pub_ =
+      nh.advertise<sensor_msgs::JointState>(private_nh.param<std::string>("state_topic", "/robot/joint_states"), 1);
   command_sub_ = nh.subscribe(private_nh.param<std::string>("command_topic", "/robot/limb/right/joint_command"), 1,
                               &PlantNode::on_command, this, ros::TransportHints().tcpNoDelay());
 }
@@ -63,19 +63,20 @@ int PlantNode::run() {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   const double dt = 1.0 / rate_hz_;
-  std::cout << "holotrack_ros_plant: " << setup_.scenario.name << ", " << plant_->name() << " plant at "
-            << rate_hz_ << " Hz, from start.q_rad" << std::endl;
+  std::cout << "holotrack_ros_plant: " << setup_.scenario.name << ", " << plant_->name() << " plant at " << rate_hz_
+            << " Hz, from start.q_rad" << std::endl;
   const Clock::time_point t0 = Clock::now();
   publish_state();
   long steps = 0;
   while (ros::ok()) {
     ++steps;
-    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(steps * dt)));
+    std::this_thread::sleep_until(
+        t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(steps * dt)));
     const Clock::time_point now = Clock::now();
     {
       std::lock_guard<std::mutex> lock(command_mutex_);
-      const bool fresh = commands_received_ > 0 &&
-                         std::chrono::duration<double>(now - command_time_).count() <= command_timeout_s_;
+      const bool fresh =
+          commands_received_ > 0 && std::chrono::duration<double>(now - command_time_).count() <= command_timeout_s_;
       if (fresh)
         u_ = command_.values();
       else

@@ -40,7 +40,8 @@ const ConstraintError& enforced_constraint_error(const Metrics& metrics, control
   return kind == control::MethodKind::Sqp ? metrics.vc_end : metrics.vc;
 }
 
-Rejection judge(const Metrics& metrics, const WindowMaxima& window, control::MethodKind kind, const FeasibilityRule& rule) {
+Rejection judge(const Metrics& metrics, const WindowMaxima& window, control::MethodKind kind,
+                const FeasibilityRule& rule) {
   if (rule.kind == FeasibilityKind::Thesis) {
     if (!(window.error_without_offset_m <= rule.max_abs_error_m)) return Rejection::Error;  // NaN too
     if (!(window.vc_plant_error <= rule.max_abs_vc_error)) return Rejection::Constraint;

@@ -70,11 +70,11 @@ void RunningAxisIntegrals::add(double t_s, const Eigen::Vector3d& error) noexcep
   for (int axis = 0; axis < 3; ++axis) {
     const double e = error[axis];
     const double e2 = e * e, abs_e = std::abs(e);
-    ise_[axis].add(t_s, e2);           // eq 4.2
-    iae_[axis].add(t_s, abs_e);        // eq 4.3
+    ise_[axis].add(t_s, e2);            // eq 4.2
+    iae_[axis].add(t_s, abs_e);         // eq 4.3
     itae_[axis].add(t_s, t_s * abs_e);  // eq 4.4
-    itse_[axis].add(t_s, t_s * e2);    // eq 4.5 (with t)
-    squares_[axis].add(e2);            // eq 4.6
+    itse_[axis].add(t_s, t_s * e2);     // eq 4.5 (with t)
+    squares_[axis].add(e2);             // eq 4.6
     max_abs_[axis] = squares_[axis].count() == 1 ? abs_e : std::max(max_abs_[axis], abs_e);
   }
 }

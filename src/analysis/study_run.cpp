@@ -58,12 +58,9 @@ std::string study_number(double v) {
 
 double Distribution::draw(double u1, double u2) const {
   switch (kind) {
-    case Kind::Fixed:
-      return a;
-    case Kind::Uniform:
-      return a + (b - a) * u1;
-    case Kind::Normal:
-      return std::max(0.0, a + b * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * M_PI * u2));
+    case Kind::Fixed: return a;
+    case Kind::Uniform: return a + (b - a) * u1;
+    case Kind::Normal: return std::max(0.0, a + b * std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * M_PI * u2));
     case Kind::Choice: {
       const auto n = choices.size();
       return choices[std::min(n - 1, static_cast<std::size_t>(std::floor(u1 * static_cast<double>(n))))];
@@ -142,10 +139,10 @@ std::string study_run_row(const StudyRun& r, const std::string& variant, double 
   const int infeasible = m.count(control::StepStatus::Infeasible) + m.count(control::StepStatus::Fallback);
   std::string row = std::to_string(r.run) + "," + std::to_string(r.point) + ",";
   row += variant + "," + study_number(alpha) + "," + std::to_string(r.seed) + "," + std::to_string(r.plant_seed);
-  for (const double v : {r.latency_s, r.bandwidth_hz, r.encoder_resolution_rad, r.angle_noise_rad,
-                         r.position_disturbance_m, r.start_offset_rad, m.W_b, m.W_r, 1e3 * m.max_abs_error_m,
-                         1e3 * m.max_abs_error_without_offset_m, std::max(m.vc.max_abs, m.vc_end.max_abs),
-                         m.max_velocity_ratio, m.rms_command_change_radps})
+  for (const double v :
+       {r.latency_s, r.bandwidth_hz, r.encoder_resolution_rad, r.angle_noise_rad, r.position_disturbance_m,
+        r.start_offset_rad, m.W_b, m.W_r, 1e3 * m.max_abs_error_m, 1e3 * m.max_abs_error_without_offset_m,
+        std::max(m.vc.max_abs, m.vc_end.max_abs), m.max_velocity_ratio, m.rms_command_change_radps})
     row.append(",").append(study_number(v));
   row.append(",").append(std::to_string(infeasible));
   row.append(",").append(r.strict == Rejection::None ? "ok" : to_string(r.strict));

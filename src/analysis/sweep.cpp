@@ -60,8 +60,8 @@ std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const
         SweepResult& result = results[index];
         result.method = jobs[index];
         result.metrics = compute_metrics(log);
-        result.rejection = judge(result.metrics, window_maxima(log, rule.window_start_s, rule.window_end_s),
-                                 jobs[index].kind, rule);
+        result.rejection =
+            judge(result.metrics, window_maxima(log, rule.window_start_s, rule.window_end_s), jobs[index].kind, rule);
         if (on_done) on_done(index, result);
       } catch (...) {
         errors[index] = std::current_exception();

@@ -26,7 +26,8 @@ void ConstraintDrift::reset() {
   for (auto& point : points_) point.delta.setZero();
 }
 
-void ConstraintDrift::end_of_period_target(double k_c_per_s, double period_s, const Eigen::Ref<const Eigen::VectorXd>& drift,
+void ConstraintDrift::end_of_period_target(double k_c_per_s, double period_s,
+                                           const Eigen::Ref<const Eigen::VectorXd>& drift,
                                            const Eigen::Ref<const Eigen::VectorXd>& vd_integral,
                                            Eigen::Ref<Eigen::VectorXd> vd) const {
   if (k_c_per_s == 0.0) return;

@@ -4,7 +4,8 @@
 
 namespace holotrack::control {
 
-double constraint_residual(const kinematics::Workspace& ws, std::vector<manipulability::ConstrainedJacobian>& constrained,
+double constraint_residual(const kinematics::Workspace& ws,
+                           std::vector<manipulability::ConstrainedJacobian>& constrained,
                            std::optional<RemoteCentreRows>& rcm, const Eigen::Ref<const Eigen::VectorXd>& u,
                            const Eigen::Ref<const Eigen::VectorXd>& targets, Eigen::Ref<Eigen::VectorXd> work) {
   double residual = 0.0;

@@ -19,7 +19,8 @@ void DistanceConstraints::compute(const kinematics::Workspace& ws, bool with_row
   const std::size_t m = set_.obstacles.size();
   int k = 0;
   for (const auto& body : set_.bodies) {
-    const Eigen::Vector3d p = kinematics::point_position_m(ws, body.from), q = kinematics::point_position_m(ws, body.to);
+    const Eigen::Vector3d p = kinematics::point_position_m(ws, body.from),
+                          q = kinematics::point_position_m(ws, body.to);
     if (with_rows) {
       kinematics::point_jacobian(*robot_, ws, body.from, J_from_);
       kinematics::point_jacobian(*robot_, ws, body.to, J_to_);

@@ -33,8 +33,9 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       rows_rcm_(problem.remote_centre_rows()),
       period_s_(problem.period_s),
       k_c_(problem.constraints.empty() ? 0.0 : problem.constraint_gain_per_s()),
-      error_ratio_(settings.tracking_gain_per_s > 0.0 ? std::clamp(1.0 - settings.tracking_gain_per_s * problem.period_s, 0.0, 1.0)
-                                                      : 0.0),
+      error_ratio_(settings.tracking_gain_per_s > 0.0
+                       ? std::clamp(1.0 - settings.tracking_gain_per_s * problem.period_s, 0.0, 1.0)
+                       : 0.0),
       chain_length_m_(manipulability::chain_length_m(*problem.robot, problem.tip)),
       ws_(*problem.robot),
       tip_volume_(3, problem.dof()),
@@ -71,7 +72,8 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       scratch_c_(Eigen::VectorXd::Zero(N_ * stage_equalities())),
       scratch_jacobian_(Eigen::MatrixXd::Zero(N_ * stage_equalities(), N_ * n_)) {
   constrained_.reserve(problem.constraints.size());
-  for (const auto& c : problem.constraints) constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
+  for (const auto& c : problem.constraints)
+    constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
   if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);
   const double T = period_s_;
   const int trust = (N_ - 1) * n_;
@@ -192,8 +194,9 @@ void HorizonProblem::stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& t
   kinematics::compute_forward(*problem_.robot, theta_next, ws_);
   const bool need_objective_indexes = gradients && settings_.objective.thesis > 0.0;
   for (std::size_t i = 0; i < constrained_.size(); ++i)
-    constrained_[i].compute(ws_, i == 0 && need_objective_indexes ? manipulability::ConstrainedJacobian::Level::Gradients
-                                                                  : manipulability::ConstrainedJacobian::Level::ConstraintRows);
+    constrained_[i].compute(ws_, i == 0 && need_objective_indexes
+                                     ? manipulability::ConstrainedJacobian::Level::Gradients
+                                     : manipulability::ConstrainedJacobian::Level::ConstraintRows);
   if (need_objective_indexes && !constrained_.empty()) {
     tip_J_at_ = &constrained_.front().tip_jacobian();  // computed on the way to w_r
   } else {
@@ -202,8 +205,8 @@ void HorizonProblem::stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& t
   }
 }
 
-double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> grad_theta,
-                                       Eigen::Ref<Eigen::VectorXd> grad_u) {
+double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& u,
+                                       Eigen::Ref<Eigen::VectorXd> grad_theta, Eigen::Ref<Eigen::VectorXd> grad_u) {
   const SqpObjectiveWeights& w = settings_.objective;
   const double alpha = settings_.alpha;
   double f = 0.0;
@@ -253,7 +256,8 @@ double HorizonProblem::objective_terms(const Eigen::Ref<const Eigen::VectorXd>& 
   return f;
 }
 
-double HorizonProblem::stage_objective(const Eigen::Ref<const Eigen::VectorXd>& theta_next, const Eigen::Ref<const Eigen::VectorXd>& u,
+double HorizonProblem::stage_objective(const Eigen::Ref<const Eigen::VectorXd>& theta_next,
+                                       const Eigen::Ref<const Eigen::VectorXd>& u,
                                        Eigen::Ref<Eigen::VectorXd> grad_theta, Eigen::Ref<Eigen::VectorXd> grad_u) {
   theta_next_ = theta_next;
   stage_kinematics(theta_next_, true);
@@ -343,7 +347,8 @@ double HorizonProblem::evaluate_all(const Eigen::Ref<const Eigen::VectorXd>& U, 
   return f;
 }
 
-void HorizonProblem::first_stage_residuals(const Eigen::Ref<const Eigen::VectorXd>& u0, double& tracking_m, double& constraint) {
+void HorizonProblem::first_stage_residuals(const Eigen::Ref<const Eigen::VectorXd>& u0, double& tracking_m,
+                                           double& constraint) {
   theta_next_ = theta_ + u0 * period_s_;
   kinematics::compute_forward(*problem_.robot, theta_next_, ws_);
   tracking_m = (pd_m_.col(0) - kinematics::point_position_m(ws_, problem_.tip)).lpNorm<Eigen::Infinity>();

@@ -20,7 +20,8 @@ IndexObjectives::IndexObjectives(const task::TrackingProblem& problem, const Sqp
       grad_(Eigen::VectorXd::Zero(n_)) {
   if (weights.null_space_manipulability > 0.0) null_space_.emplace(3, n_, weights.failed_joints);
   if (weights.avoidance > 0.0)
-    avoidance_point_ = problem.robot->point_on_link("avoidance_point", weights.avoidance_link, weights.avoidance_offset_m);
+    avoidance_point_ =
+        problem.robot->point_on_link("avoidance_point", weights.avoidance_link, weights.avoidance_offset_m);
 }
 
 double IndexObjectives::add_terms(const kinematics::Workspace& kin, const Eigen::Ref<const Eigen::VectorXd>& theta,
@@ -43,7 +44,7 @@ double IndexObjectives::add_terms(const kinematics::Workspace& kin, const Eigen:
     term(w.extended_manipulability,
          extended_.compute(J, dJ, theta, robot.limits().position_lower, robot.limits().position_upper, grad_));
   if (null_space_) term(w.null_space_manipulability, null_space_->compute(J, dJ, grad_));  // eq 2.67
-  if (avoidance_point_) {  // eq 2.60
+  if (avoidance_point_) {                                                                  // eq 2.60
     kinematics::point_jacobian(robot, kin, *avoidance_point_, link_J_);
     kinematics::point_jacobian_derivatives(robot, kin, *avoidance_point_, link_dJ_);
     term(w.avoidance, avoidance_.compute(link_J_.topRows<3>(), link_dJ_.topRows<3>(), J, dJ, grad_));

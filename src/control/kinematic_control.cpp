@@ -46,8 +46,9 @@ task::HolonomicConstraint stack_constraints(const task::TrackingProblem& problem
   for (const auto& c : problem.constraints)
     if (c.frame() != first.frame())
       throw Error({"", 0, "constraints." + c.name},
-                  "KC supports constraints on one link only; use qp or sqp (constraint '" + first.name + "' is on frame " +
-                      std::to_string(first.frame()) + ", '" + c.name + "' on frame " + std::to_string(c.frame()) + ")");
+                  "KC supports constraints on one link only; use qp or sqp (constraint '" + first.name +
+                      "' is on frame " + std::to_string(first.frame()) + ", '" + c.name + "' on frame " +
+                      std::to_string(c.frame()) + ")");
   stacked.point = first.point;
   stacked.D = Eigen::MatrixXd::Zero(problem.constraint_rows(), 6);
   const Eigen::Isometry3d first_inv = frame_T_point(first.point).inverse();
@@ -60,12 +61,13 @@ task::HolonomicConstraint stack_constraints(const task::TrackingProblem& problem
   stacked.vd = task::ConstraintVelocity::zero(row);
   const int m = row, b = first.frame();
   if (m >= b)
-    throw Error({"", 0, "constraints"}, "expected fewer stacked constraint rows than joints up to frame " + std::to_string(b) +
-                                            " (thesis 2.5), got " + std::to_string(m));
+    throw Error({"", 0, "constraints"}, "expected fewer stacked constraint rows than joints up to frame " +
+                                            std::to_string(b) + " (thesis 2.5), got " + std::to_string(m));
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(stacked.D.transpose());
   qr.setThreshold(1e-9);
   if (qr.rank() < m)
-    throw Error({"", 0, "constraints"}, "the constraints on frame " + std::to_string(b) + " are linearly dependent when stacked");
+    throw Error({"", 0, "constraints"},
+                "the constraints on frame " + std::to_string(b) + " are linearly dependent when stacked");
   return stacked;
 }
 
@@ -77,29 +79,35 @@ void KinematicControl::check_supported(const task::TrackingProblem& problem, con
   if (problem.remote_centre) {
     if (!problem.constraints.empty())
       throw Error({"", 0, "constraints." + problem.constraints.front().name},
-                  "KC takes one constrained link: a remote centre (frame " + std::to_string(problem.remote_centre->frame()) +
+                  "KC takes one constrained link: a remote centre (frame " +
+                      std::to_string(problem.remote_centre->frame()) +
                       ") together with holonomic constraints needs qp or sqp");
     if (settings.k_b != 0.0 || settings.k_r != 0.0)
-      throw Error({"", 0, "remote_centre"},
-                  "KC with a remote centre does not climb w_b or w_r (their gradients for that constraint are not derived): "
-                  "set k_b and k_r to 0, or use qp or sqp");
+      throw Error(
+          {"", 0, "remote_centre"},
+          "KC with a remote centre does not climb w_b or w_r (their gradients for that constraint are not derived): "
+          "set k_b and k_r to 0, or use qp or sqp");
     return;
   }
   if (settings.gradients == KcGradients::ThesisFit &&
       (problem.dof() != 7 || problem.constraints.empty() || problem.constraints.front().frame() != 4))
-    throw Error({"", 0, "gradients"},
-                "expected the thesis' arm and constraint for gradients: thesis_fit (7 joints, a constraint on frame 4: the "
-                "fits of eqs 4.11-4.12 hold for Baxter with b = 4 only), got " + std::to_string(problem.dof()) +
-                    " joints" + (problem.constraints.empty() ? std::string(" and no constraint")
-                                                             : " and a constraint on frame " +
-                                                                   std::to_string(problem.constraints.front().frame())));
+    throw Error(
+        {"", 0, "gradients"},
+        "expected the thesis' arm and constraint for gradients: thesis_fit (7 joints, a constraint on frame 4: the "
+        "fits of eqs 4.11-4.12 hold for Baxter with b = 4 only), got " +
+            std::to_string(problem.dof()) + " joints" +
+            (problem.constraints.empty()
+                 ? std::string(" and no constraint")
+                 : " and a constraint on frame " + std::to_string(problem.constraints.front().frame())));
   for (const auto& c : problem.constraints)
     if (c.frame() != problem.constraints.front().frame())
-      throw Error({"", 0, "constraints." + c.name},
-                  "KC supports constraints on one link only; use qp or sqp (the constrained Jacobian of thesis 2.5 has one "
-                  "link b; constraint '" + problem.constraints.front().name + "' is on frame " +
-                      std::to_string(problem.constraints.front().frame()) + ", '" + c.name + "' on frame " +
-                      std::to_string(c.frame()) + ")");
+      throw Error(
+          {"", 0, "constraints." + c.name},
+          "KC supports constraints on one link only; use qp or sqp (the constrained Jacobian of thesis 2.5 has one "
+          "link b; constraint '" +
+              problem.constraints.front().name + "' is on frame " +
+              std::to_string(problem.constraints.front().frame()) + ", '" + c.name + "' on frame " +
+              std::to_string(c.frame()) + ")");
 }
 
 KinematicControl::KinematicControl(const task::TrackingProblem& problem, const KcSettings& settings)
@@ -171,8 +179,10 @@ void KinematicControl::remote_centre_command(const Eigen::Ref<const Eigen::Vecto
 void KinematicControl::unconstrained_command(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                                              Eigen::Ref<Eigen::VectorXd> u) {
   const bool push_w = settings_.k_r != 0.0;
-  if (push_w) tip_volume_.compute(kin_, true);
-  else kinematics::point_jacobian(*problem_.robot, kin_, problem_.tip, Je_);
+  if (push_w)
+    tip_volume_.compute(kin_, true);
+  else
+    kinematics::point_jacobian(*problem_.robot, kin_, problem_.tip, Je_);
   const kinematics::Matrix6X& Je = push_w ? tip_volume_.tip_jacobian() : Je_;
   tip_task_.evaluate(kin_, Je, t_s);
   u_p_ = settings_.kp_per_s.cwiseProduct(tip_task_.error()) + tip_task_.feedforward();  // eq 2.33
@@ -225,7 +235,7 @@ void KinematicControl::constrained_command(const Eigen::Ref<const Eigen::VectorX
       if (ratio > kMaxCorrectionShare) work_m_ *= kMaxCorrectionShare / ratio;
       vd_ += work_m_;
     }
-    pinv_a_.solve(vd_, x0_);  // A^+ v_d (eq 3.6)
+    pinv_a_.solve(vd_, x0_);                                             // A^+ v_d (eq 3.6)
     rhs_.noalias() -= cj.tip_jacobian().topRows(k_).leftCols(b_) * x0_;  // what A^+ v_d already does at the tip
   }
 
@@ -298,9 +308,12 @@ void KinematicControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, doub
   if (ok) {
     kinematics::compute_forward(*problem_.robot, theta, kin_);
     if (constrained_) drift_.update(kin_, t_s);
-    if (rcm_) remote_centre_command(theta, t_s, command.u);
-    else if (constrained_) constrained_command(theta, t_s, command.u);
-    else unconstrained_command(theta, t_s, command.u);
+    if (rcm_)
+      remote_centre_command(theta, t_s, command.u);
+    else if (constrained_)
+      constrained_command(theta, t_s, command.u);
+    else
+      unconstrained_command(theta, t_s, command.u);
     ok = command.u.allFinite();
   }
   if (ok) {

@@ -79,8 +79,10 @@ double ManipulabilityModel::evaluate(const Eigen::Ref<const Eigen::VectorXd>& th
   const auto level = with_gradient ? manipulability::ConstrainedJacobian::Level::Gradients
                                    : manipulability::ConstrainedJacobian::Level::Indexes;
   for (auto& cj : constrained_) {
-    if (outboard_only) cj.compute_outboard(kin, level);
-    else cj.compute(kin, level);
+    if (outboard_only)
+      cj.compute_outboard(kin, level);
+    else
+      cj.compute(kin, level);
     w += alpha_b_ * cj.w_b() + alpha_r_ * cj.w_r();  // eq 3.27's weighted indexes
     if (with_gradient) exact_gradient_ += alpha_b_ * cj.grad_w_b() + alpha_r_ * cj.grad_w_r();
   }

@@ -12,21 +12,26 @@ namespace holotrack::control {
 double wrap_angle(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
 
 double rotation_angle_between(const Eigen::Vector3d& rpy_a_rad, const Eigen::Vector3d& rpy_b_rad) {
-  const Eigen::Matrix3d relative = kinematics::rotation_from_rpy(rpy_a_rad).transpose() * kinematics::rotation_from_rpy(rpy_b_rad);
+  const Eigen::Matrix3d relative =
+      kinematics::rotation_from_rpy(rpy_a_rad).transpose() * kinematics::rotation_from_rpy(rpy_b_rad);
   // atan2 of |sin| and cos from the skew and symmetric parts: accurate near 0 and near pi, unlike acos of the trace.
-  const Eigen::Vector3d axis(relative(2, 1) - relative(1, 2), relative(0, 2) - relative(2, 0), relative(1, 0) - relative(0, 1));
+  const Eigen::Vector3d axis(relative(2, 1) - relative(1, 2), relative(0, 2) - relative(2, 0),
+                             relative(1, 0) - relative(0, 1));
   return std::atan2(0.5 * axis.norm(), 0.5 * (relative.trace() - 1.0));
 }
 
-Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip, const Eigen::Vector3d& rpy_d_rad) {
+Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip,
+                                  const Eigen::Vector3d& rpy_d_rad) {
   const Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(kin, tip));
   Eigen::Vector3d error;
   for (int i = 0; i < 3; ++i) error[i] = wrap_angle(rpy_d_rad[i] - rpy[i]);
   return error;
 }
 
-Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip, const Eigen::Vector3d& rpy_d_rad,
-                                  const Eigen::Ref<const kinematics::Matrix6X>& base_J, Eigen::Ref<kinematics::Matrix6X> analytic_J) {
+Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip,
+                                  const Eigen::Vector3d& rpy_d_rad,
+                                  const Eigen::Ref<const kinematics::Matrix6X>& base_J,
+                                  Eigen::Ref<kinematics::Matrix6X> analytic_J) {
   Eigen::Vector3d rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(kin, tip));
   Eigen::Vector3d error;
   for (int i = 0; i < 3; ++i) error[i] = wrap_angle(rpy_d_rad[i] - rpy[i]);
@@ -35,10 +40,11 @@ Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model:
   return error;
 }
 
-OrientationReference::OrientationReference(const task::TrackingProblem& problem) : trajectory_(problem.orientation_rpy) {}
+OrientationReference::OrientationReference(const task::TrackingProblem& problem)
+    : trajectory_(problem.orientation_rpy) {}
 
-void OrientationReference::desired(double t_s, const Eigen::Vector3d& current_rpy_rad, Eigen::Ref<Eigen::Vector3d> rpy_rad,
-                                   Eigen::Ref<Eigen::Vector3d> rate_radps) {
+void OrientationReference::desired(double t_s, const Eigen::Vector3d& current_rpy_rad,
+                                   Eigen::Ref<Eigen::Vector3d> rpy_rad, Eigen::Ref<Eigen::Vector3d> rate_radps) {
   if (trajectory_) {
     trajectory_->evaluate(t_s, rpy_rad, rate_radps);
     return;

@@ -24,7 +24,8 @@ Pseudoinverse::Pseudoinverse(int rows, int cols, PseudoinverseSettings settings)
       householder_work_(Eigen::VectorXd::Zero(1)) {
   if (rows < 1 || cols < 1 || std::min(rows, cols) > max_small_side)
     throw std::invalid_argument("Pseudoinverse: need rows, cols >= 1 and min(rows, cols) <= 6");
-  if (!(settings.tolerance > 0.0 && settings.tolerance < 1.0) || !(settings.damping_ratio >= 0.0 && settings.damping_ratio < 1.0))
+  if (!(settings.tolerance > 0.0 && settings.tolerance < 1.0) ||
+      !(settings.damping_ratio >= 0.0 && settings.damping_ratio < 1.0))
     throw std::invalid_argument("Pseudoinverse: tolerance in (0, 1) and damping_ratio in [0, 1) expected");
 }
 
@@ -36,8 +37,10 @@ void Pseudoinverse::compute(const Eigen::Ref<const Eigen::MatrixXd>& J) {
   inverse_filter_.setZero();
   projector_filter_.setZero();
   if (!valid_) return;
-  if (wide_) qr_.compute(J.transpose());  // J^T = Q R, J = R^T Q^T
-  else qr_.compute(J);                     // J = Q R
+  if (wide_)
+    qr_.compute(J.transpose());  // J^T = Q R, J = R^T Q^T
+  else
+    qr_.compute(J);  // J = Q R
   r_ = qr_.matrixQR().topLeftCorner(small_, small_).triangularView<Eigen::Upper>();
   // Fast path: s_min / s_max >= 1 / (|R|_F |R^-1|_F), so a small bound certifies the exact inverse.
   if ((r_.diagonal().array() != 0.0).all()) {
@@ -106,7 +109,8 @@ void Pseudoinverse::solve(const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref
   }
 }
 
-void Pseudoinverse::project_to_null_space(const Eigen::Ref<const Eigen::VectorXd>& mu, Eigen::Ref<Eigen::VectorXd> x) const {
+void Pseudoinverse::project_to_null_space(const Eigen::Ref<const Eigen::VectorXd>& mu,
+                                          Eigen::Ref<Eigen::VectorXd> x) const {
   if (!valid_) {
     x.setZero();
     return;

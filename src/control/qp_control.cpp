@@ -14,8 +14,8 @@ const task::TrackingProblem& validated(const task::TrackingProblem& problem, con
   problem.validate("");
   settings.validate("", "qp");
   if (problem.dof() > QpControl::max_dof)
-    throw Error({"", 0, "model"}, "expected at most " + std::to_string(QpControl::max_dof) + " joints for the QP method, got " +
-                                      std::to_string(problem.dof()));
+    throw Error({"", 0, "model"}, "expected at most " + std::to_string(QpControl::max_dof) +
+                                      " joints for the QP method, got " + std::to_string(problem.dof()));
   return problem;
 }
 
@@ -116,7 +116,7 @@ void QpControl::build(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s
     g_.setZero();
     return;
   }
-  g_ = -model_.gradient();                             // eq 3.27, rate form (header)
+  g_ = -model_.gradient();  // eq 3.27, rate form (header)
   H_model_ = -problem_.period_s * model_.hessian();
   if (!(g_.allFinite() && H_model_.allFinite())) {
     g_.setZero();
@@ -125,8 +125,8 @@ void QpControl::build(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s
   convexify();
 }
 
-void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s, const Eigen::Ref<const Eigen::VectorXd>&,
-                     Command& command) noexcept {
+void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
+                     const Eigen::Ref<const Eigen::VectorXd>&, Command& command) noexcept {
   const auto start = std::chrono::steady_clock::now();
   StepInfo info;
   elastic_ = false;
@@ -143,7 +143,8 @@ void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
     qp_.settings().warm_start = !cold_start_;
     elastic_qp_.settings().warm_start = !cold_start_;
     cold_start_ = false;
-    const solvers::QpInfo result = qp_.solve(H_, g_, E_, e_, distances_.rows(), damper_lower_, damper_upper_, lower_, upper_, u);
+    const solvers::QpInfo result =
+        qp_.solve(H_, g_, E_, e_, distances_.rows(), damper_lower_, damper_upper_, lower_, upper_, u);
     info.iterations = result.iterations;
     switch (result.status) {
       case solvers::QpStatus::Solved: info.status = StepStatus::Solved; break;
@@ -157,13 +158,16 @@ void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
         g_elastic_ = g_;
         g_elastic_.noalias() -= elastic_weight * (E_.transpose() * e_);
         const solvers::QpInfo relaxed =
-            elastic_qp_.solve(H_elastic_, g_elastic_, no_equalities_, no_rhs_, distances_.rows(), damper_lower_, damper_upper_,
-                              lower_, upper_, u);
+            elastic_qp_.solve(H_elastic_, g_elastic_, no_equalities_, no_rhs_, distances_.rows(), damper_lower_,
+                              damper_upper_, lower_, upper_, u);
         info.iterations += relaxed.iterations;
         elastic_ = true;
-        if (relaxed.status == solvers::QpStatus::Solved) info.status = StepStatus::Infeasible;
-        else if (relaxed.status == solvers::QpStatus::MaxIterations) info.status = StepStatus::MaxIterations;
-        else ok = false;
+        if (relaxed.status == solvers::QpStatus::Solved)
+          info.status = StepStatus::Infeasible;
+        else if (relaxed.status == solvers::QpStatus::MaxIterations)
+          info.status = StepStatus::MaxIterations;
+        else
+          ok = false;
         break;
       }
       case solvers::QpStatus::NonConvex:

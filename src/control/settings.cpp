@@ -15,10 +15,10 @@ const FieldTable<KcSettings>& kc_fields() {
                          "for all"),
       io::number_field("k_b", &S::k_b, io::any_finite("a finite gain"), "", "gain on grad w_b (eq 3.15)"),
       io::number_field("k_r", &S::k_r, io::any_finite("a finite gain"), "", "gain on grad w_r (eq 3.16)"),
-      io::word_field<S, WbPushMode>("wb_push", &S::wb_push,
-                                    {{"joint_space", WbPushMode::JointSpace},
-                                     {"task_null_space", WbPushMode::TaskNullSpace}},
-                                    "eq 3.13 as printed, or through the task's null space"),
+      io::word_field<S, WbPushMode>(
+          "wb_push", &S::wb_push,
+          {{"joint_space", WbPushMode::JointSpace}, {"task_null_space", WbPushMode::TaskNullSpace}},
+          "eq 3.13 as printed, or through the task's null space"),
       io::word_field<S, KcGradients>("gradients", &S::gradients,
                                      {{"exact", KcGradients::Exact}, {"thesis_fit", KcGradients::ThesisFit}},
                                      "the gradients of w_b and w_r eqs 3.15-3.16 climb: exact, or of the thesis' "
@@ -41,12 +41,11 @@ const FieldTable<QpSettings>& qp_fields() {
       io::number_field("k1_per_s", &S::k1_per_s, io::non_negative("a gain >= 0"), "1/s", "k_1 of eq 3.28a"),
       io::number_field("alpha_b", &S::alpha_b, io::non_negative("a weight >= 0"), "", "weight of w_b in eq 3.27"),
       io::number_field("alpha_r", &S::alpha_r, io::non_negative("a weight >= 0"), "", "weight of w_r in eq 3.27"),
-      io::word_field<S, QpDerivatives>("derivatives", &S::derivatives,
-                                       {{"finite_difference", QpDerivatives::FiniteDifference},
-                                        {"exact", QpDerivatives::Exact}},
-                                       "eqs 3.25-3.26 with delta, or analytic"),
-      io::number_field("fd_delta_rad", &S::fd_delta_rad, io::positive("delta > 0"), "rad",
-                       "delta of eqs 3.25-3.26"),
+      io::word_field<S, QpDerivatives>(
+          "derivatives", &S::derivatives,
+          {{"finite_difference", QpDerivatives::FiniteDifference}, {"exact", QpDerivatives::Exact}},
+          "eqs 3.25-3.26 with delta, or analytic"),
+      io::number_field("fd_delta_rad", &S::fd_delta_rad, io::positive("delta > 0"), "rad", "delta of eqs 3.25-3.26"),
       io::number_field("regularization", &S::regularization, io::positive("a value > 0"), "",
                        "minimum eigenvalue of the convexified QP Hessian"),
   };
@@ -98,8 +97,7 @@ const FieldTable<SqpObjectiveWeights>& sqp_objective_fields() {
                "-w_n = -det(S J_e J_e' S')^(1/3) / l_w^2, the tip's relative index (eq 2.51)"),
         weight("min_semi_axis", &S::min_semi_axis,
                "-sigma_min(S J_e) (m/rad), the smallest semi-axis of the tip's velocity ellipsoid"),
-        weight("inverse_condition", &S::inverse_condition,
-               "-sigma_min / sigma_max of S J_e, in [0, 1] (1: isotropic)"),
+        weight("inverse_condition", &S::inverse_condition, "-sigma_min / sigma_max of S J_e, in [0, 1] (1: isotropic)"),
         weight("polytope_volume", &S::polytope_volume,
                "-vol of the tip's velocity polytope (eqs 2.52-2.54) for the velocity limits, (m/s)^3"),
         weight("extended_manipulability", &S::extended_manipulability,
@@ -136,13 +134,12 @@ const FieldTable<SqpSettings>& sqp_fields() {
                        "wall-clock budget per step (0 = none)"),
       io::number_field("smoothing_weight", &S::smoothing_weight, io::non_negative("a weight >= 0"), "",
                        "optional w_s abs(u - u_prev)^2 (0 = eq 3.83 as printed)"),
-      io::word_field<S, SqpBackend>("backend", &S::backend,
-                                    {{"own", SqpBackend::Own},
-                                     {"nlopt_slsqp", SqpBackend::NloptSlsqp},
-                                     {"pyopt_slsqp", SqpBackend::PyoptSlsqp}},
-                                    "`pyopt_slsqp`: NLopt's SLSQP stopped as the thesis' pyOpt ran it (ACC 1e-6, MAXIT "
-                                    "50, no second solve; `tolerance` and `max_iterations` do not apply; "
-                                    "docs/methods.md)"),
+      io::word_field<S, SqpBackend>(
+          "backend", &S::backend,
+          {{"own", SqpBackend::Own}, {"nlopt_slsqp", SqpBackend::NloptSlsqp}, {"pyopt_slsqp", SqpBackend::PyoptSlsqp}},
+          "`pyopt_slsqp`: NLopt's SLSQP stopped as the thesis' pyOpt ran it (ACC 1e-6, MAXIT "
+          "50, no second solve; `tolerance` and `max_iterations` do not apply; "
+          "docs/methods.md)"),
       io::integer_field("horizon", &S::horizon, 1, 50, "a horizon of 1 to 50 periods",
                         "N periods planned ahead, the first command applied (receding-horizon SQP, docs/methods.md); "
                         "1 = eq 3.83"),

@@ -34,7 +34,7 @@ StepStatus step_status(const solvers::SqpResult& r, double tolerance) {
     case solvers::SqpStatus::Converged: return StepStatus::Solved;
     case solvers::SqpStatus::Infeasible:
       return r.constraint_violation <= kInaccurateViolationRatio * tolerance ? StepStatus::Inaccurate
-                                                                              : StepStatus::Infeasible;
+                                                                             : StepStatus::Infeasible;
     case solvers::SqpStatus::MaxIterations: return StepStatus::MaxIterations;
     case solvers::SqpStatus::TimeLimit: return StepStatus::TimeLimit;
     case solvers::SqpStatus::Failed: return StepStatus::Fallback;

@@ -36,7 +36,8 @@ void TipTask::evaluate(const kinematics::Workspace& kin, const kinematics::Matri
   jacobian_ = analytic_;
 }
 
-void TipTask::analytic_to_geometric(const Eigen::Ref<const Eigen::VectorXd>& analytic, Eigen::Ref<Eigen::VectorXd> geometric) const {
+void TipTask::analytic_to_geometric(const Eigen::Ref<const Eigen::VectorXd>& analytic,
+                                    Eigen::Ref<Eigen::VectorXd> geometric) const {
   if (rows_ == 3) {
     geometric = analytic;
     return;

@@ -2,7 +2,8 @@
 
 namespace holotrack::control {
 
-VelocityConstrainedTask::VelocityConstrainedTask(int task_rows, int constraint_rows, int dof, PseudoinverseSettings settings)
+VelocityConstrainedTask::VelocityConstrainedTask(int task_rows, int constraint_rows, int dof,
+                                                 PseudoinverseSettings settings)
     : k_(task_rows),
       n_(dof),
       pinv_a_(constraint_rows, dof, settings),
@@ -13,11 +14,13 @@ VelocityConstrainedTask::VelocityConstrainedTask(int task_rows, int constraint_r
       y_(Eigen::VectorXd::Zero(dof)),
       w_(Eigen::VectorXd::Zero(dof)) {}
 
-void VelocityConstrainedTask::solve(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::VectorXd>& u_p,
-                                    const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& v,
-                                    const Eigen::VectorXd* phi, Eigen::Ref<Eigen::VectorXd> u) {
+void VelocityConstrainedTask::solve(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                    const Eigen::Ref<const Eigen::VectorXd>& u_p,
+                                    const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                    const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd* phi,
+                                    Eigen::Ref<Eigen::VectorXd> u) {
   pinv_a_.compute(A);
-  pinv_a_.solve(v, x0_);  // A^+ v (eq 3.6)
+  pinv_a_.solve(v, x0_);          // A^+ v (eq 3.6)
   for (int i = 0; i < k_; ++i) {  // M = J P, row by row
     w_ = J.row(i).transpose();
     pinv_a_.project_to_null_space(w_, w_);

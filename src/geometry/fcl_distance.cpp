@@ -13,7 +13,8 @@ fcl::Transform3d segment_frame(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   fcl::Transform3d frame = fcl::Transform3d::Identity();
   frame.translation() = 0.5 * (p + q);
   const Eigen::Vector3d axis = q - p;
-  if (axis.norm() > 0.0) frame.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+  if (axis.norm() > 0.0)
+    frame.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
   return frame;
 }
 
@@ -54,12 +55,13 @@ FclDistance::FclDistance(const Shape& obstacle, double body_radius_m, double bod
   } else {
     geometry = std::make_shared<fcl::Boxd>(20.0, 20.0, kPlaneBoxDepth_m);
   }
-  objects_ = std::unique_ptr<Objects>(new Objects{obstacle, fcl::CollisionObjectd(capsule_geometry(body_radius_m, body_length_m)),
-                                                  fcl::CollisionObjectd(geometry, pose), fcl::DistanceRequestd(),
-                                                  fcl::DistanceResultd()});
+  objects_ = std::unique_ptr<Objects>(
+      new Objects{obstacle, fcl::CollisionObjectd(capsule_geometry(body_radius_m, body_length_m)),
+                  fcl::CollisionObjectd(geometry, pose), fcl::DistanceRequestd(), fcl::DistanceResultd()});
   objects_->request.enable_nearest_points = true;
   objects_->request.enable_signed_distance = true;
-  objects_->request.gjk_solver_type = fcl::GST_INDEP;  // FCL's own GJK: 1e-6 m agreement where libccd's path is 2e-4 m off
+  objects_->request.gjk_solver_type =
+      fcl::GST_INDEP;  // FCL's own GJK: 1e-6 m agreement where libccd's path is 2e-4 m off
   objects_->request.distance_tolerance = 1e-10;
 }
 

@@ -160,7 +160,9 @@ std::vector<std::string> log_csv_header(const sim::LogHeader& log) {
 
 std::vector<std::string> log_csv_header(const sim::Log& log) { return log_csv_header(sim::header_of(log)); }
 
-void append_log_csv_header(std::string& out, const sim::LogHeader& header) { append_header(out, log_csv_header(header)); }
+void append_log_csv_header(std::string& out, const sim::LogHeader& header) {
+  append_header(out, log_csv_header(header));
+}
 
 void append_log_csv_row(std::string& out, const sim::LogHeader& header, const sim::LogRow& row) {
   append_number(out, row.t_s);

@@ -60,8 +60,9 @@ void CsvLogStream::write_chunk() {
   if (done != buffer_.size()) {
     const std::string reason = errno != 0 ? errno_text() : "short write";
     discard();
-    throw Error({temporary_, 0, ""}, "write failed after " + std::to_string(written_ + static_cast<std::int64_t>(done)) +
-                                         " bytes: " + reason);
+    throw Error(
+        {temporary_, 0, ""},
+        "write failed after " + std::to_string(written_ + static_cast<std::int64_t>(done)) + " bytes: " + reason);
   }
   written_ += static_cast<std::int64_t>(done);
   buffer_.clear();
@@ -120,7 +121,8 @@ void FileSamples::for_each(const std::function<void(double)>& visit) const {
   std::vector<double> chunk(std::size_t{1} << 16);
   std::int64_t left = count_;
   while (left > 0) {
-    const std::size_t want = static_cast<std::size_t>(std::min<std::int64_t>(left, static_cast<std::int64_t>(chunk.size())));
+    const std::size_t want =
+        static_cast<std::size_t>(std::min<std::int64_t>(left, static_cast<std::int64_t>(chunk.size())));
     if (std::fread(chunk.data(), sizeof(double), want, file_) != want)
       throw Error({path_, 0, ""}, "cannot read back " + std::to_string(count_) + " samples");
     for (std::size_t i = 0; i < want; ++i) visit(chunk[i]);

@@ -69,8 +69,10 @@ void check_method_support(const Scenario& s, const YamlNode& root) {
       control::KinematicControl::check_supported(s.problem, method.kc);
     } catch (const Error& e) {
       const std::string& key = e.where().key;  // a task key, or the top-level obstacles
-      items[i].renamed("methods." + method.label).child("type").fail(e.message() + " (" +
-                                                                    (key == "obstacles" ? key : "task." + key) + ")");
+      items[i]
+          .renamed("methods." + method.label)
+          .child("type")
+          .fail(e.message() + " (" + (key == "obstacles" ? key : "task." + key) + ")");
     }
   }
 }
@@ -97,9 +99,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   s.problem.tip = model.tip;
   s.start_q = detail::read_start(root.child("start"), *model.robot);
   detail::read_task(root.child("task"), folder, s);
-  if (const auto obstacles = root.find("obstacles")) s.problem.obstacles = detail::read_obstacles(*obstacles, *model.robot);
+  if (const auto obstacles = root.find("obstacles"))
+    s.problem.obstacles = detail::read_obstacles(*obstacles, *model.robot);
   if (const auto plant = root.find("plant")) s.plant = detail::read_plant(*plant, folder, s.urdf_path, s.problem.dof());
-  if (const auto methods = root.find("methods")) s.methods = detail::read_methods(*methods, s.problem.task_rows(), *s.problem.robot);
+  if (const auto methods = root.find("methods"))
+    s.methods = detail::read_methods(*methods, s.problem.task_rows(), *s.problem.robot);
 
   validate_problem(s, root);
   check_method_support(s, root);

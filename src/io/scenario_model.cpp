@@ -17,7 +17,8 @@ const char* unit_of(const model::Robot& robot, int i) {
 
 std::string amount(const model::Robot& robot, int i, double value) {
   std::string out = format_number(value) + " " + unit_of(robot, i);
-  if (robot.joint(i).type == model::JointType::Revolute) out += " (" + format_number(value * 180.0 / std::numbers::pi, 4) + " deg)";
+  if (robot.joint(i).type == model::JointType::Revolute)
+    out += " (" + format_number(value * 180.0 / std::numbers::pi, 4) + " deg)";
   return out;
 }
 
@@ -25,7 +26,8 @@ model::Robot load_robot(const YamlNode& model, const std::string& urdf_path) {
   const YamlNode urdf = model.child("urdf");
   std::error_code ec;
   if (!std::filesystem::exists(urdf_path, ec)) urdf.fail("no URDF file at '" + urdf_path + "'");
-  if (std::filesystem::is_directory(urdf_path, ec)) urdf.fail("expected a URDF file, got the folder '" + urdf_path + "'");
+  if (std::filesystem::is_directory(urdf_path, ec))
+    urdf.fail("expected a URDF file, got the folder '" + urdf_path + "'");
   if (!std::ifstream(urdf_path)) urdf.fail("cannot read the URDF file '" + urdf_path + "'");
 
   model::ChainSelection chain;
@@ -50,7 +52,8 @@ model::Robot load_robot(const YamlNode& model, const std::string& urdf_path) {
 void check_velocity_limits(const YamlNode& node, const Eigen::VectorXd& v) {
   const auto items = node.items();
   for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!(v[i] > 0.0)) items[static_cast<std::size_t>(i)].fail("expected a velocity limit > 0, got " + format_number(v[i]));
+    if (!(v[i] > 0.0))
+      items[static_cast<std::size_t>(i)].fail("expected a velocity limit > 0, got " + format_number(v[i]));
 }
 
 model::JointLimits read_limits(const YamlNode& limits, const model::Robot& robot) {
@@ -60,7 +63,8 @@ model::JointLimits read_limits(const YamlNode& limits, const model::Robot& robot
   model::JointLimits out = robot.limits();
   const auto lower = limits.find_unit(angle_keys("position_lower"));
   const auto upper = limits.find_unit(angle_keys("position_upper"));
-  const auto velocity = limits.find_unit({{"velocity_max_radps", 1.0}, {"velocity_max_degps", std::numbers::pi / 180.0}});
+  const auto velocity =
+      limits.find_unit({{"velocity_max_radps", 1.0}, {"velocity_max_degps", std::numbers::pi / 180.0}});
   for (const auto* given : {&lower, &upper, &velocity}) {
     if (*given && (*given)->to_si != 1.0) require_revolute((*given)->node, robot, "degrees");
   }
@@ -75,8 +79,8 @@ model::JointLimits read_limits(const YamlNode& limits, const model::Robot& robot
     const auto items = at.items();
     for (int i = 0; i < n; ++i)
       if (!(out.position_lower[i] <= out.position_upper[i]))
-        items[static_cast<std::size_t>(i)].fail("expected lower <= upper for " + joint_label(robot, i) + ", got lower " +
-                                                amount(robot, i, out.position_lower[i]) + " > upper " +
+        items[static_cast<std::size_t>(i)].fail("expected lower <= upper for " + joint_label(robot, i) +
+                                                ", got lower " + amount(robot, i, out.position_lower[i]) + " > upper " +
                                                 amount(robot, i, out.position_upper[i]));
   }
   return out;
@@ -98,8 +102,8 @@ std::string joint_label(const model::Robot& robot, int i) {
 void require_revolute(const YamlNode& node, const model::Robot& robot, const std::string& what) {
   for (int i = 0; i < robot.dof(); ++i)
     if (robot.joint(i).type == model::JointType::Prismatic)
-      node.fail("expected the _rad form: " + joint_label(robot, i) + " is prismatic (its values are metres), so " + what +
-                " do not apply");
+      node.fail("expected the _rad form: " + joint_label(robot, i) + " is prismatic (its values are metres), so " +
+                what + " do not apply");
 }
 
 void at_node(const YamlNode& node, const std::function<void()>& check) {
@@ -142,13 +146,13 @@ Eigen::VectorXd read_start(const YamlNode& start, const model::Robot& robot) {
   for (int i = 0; i < robot.dof(); ++i) {
     const double lo = limits.position_lower[i], hi = limits.position_upper[i];
     if (theta[i] < lo)
-      items[static_cast<std::size_t>(i)].fail("expected a start inside the joint limits: " + joint_label(robot, i) + " at " +
-                                              amount(robot, i, theta[i]) + " is " + amount(robot, i, lo - theta[i]) +
-                                              " below its lower limit " + amount(robot, i, lo));
+      items[static_cast<std::size_t>(i)].fail(
+          "expected a start inside the joint limits: " + joint_label(robot, i) + " at " + amount(robot, i, theta[i]) +
+          " is " + amount(robot, i, lo - theta[i]) + " below its lower limit " + amount(robot, i, lo));
     if (theta[i] > hi)
-      items[static_cast<std::size_t>(i)].fail("expected a start inside the joint limits: " + joint_label(robot, i) + " at " +
-                                              amount(robot, i, theta[i]) + " is " + amount(robot, i, theta[i] - hi) +
-                                              " above its upper limit " + amount(robot, i, hi));
+      items[static_cast<std::size_t>(i)].fail(
+          "expected a start inside the joint limits: " + joint_label(robot, i) + " at " + amount(robot, i, theta[i]) +
+          " is " + amount(robot, i, theta[i] - hi) + " above its upper limit " + amount(robot, i, hi));
   }
   return theta;
 }

@@ -64,8 +64,8 @@ model::PointOnLink read_body_point(const YamlNode& node, const model::Robot& rob
 task::ObstacleSet read_obstacles(const YamlNode& node, const model::Robot& robot) {
   task::ObstacleSet out;
   if (node.is_null()) return out;
-  node.check_keys({"min_distance_m", "min_distance_mm", "influence_distance_m", "influence_distance_mm", "damper_speed_mps",
-                   "enforce", "shapes", "bodies"});
+  node.check_keys({"min_distance_m", "min_distance_mm", "influence_distance_m", "influence_distance_mm",
+                   "damper_speed_mps", "enforce", "shapes", "bodies"});
   if (const auto enforce = node.find("enforce")) out.enforce = enforce->as_bool();
   if (node.find_unit(length_keys("min_distance"))) out.min_distance_m = length(node, "min_distance");
   if (node.find_unit(length_keys("influence_distance"))) out.influence_distance_m = length(node, "influence_distance");
@@ -81,8 +81,8 @@ task::ObstacleSet read_obstacles(const YamlNode& node, const model::Robot& robot
     if (name.empty()) item.child("name").fail("expected a non-empty name");
     const auto [first, inserted] = names.emplace(name, item.line());
     if (!inserted)
-      item.child("name").fail("expected unique names among shapes and bodies, got '" + name + "' again (first at line " +
-                              std::to_string(first->second) + ")");
+      item.child("name").fail("expected unique names among shapes and bodies, got '" + name +
+                              "' again (first at line " + std::to_string(first->second) + ")");
   };
   for (const auto& item : node.child("shapes").named_items()) {
     item.check_keys({"name", "sphere", "capsule", "plane"});

@@ -30,7 +30,8 @@ std::shared_ptr<const task::Trajectory> read_rpy_sinusoids(const YamlNode& node,
       const auto amplitude = item.child_unit(angle_keys("amplitude"));
       term.amplitude_m = amplitude.node.as_number() * amplitude.to_si;  // rad: the Trajectory carries angles here
       term.omega_radps = item.child("omega_radps").as_number();
-      if (const auto phase = item.find_unit(angle_keys("phase"))) term.phase_rad = phase->node.as_number() * phase->to_si;
+      if (const auto phase = item.find_unit(angle_keys("phase")))
+        term.phase_rad = phase->node.as_number() * phase->to_si;
       terms[axis].push_back(term);
     }
   }
@@ -86,8 +87,8 @@ std::shared_ptr<const task::Trajectory> read_orientation(const YamlNode& node, c
     out->evaluate(t, rpy, rate);
     if (!(std::abs(rpy.y()) <= std::numbers::pi / 2 - kPitchMargin_rad))
       node.fail("expected a desired pitch within +-(pi/2 - " + format_number(kPitchMargin_rad) +
-                ") rad (the RPY error is singular at +-pi/2), got " + format_number(rpy.y()) + " rad at t = " +
-                format_number(t) + " s");
+                ") rad (the RPY error is singular at +-pi/2), got " + format_number(rpy.y()) +
+                " rad at t = " + format_number(t) + " s");
   }
   return out;
 }

@@ -11,12 +11,12 @@ const FieldTable<PlantSpec>& PlantSpec::fields() {
   using S = PlantSpec;
   static const FieldTable<S> table = [] {
     FieldTable<S> t{
-        word_field<S, PlantKind>("type", &S::kind,
-                                 {{"ideal", PlantKind::Ideal}, {"kinematic", PlantKind::Kinematic},
-                                  {"mujoco", PlantKind::Mujoco}},
-                                 "`ideal`: theta(k+1) = theta(k) + T u exactly; `kinematic`: the realistic arm "
-                                 "below (thesis 2.3); `mujoco`: the arm's rigid-body dynamics in MuJoCo with a "
-                                 "velocity servo per joint (`sim::MujocoPlant`)"),
+        word_field<S, PlantKind>(
+            "type", &S::kind,
+            {{"ideal", PlantKind::Ideal}, {"kinematic", PlantKind::Kinematic}, {"mujoco", PlantKind::Mujoco}},
+            "`ideal`: theta(k+1) = theta(k) + T u exactly; `kinematic`: the realistic arm "
+            "below (thesis 2.3); `mujoco`: the arm's rigid-body dynamics in MuJoCo with a "
+            "velocity servo per joint (`sim::MujocoPlant`)"),
         number_field("bandwidth_hz", &S::bandwidth_hz, positive("a bandwidth > 0 Hz"), "Hz",
                      "`kinematic`: internal joint-velocity loop as a first-order lag, theta'' = 2 pi f (u - theta'); "
                      "`mujoco`: sets the servo gains when `kv` is absent, K_v,i = max(0, 2 pi f M_ii(theta_0) - D_i)"),

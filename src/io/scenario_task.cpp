@@ -23,7 +23,8 @@ enum class TrajectoryType { Thesis49, Thesis415, Sinusoids, Waypoints };
 
 std::string millimetres(const Eigen::Vector3d& p_m) {
   std::string out = "(";  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "(" + std::string
-  out += format_number(1e3 * p_m.x(), 5) + ", " + format_number(1e3 * p_m.y(), 5) + ", " + format_number(1e3 * p_m.z(), 5);
+  out +=
+      format_number(1e3 * p_m.x(), 5) + ", " + format_number(1e3 * p_m.y(), 5) + ", " + format_number(1e3 * p_m.z(), 5);
   out += ") mm";
   return out;
 }
@@ -43,7 +44,8 @@ std::shared_ptr<const task::Trajectory> read_sinusoids(const YamlNode& node, con
       const auto amplitude = item.child_unit(length_keys("amplitude"));
       term.amplitude_m = amplitude.node.as_number() * amplitude.to_si;
       term.omega_radps = item.child("omega_radps").as_number();
-      if (const auto phase = item.find_unit(angle_keys("phase"))) term.phase_rad = phase->node.as_number() * phase->to_si;
+      if (const auto phase = item.find_unit(angle_keys("phase")))
+        term.phase_rad = phase->node.as_number() * phase->to_si;
       terms[axis].push_back(term);
     }
   }
@@ -63,7 +65,8 @@ std::vector<task::Waypoint> read_points(const YamlNode& points, double to_si) {
 }
 
 std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, const std::string& folder,
-                                                       const Eigen::Vector3d& start_m, std::vector<std::string>& warnings) {
+                                                       const Eigen::Vector3d& start_m,
+                                                       std::vector<std::string>& warnings) {
   node.check_keys({"type", "points_m", "points_mm", "file", "relative"});
   const auto points = node.find_unit(length_keys("points"));
   const auto file = node.find("file");
@@ -83,18 +86,21 @@ std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, con
   }
   const Eigen::Vector3d origin = relative ? start_m : Eigen::Vector3d::Zero();
   std::shared_ptr<const task::WaypointTrajectory> trajectory;
-  at_node(points ? points->node : *file, [&] { trajectory = std::make_shared<task::WaypointTrajectory>(waypoints, origin); });
+  at_node(points ? points->node : *file,
+          [&] { trajectory = std::make_shared<task::WaypointTrajectory>(waypoints, origin); });
 
   const Eigen::Vector3d gap = trajectory->position_m(0.0) - start_m;
   if (gap.norm() > kStartGapWarning_m)
     warnings.push_back(node.key() + ": the desired position at t = 0, " + millimetres(trajectory->position_m(0.0)) +
-                       ", is " + format_number(1e3 * gap.norm(), 4) + " mm from the start tip position FK(theta(0)) = " +
-                       millimetres(start_m) + (relative ? " (relative waypoints: the first should be [t, 0, 0, 0])" : ""));
+                       ", is " + format_number(1e3 * gap.norm(), 4) +
+                       " mm from the start tip position FK(theta(0)) = " + millimetres(start_m) +
+                       (relative ? " (relative waypoints: the first should be [t, 0, 0, 0])" : ""));
   return trajectory;
 }
 
 std::shared_ptr<const task::Trajectory> read_trajectory(const YamlNode& node, const std::string& folder,
-                                                        const Eigen::Vector3d& start_m, std::vector<std::string>& warnings) {
+                                                        const Eigen::Vector3d& start_m,
+                                                        std::vector<std::string>& warnings) {
   node.expect_map();
   const auto type = node.child("type").as_enum<TrajectoryType>({{"thesis_4_9", TrajectoryType::Thesis49},
                                                                 {"thesis_4_15", TrajectoryType::Thesis415},
@@ -152,7 +158,8 @@ task::HolonomicConstraint read_constraint(const YamlNode& item, const model::Rob
   const auto row_items = rows.items();
   if (row_items.empty()) rows.fail("expected at least one row of D, got none");
   c.D.resize(static_cast<Eigen::Index>(row_items.size()), 6);
-  for (std::size_t r = 0; r < row_items.size(); ++r) c.D.row(static_cast<Eigen::Index>(r)) = row_items[r].as_vector(6).transpose();
+  for (std::size_t r = 0; r < row_items.size(); ++r)
+    c.D.row(static_cast<Eigen::Index>(r)) = row_items[r].as_vector(6).transpose();
 
   const int m = c.rows();
   c.vd = task::ConstraintVelocity::zero(m);  // scleronomic unless vd says otherwise (eq 2.36)
@@ -181,23 +188,25 @@ void warn_singular_start(const YamlNode& item, const task::TrackingProblem& prob
   indexes.compute(ws, false);
   for (const auto& [name, value] : {std::pair<const char*, double>{"w_b", indexes.w_b()}, {"w_r", indexes.w_r()}})
     if (value < kSingularIndex)
-      warnings.push_back(item.key() + ": " + name + " = " + format_number(value, 3) +
-                         " at the start configuration, which is singular for this constraint" +
-                         (std::string(name) == "w_b" ? " (the position Jacobian of F_b over joints 1..b loses rank)" : ""));
+      warnings.push_back(
+          item.key() + ": " + name + " = " + format_number(value, 3) +
+          " at the start configuration, which is singular for this constraint" +
+          (std::string(name) == "w_b" ? " (the position Jacobian of F_b over joints 1..b loses rank)" : ""));
 }
 
 // task.remote_centre: the tool shaft [shaft_start, shaft_end] on one link and the trocar it must pass through,
 // given in the base frame or as the distance along the shaft from shaft_start at the start configuration.
-task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& robot, const kinematics::Workspace& start,
-                                      std::vector<std::string>& warnings) {
+task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& robot,
+                                      const kinematics::Workspace& start, std::vector<std::string>& warnings) {
   node.expect_map();
-  node.check_keys({"name", "link", "frame", "shaft_start_m", "shaft_start_mm", "shaft_end_m", "shaft_end_mm", "trocar_m",
-                   "trocar_mm", "trocar_along_shaft_m", "trocar_along_shaft_mm"});
+  node.check_keys({"name", "link", "frame", "shaft_start_m", "shaft_start_mm", "shaft_end_m", "shaft_end_mm",
+                   "trocar_m", "trocar_mm", "trocar_along_shaft_m", "trocar_along_shaft_mm"});
   task::RemoteCentre rcm;
   if (const auto name = node.find("name")) rcm.name = name->as_string();
   const auto start_unit = node.child_unit(length_keys("shaft_start"));
   const auto end_unit = node.child_unit(length_keys("shaft_end"));
-  const Eigen::Vector3d p1 = start_unit.node.as_vector(3, start_unit.to_si), p2 = end_unit.node.as_vector(3, end_unit.to_si);
+  const Eigen::Vector3d p1 = start_unit.node.as_vector(3, start_unit.to_si),
+                        p2 = end_unit.node.as_vector(3, end_unit.to_si);
   const auto link = node.find("link"), frame = node.find("frame");
   if (link && frame) frame->fail("expected either link or frame, got both");
   if (link) {
@@ -213,7 +222,8 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
     node.fail("missing key: expected link (the tool's link name) or frame (a joint frame index)");
   }
   const double length = (p2 - p1).norm();
-  if (!(length >= 1e-3)) end_unit.node.fail("expected a shaft at least 1 mm long, got " + format_number(1e3 * length) + " mm");
+  if (!(length >= 1e-3))
+    end_unit.node.fail("expected a shaft at least 1 mm long, got " + format_number(1e3 * length) + " mm");
   if (rcm.frame() < task::RemoteCentre::rows + 1)
     node.fail("expected the shaft on frame 3 or later (its 2 rows need m < b, thesis 2.5), got frame " +
               std::to_string(rcm.frame()));
@@ -221,13 +231,15 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
   const Eigen::Vector3d start_p2 = kinematics::point_position_m(start, rcm.shaft_end);
   const auto trocar = node.find_unit(length_keys("trocar"));
   const auto along = node.find_unit(length_keys("trocar_along_shaft"));
-  if (trocar && along) along->node.fail("expected either " + trocar->node.key() + " or " + along->node.key() + ", got both");
+  if (trocar && along)
+    along->node.fail("expected either " + trocar->node.key() + " or " + along->node.key() + ", got both");
   if (trocar) {
     rcm.trocar_m = trocar->node.as_vector(3, trocar->to_si);
   } else if (along) {
     const double d = along->node.as_number() * along->to_si;
     if (!(d >= 0.0 && d <= length))
-      along->node.fail("expected a distance in [0, " + format_number(length) + "] m along the shaft, got " + format_number(d));
+      along->node.fail("expected a distance in [0, " + format_number(length) + "] m along the shaft, got " +
+                       format_number(d));
     rcm.trocar_m = start_p1 + d * (start_p2 - start_p1).normalized();
   } else {
     node.fail("missing key: expected trocar_m|trocar_mm (base frame) or trocar_along_shaft_m|_mm");
@@ -255,8 +267,8 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   out.duration_s = duration.as_number();
   if (!(out.duration_s > 0.0)) duration.fail("expected a duration > 0 s, got " + format_number(out.duration_s));
   if (problem.period_s > out.duration_s)
-    out.warnings.push_back(period.key() + ": the period " + format_number(problem.period_s) + " s is longer than the duration " +
-                           format_number(out.duration_s) + " s");
+    out.warnings.push_back(period.key() + ": the period " + format_number(problem.period_s) +
+                           " s is longer than the duration " + format_number(out.duration_s) + " s");
   if (const auto p = task_node.find("position_only")) problem.position_only = p->as_bool();
   problem.constraint_feedback_per_s.reset();  // default: k_c = 0.2 / T of the method that runs
   if (const auto k = task_node.find("constraint_feedback_per_s")) {

@@ -47,13 +47,14 @@ std::vector<task::Waypoint> read_waypoints_csv(const std::string& path) {
       } else if (cells == std::vector<std::string>{"t_s", "x_mm", "y_mm", "z_mm"}) {
         to_si = 1e-3;
       } else {
-        throw Error({path, number, "header"}, "expected the header t_s,x_m,y_m,z_m (or t_s,x_mm,y_mm,z_mm), got '" + text + "'");
+        throw Error({path, number, "header"},
+                    "expected the header t_s,x_m,y_m,z_m (or t_s,x_mm,y_mm,z_mm), got '" + text + "'");
       }
       continue;
     }
     if (cells.size() != 4)
-      throw Error({path, number, ""}, "expected 4 comma-separated values (" + header[0] + ", " + header[1] + ", " + header[2] +
-                                          ", " + header[3] + "), got " + std::to_string(cells.size()));
+      throw Error({path, number, ""}, "expected 4 comma-separated values (" + header[0] + ", " + header[1] + ", " +
+                                          header[2] + ", " + header[3] + "), got " + std::to_string(cells.size()));
     double v[4];
     for (std::size_t c = 0; c < 4; ++c) {
       const auto value = parse_expression(cells[c]);

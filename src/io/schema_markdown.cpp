@@ -37,8 +37,7 @@ std::string unit_text(const Field<S>& f) {
     }
     case FieldKind::Flag: return "bool";
     case FieldKind::Integer: return "integer " + f.range.text();
-    case FieldKind::Gains:
-      return join({f.unit, f.per_joint ? "n values" : "3 or 6 values", f.range.text()}, ", ");
+    case FieldKind::Gains: return join({f.unit, f.per_joint ? "n values" : "3 or 6 values", f.range.text()}, ", ");
     case FieldKind::Custom: return f.unit;
     case FieldKind::Number: break;
   }

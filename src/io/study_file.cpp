@@ -62,15 +62,16 @@ analysis::Distribution read_distribution(const YamlNode& node) {
 
 void read_plant(const YamlNode& node, analysis::PlantDistributions& plant) {
   node.expect_map();
-  node.check_keys({"latency_s", "bandwidth_hz", "encoder_resolution_rad", "angle_noise_rad",
-                   "position_disturbance_m", "start_radius_rad"});
+  node.check_keys({"latency_s", "bandwidth_hz", "encoder_resolution_rad", "angle_noise_rad", "position_disturbance_m",
+                   "start_radius_rad"});
   if (const auto n = node.find("latency_s")) plant.latency_s = read_distribution(*n);
   if (const auto n = node.find("bandwidth_hz")) {
     plant.bandwidth_hz = read_distribution(*n);
     const auto& d = *plant.bandwidth_hz;
     const bool positive = d.kind == analysis::Distribution::Kind::Choice
                               ? *std::min_element(d.choices.begin(), d.choices.end()) > 0.0
-                              : d.kind == analysis::Distribution::Kind::Normal ? d.a - 4.0 * d.b > 0.0 : d.a > 0.0;
+                          : d.kind == analysis::Distribution::Kind::Normal ? d.a - 4.0 * d.b > 0.0
+                                                                           : d.a > 0.0;
     if (!positive) n->fail("expected a bandwidth > 0 Hz (a normal's mean at least 4 std above 0)");
   }
   if (const auto n = node.find("encoder_resolution_rad")) plant.encoder_resolution_rad = read_distribution(*n);
@@ -111,11 +112,13 @@ void load_variant(analysis::Study& study, const YamlNode& method_node, const std
   }
   const control::MethodSpec& m = s.methods[index];
   if (!study.alpha.empty() && m.kind != control::MethodKind::Sqp)
-    method_node.fail("expected an sqp block for an alpha grid, got " + m.label + " (" +
-                     control::to_string(m.kind) + ")");
+    method_node.fail("expected an sqp block for an alpha grid, got " + m.label + " (" + control::to_string(m.kind) +
+                     ")");
   if (m.kind == control::MethodKind::Sqp && m.sqp.time_budget_us > 0.0)
-    method_node.fail("expected a block without time_budget_us (a wall-clock budget makes a run depend on the "
-                     "machine), got " + std::to_string(m.sqp.time_budget_us) + " us");
+    method_node.fail(
+        "expected a block without time_budget_us (a wall-clock budget makes a run depend on the "
+        "machine), got " +
+        std::to_string(m.sqp.time_budget_us) + " us");
   study.scenarios.push_back(std::move(s));
   study.method_index.push_back(index);
 }
@@ -187,8 +190,9 @@ analysis::Study load_study(const std::string& path) {
   const bool varied = study.plant.latency_s || study.plant.bandwidth_hz || study.plant.encoder_resolution_rad ||
                       study.plant.angle_noise_rad || study.plant.position_disturbance_m;
   if (varied && study.scenarios.front().plant.kind == PlantKind::Ideal)
-    root.child("plant").fail("expected a scenario with a kinematic or mujoco plant for plant distributions, got "
-                             "the ideal plant (set plant.type=kinematic)");
+    root.child("plant").fail(
+        "expected a scenario with a kinematic or mujoco plant for plant distributions, got "
+        "the ideal plant (set plant.type=kinematic)");
   study.fingerprint = sweep_fingerprint(file_bytes(path) + '\0' + file_bytes(scenario_path.string()));
   return study;
 }

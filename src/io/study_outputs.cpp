@@ -19,20 +19,15 @@ namespace {
 namespace fs = std::filesystem;
 
 // Columns of runs.csv (analysis::study_runs_header).
-constexpr std::size_t kPointColumn = 1, kFirstMetricColumn = 12, kStrictColumn = 20, kThesisColumn = 21,
-                      kColumns = 22;
+constexpr std::size_t kPointColumn = 1, kFirstMetricColumn = 12, kStrictColumn = 20, kThesisColumn = 21, kColumns = 22;
 
 nlohmann::json distribution_json(const std::optional<analysis::Distribution>& d) {
   if (!d) return nullptr;
   switch (d->kind) {
-    case analysis::Distribution::Kind::Fixed:
-      return d->a;
-    case analysis::Distribution::Kind::Uniform:
-      return {{"uniform", {d->a, d->b}}};
-    case analysis::Distribution::Kind::Normal:
-      return {{"normal", {d->a, d->b}}};
-    case analysis::Distribution::Kind::Choice:
-      return {{"choice", d->choices}};
+    case analysis::Distribution::Kind::Fixed: return d->a;
+    case analysis::Distribution::Kind::Uniform: return {{"uniform", {d->a, d->b}}};
+    case analysis::Distribution::Kind::Normal: return {{"normal", {d->a, d->b}}};
+    case analysis::Distribution::Kind::Choice: return {{"choice", d->choices}};
   }
   return nullptr;
 }
@@ -166,9 +161,9 @@ std::vector<PointSummary> assemble_study(const analysis::Study& study, const std
     const fs::path path = fs::path(dir) / "chunks" / analysis::chunk_file_name(k);
     const auto body = analysis::complete_chunk_rows(study, k, read_file(path));
     if (!body)
-      throw Error({path.string(), 0, "chunk"},
-                  "expected a complete chunk " + std::to_string(k) + " of this study, got none (run the study again "
-                  "with --resume)");
+      throw Error({path.string(), 0, "chunk"}, "expected a complete chunk " + std::to_string(k) +
+                                                   " of this study, got none (run the study again "
+                                                   "with --resume)");
     rows += *body;
   }
   const auto summary = summarize_study(study, rows);

@@ -78,7 +78,8 @@ json method_json(const SummaryEntry& entry) {
   if (m.orientation.present) out["orientation"] = orientation_json(m.orientation);
   if (!m.obstacles.names.empty()) {
     json pairs = json::object();
-    for (std::size_t k = 0; k < m.obstacles.names.size(); ++k) pairs[m.obstacles.names[k]] = m.obstacles.min_distance_m[k];
+    for (std::size_t k = 0; k < m.obstacles.names.size(); ++k)
+      pairs[m.obstacles.names[k]] = m.obstacles.min_distance_m[k];
     out["obstacles"] = {{"min_distance_m", pairs},
                         {"min_over_pairs_m", m.obstacles.min_over_pairs_m},
                         {"required_m", m.obstacles.required_m},

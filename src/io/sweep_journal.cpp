@@ -20,11 +20,26 @@ std::vector<double*> fields(analysis::Metrics& m, double& rows, double& guard, d
   std::vector<double*> f{&rows, &m.duration_s};
   for (Eigen::Vector3d* v : {&m.ise, &m.iae, &m.itae, &m.itse, &m.l2, &m.max_abs_error_axis_m})
     for (int a = 0; a < 3; ++a) f.push_back(&(*v)[a]);
-  f.insert(f.end(), {&m.max_abs_error_m, &m.max_error_norm_m, &m.max_abs_error_without_offset_m, &m.W_b, &m.W_r,
-                     &m.vc.max_abs, &m.vc.rms, &m.vc_end.max_abs, &m.vc_end.rms, &m.vc_plant.max_abs,
-                     &m.vc_plant.rms, &m.min_joint_margin_rad, &m.max_velocity_ratio, &m.max_abs_command_radps,
-                     &m.rms_command_change_radps, &m.solve_us.median_us,
-                     &m.solve_us.p99_us, &m.solve_us.max_us, &guard, &iterations});
+  f.insert(f.end(), {&m.max_abs_error_m,
+                     &m.max_error_norm_m,
+                     &m.max_abs_error_without_offset_m,
+                     &m.W_b,
+                     &m.W_r,
+                     &m.vc.max_abs,
+                     &m.vc.rms,
+                     &m.vc_end.max_abs,
+                     &m.vc_end.rms,
+                     &m.vc_plant.max_abs,
+                     &m.vc_plant.rms,
+                     &m.min_joint_margin_rad,
+                     &m.max_velocity_ratio,
+                     &m.max_abs_command_radps,
+                     &m.rms_command_change_radps,
+                     &m.solve_us.median_us,
+                     &m.solve_us.p99_us,
+                     &m.solve_us.max_us,
+                     &guard,
+                     &iterations});
   for (double& s : statuses) f.push_back(&s);
   return f;
 }
@@ -40,7 +55,8 @@ bool parse_line(const std::string& line, std::size_t& job, JournalEntry& entry) 
   std::istringstream in(line);
   long long index = -1;
   int rejection = -1;  // analysis::Rejection; 0: feasible
-  if (!(in >> index >> rejection) || index < 0 || rejection < 0 || rejection > static_cast<int>(analysis::Rejection::Constraint))
+  if (!(in >> index >> rejection) || index < 0 || rejection < 0 ||
+      rejection > static_cast<int>(analysis::Rejection::Constraint))
     return false;
   double rows = 0, guard = 0, iterations = 0;
   std::array<double, control::step_status_count> statuses{};
@@ -82,8 +98,9 @@ SweepJournal::SweepJournal(std::string path, std::uint64_t fingerprint, bool res
     std::string first;
     if (in && std::getline(in, first)) {
       if (first + "\n" != expected)
-        throw Error({path_, 1, ""}, "this journal belongs to another sweep (scenario, overrides, grid or feasibility "
-                                    "rule changed): remove it, or run without --resume");
+        throw Error({path_, 1, ""},
+                    "this journal belongs to another sweep (scenario, overrides, grid or feasibility "
+                    "rule changed): remove it, or run without --resume");
       std::string line;
       while (std::getline(in, line)) {
         std::size_t job = 0;

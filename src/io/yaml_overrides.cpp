@@ -9,7 +9,8 @@ namespace holotrack::io {
 namespace {
 
 // Spellings of one quantity in different units: setting one removes the others.
-constexpr std::array<std::array<const char*, 2>, 3> kUnitSiblings{{{"_radps", "_degps"}, {"_rad", "_deg"}, {"_m", "_mm"}}};
+constexpr std::array<std::array<const char*, 2>, 3> kUnitSiblings{
+    {{"_radps", "_degps"}, {"_rad", "_deg"}, {"_m", "_mm"}}};
 
 std::vector<std::string> unit_siblings(const std::string& key) {
   auto ends_with = [&](const std::string& suffix) {

@@ -117,8 +117,9 @@ class ExpressionParser {
     const auto [end, ec] = std::from_chars(s_.data() + start, s_.data() + pos_, value);
     if (ec == std::errc::result_out_of_range) {
       // Overflow is infinite (refused later as non-finite); underflow is zero.
-      const bool negative_exponent = std::string_view(s_.data() + start, pos_ - start).find("e-") != std::string_view::npos ||
-                                     std::string_view(s_.data() + start, pos_ - start).find("E-") != std::string_view::npos;
+      const bool negative_exponent =
+          std::string_view(s_.data() + start, pos_ - start).find("e-") != std::string_view::npos ||
+          std::string_view(s_.data() + start, pos_ - start).find("E-") != std::string_view::npos;
       return negative_exponent ? 0.0 : HUGE_VAL;
     }
     if (ec != std::errc() || end != s_.data() + pos_) return std::nullopt;
@@ -138,7 +139,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i)
     for (std::size_t j = 1; j <= b.size(); ++j) {
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   return d[a.size()][b.size()];
 }
@@ -186,7 +188,9 @@ YamlDocument parse_yaml_file(const std::string& path) {
 }
 
 UnitKeys length_keys(const std::string& base) { return {{base + "_m", 1.0}, {base + "_mm", 1e-3}}; }
-UnitKeys angle_keys(const std::string& base) { return {{base + "_rad", 1.0}, {base + "_deg", std::numbers::pi / 180.0}}; }
+UnitKeys angle_keys(const std::string& base) {
+  return {{base + "_rad", 1.0}, {base + "_deg", std::numbers::pi / 180.0}};
+}
 std::vector<std::string> names_of(const UnitKeys& keys) {
   std::vector<std::string> names;
   for (const auto& k : keys) names.push_back(k.first);
@@ -213,8 +217,10 @@ YamlNode YamlNode::make_child(const YAML::Node* key_node, const YAML::Node& valu
   // are those of the override text, not of the file, so there is no line.
   int line = 0;
   if (override_text_.empty()) {
-    if (key_node) line = mark_line(*key_node);
-    else if (!own_override) line = mark_line(value);
+    if (key_node)
+      line = mark_line(*key_node);
+    else if (!own_override)
+      line = mark_line(value);
   }
   return YamlNode(doc_, value, std::move(key), line, std::move(text));
 }
@@ -285,8 +291,8 @@ std::optional<ScaledNode> YamlNode::find_unit(const UnitKeys& spellings) const {
     if (!found) continue;
     if (out)
       found->fail("expected one of " + join(names_of(spellings), " or ") + ", got both '" +
-                  out->node.key().substr(out->node.key().rfind('.') + 1) + "' (line " + std::to_string(out->node.line()) +
-                  ") and '" + name + "'");
+                  out->node.key().substr(out->node.key().rfind('.') + 1) + "' (line " +
+                  std::to_string(out->node.line()) + ") and '" + name + "'");
     out = ScaledNode{*found, factor};
   }
   return out;
@@ -352,14 +358,15 @@ long long YamlNode::as_integer(long long min, long long max) const {
   const double value = as_number();
   if (value != std::floor(value)) fail("expected an integer, got '" + node_.Scalar() + "'");
   if (value < static_cast<double>(min) || value > static_cast<double>(max))
-    fail("expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" + node_.Scalar() + "'");
+    fail("expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" + node_.Scalar() +
+         "'");
   return static_cast<long long>(value);
 }
 
 Eigen::VectorXd YamlNode::as_vector(int size, double scale) const {
   if (!node_.IsSequence())
-    fail("expected a sequence of " + (size >= 0 ? std::to_string(size) + " numbers" : std::string("numbers")) + ", got " +
-         describe());
+    fail("expected a sequence of " + (size >= 0 ? std::to_string(size) + " numbers" : std::string("numbers")) +
+         ", got " + describe());
   const auto values = items();
   if (size >= 0 && static_cast<int>(values.size()) != size)
     fail("expected " + std::to_string(size) + " values, got " + std::to_string(values.size()));

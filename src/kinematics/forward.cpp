@@ -38,12 +38,20 @@ inline void sin_cos(double x, double& s, double& c) {
   const double sin_r =
       r + r * z *
               (((((1.58962301576546568060e-10 * z - 2.50507477628578072866e-8) * z + 2.75573136213857245213e-6) * z -
-                 1.98412698295895385996e-4) * z + 8.33333333332211858878e-3) * z - 1.66666666666666307295e-1);
+                 1.98412698295895385996e-4) *
+                    z +
+                8.33333333332211858878e-3) *
+                   z -
+               1.66666666666666307295e-1);
   const double cos_r =
       1.0 - 0.5 * z +
       z * z *
           (((((-1.13585365213876817300e-11 * z + 2.08757008419747316778e-9) * z - 2.75573141792967388112e-7) * z +
-             2.48015872888517045348e-5) * z - 1.38888888888730564116e-3) * z + 4.16666666666665929218e-2);
+             2.48015872888517045348e-5) *
+                z -
+            1.38888888888730564116e-3) *
+               z +
+           4.16666666666665929218e-2);
   // Quadrant j mod 4: (sin, cos) = (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr).
   const long j = static_cast<long>(jd);
   const bool odd = j & 1;
@@ -125,7 +133,8 @@ void compute_forward(const model::Robot& robot, const Eigen::Ref<const Eigen::Ve
         default: {
           const Eigen::Matrix3d rot = axis_rotation(joint.axis_in_joint, c, s);
           for (int cc = 0; cc < 3; ++cc)
-            for (int r = 0; r < 3; ++r) R[3 * cc + r] = J[r] * rot(0, cc) + J[3 + r] * rot(1, cc) + J[6 + r] * rot(2, cc);
+            for (int r = 0; r < 3; ++r)
+              R[3 * cc + r] = J[r] * rot(0, cc) + J[3 + r] * rot(1, cc) + J[6 + r] * rot(2, cc);
         }
       }
     } else {
@@ -165,7 +174,7 @@ Eigen::Matrix3d rotation_from_rpy(const Eigen::Vector3d& rpy_rad) {
 }
 
 Eigen::Vector3d rpy_from_rotation(const Eigen::Matrix3d& r) {
-  const double yaw = std::atan2(r(1, 0), r(0, 0));                                   // eq 2.17
+  const double yaw = std::atan2(r(1, 0), r(0, 0));                                              // eq 2.17
   const double pitch = std::atan2(-r(2, 0), std::sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2)));  // eq 2.16
   // Roll from Rz(yaw)^T R = Ry(pitch) Rx(roll): equal to eq 2.15, atan2(r32, r33), away from pitch = +-pi/2,
   // and still consistent with the computed yaw at (or near) the singularity, where r32 and r33 are round-off

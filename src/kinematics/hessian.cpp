@@ -104,7 +104,8 @@ void contract_jacobian_derivatives(const model::Robot& robot, const Eigen::Ref<c
   }
 }
 
-// (dJ/dq_d) v = [d rev] [z_d x sum_{c >= d} v_c a_c; z_d x sum_{c >= d} v_c w_c] + [(sum_{c < d, c rev} v_c z_c) x a_d; 0].
+// (dJ/dq_d) v = [d rev] [z_d x sum_{c >= d} v_c a_c; z_d x sum_{c >= d} v_c w_c] + [(sum_{c < d, c rev} v_c z_c) x a_d;
+// 0].
 void jacobian_derivatives_times(const model::Robot& robot, const Eigen::Ref<const Matrix6X>& base_J,
                                 const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Matrix6X> out) {
   const int n = robot.dof();

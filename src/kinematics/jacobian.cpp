@@ -47,9 +47,7 @@ Eigen::Matrix3d rpy_rate_matrix(const Eigen::Vector3d& rpy) {
   // omega = phi_z' e_z + phi_y' Rz e_y + phi_x' Rz Ry e_x
   const double cy = std::cos(rpy.y()), sy = std::sin(rpy.y()), cz = std::cos(rpy.z()), sz = std::sin(rpy.z());
   Eigen::Matrix3d e;
-  e << cy * cz, -sz, 0.0,
-       cy * sz, cz, 0.0,
-       -sy, 0.0, 1.0;
+  e << cy * cz, -sz, 0.0, cy * sz, cz, 0.0, -sy, 0.0, 1.0;
   return e;
 }
 
@@ -59,9 +57,7 @@ void analytic_jacobian(const Eigen::Ref<const Matrix6X>& base_J, const Eigen::Ve
   const double cy = std::cos(rpy_rad.y()), sy = std::sin(rpy_rad.y());
   const double cz = std::cos(rpy_rad.z()), sz = std::sin(rpy_rad.z());
   Eigen::Matrix3d e_inv;
-  e_inv << cz / cy, sz / cy, 0.0,
-           -sz, cz, 0.0,
-           cz * sy / cy, sz * sy / cy, 1.0;
+  e_inv << cz / cy, sz / cy, 0.0, -sz, cz, 0.0, cz * sy / cy, sz * sy / cy, 1.0;
   analytic_J.topRows<3>() = base_J.topRows<3>();
   analytic_J.bottomRows<3>().noalias() = e_inv * base_J.bottomRows<3>();  // eq 2.29
 }

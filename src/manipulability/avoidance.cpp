@@ -12,7 +12,8 @@ namespace {
 
 // The orthonormal basis V_0 of null(J_end): I - J_end^+ J_end = V_0 V_0^T (eq 2.56's projector).
 // rank of J_end counts the singular values > max(k, n) eps sigma_max.
-Eigen::MatrixXd null_basis(const Eigen::Ref<const Eigen::MatrixXd>& J_link, const Eigen::Ref<const Eigen::MatrixXd>& J_end) {
+Eigen::MatrixXd null_basis(const Eigen::Ref<const Eigen::MatrixXd>& J_link,
+                           const Eigen::Ref<const Eigen::MatrixXd>& J_end) {
   if (J_link.cols() != J_end.cols())
     throw Error({"", 0, "avoidance_matrix"}, "expected J_link and J_end with the same joints, got " +
                                                  std::to_string(J_link.cols()) + " and " +

@@ -24,9 +24,10 @@ AvoidanceGradient::AvoidanceGradient(int link_rows, int end_rows, int cols)
       small_(Eigen::MatrixXd::Zero(link_rows, end_rows)),
       work_(Eigen::VectorXd::Zero(cols)) {}
 
-double AvoidanceGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J_link, const Eigen::Ref<const Eigen::MatrixXd>& dJ_link,
-                                  const Eigen::Ref<const Eigen::MatrixXd>& J_end, const Eigen::Ref<const Eigen::MatrixXd>& dJ_end,
-                                  Eigen::Ref<Eigen::VectorXd> grad) {
+double AvoidanceGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J_link,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& dJ_link,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& J_end,
+                                  const Eigen::Ref<const Eigen::MatrixXd>& dJ_end, Eigen::Ref<Eigen::VectorXd> grad) {
   const int m = link_rows_, k = end_rows_, n = cols_;
   if (J_link.rows() != m || J_link.cols() != n || dJ_link.rows() != m || dJ_link.cols() != n * n || J_end.rows() != k ||
       J_end.cols() != n || dJ_end.rows() != k || dJ_end.cols() != n * n || grad.size() != n) {
@@ -42,12 +43,12 @@ double AvoidanceGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J_lin
   const double d_min = L.nestedExpression().diagonal().minCoeff(), d_max = L.nestedExpression().diagonal().maxCoeff();
   if (!(d_min > 1e-7 * d_max)) return 0.0;  // cond(J_e) > 1e7: rank-deficient to working precision of J_e J_e^T
   Y_ = J_end;
-  gram_.solveInPlace(Y_);                            // Y = (J_e J_e^T)^-1 J_e = (J_e^+)^T
-  small_.noalias() = J_link * Y_.transpose();        // J_Ai J_e^+
+  gram_.solveInPlace(Y_);                      // Y = (J_e J_e^T)^-1 J_e = (J_e^+)^T
+  small_.noalias() = J_link * Y_.transpose();  // J_Ai J_e^+
   M_ = J_link;
-  M_.noalias() -= small_ * J_end;                    // M_i = J_Ai - J_Ai J_e^+ J_e (eq 2.60)
+  M_.noalias() -= small_ * J_end;  // M_i = J_Ai - J_Ai J_e^+ J_e (eq 2.60)
   const double a = M_.squaredNorm();
-  link_weight_ = 2.0 * M_;                           // 2 <M_i, dJ_Ai>
+  link_weight_ = 2.0 * M_;  // 2 <M_i, dJ_Ai>
   contract_derivatives(link_weight_, dJ_link, grad);
   end_weight_.noalias() = -2.0 * small_.transpose() * M_;  // -2 <Y J_Ai^T M_i, dJ_e>, Y J_Ai^T = (J_Ai J_e^+)^T
   contract_derivatives(end_weight_, dJ_end, work_);

@@ -79,8 +79,8 @@ void ConstrainedJacobian::compute(const kinematics::Workspace& kin, Level level)
   w_b_ = vol_b_.compute(Jb_sel, with_gradients);  // eq 2.68 with S of eq 4.1 when position-only
   const auto Je_sel = Je_.topRows(k_);
   Jr_.leftCols(b_ - m_).noalias() = Je_sel.leftCols(b_) * Z_;  // eq 2.48, J_e1 Z
-  Jr_.rightCols(n_ - b_) = Je_sel.rightCols(n_ - b_);           // J_e2
-  w_r_ = vol_r_.compute(Jr_, with_gradients);                     // eq 2.69
+  Jr_.rightCols(n_ - b_) = Je_sel.rightCols(n_ - b_);          // J_e2
+  w_r_ = vol_r_.compute(Jr_, with_gradients);                  // eq 2.69
   if (!with_gradients) return;
   compute_gradients(kin);
   if (level != Level::Everything) return;
@@ -98,8 +98,8 @@ void ConstrainedJacobian::compute_outboard(const kinematics::Workspace& kin, Lev
   const bool with_gradients = level >= Level::Gradients;
   const auto Je_sel = Je_.topRows(k_);
   Jr_.leftCols(b_ - m_).noalias() = Je_sel.leftCols(b_) * Z_;  // eq 2.48, J_e1 Z
-  Jr_.rightCols(n_ - b_) = Je_sel.rightCols(n_ - b_);           // J_e2
-  w_r_ = vol_r_.compute(Jr_, with_gradients);                     // eq 2.69
+  Jr_.rightCols(n_ - b_) = Je_sel.rightCols(n_ - b_);          // J_e2
+  w_r_ = vol_r_.compute(Jr_, with_gradients);                  // eq 2.69
   if (with_gradients) compute_gradient_w_r(kin);
 }
 
@@ -129,7 +129,7 @@ void ConstrainedJacobian::compute_gradient_w_r(const kinematics::Workspace& kin)
   const auto Je1 = Je_.topRows(k_).leftCols(b_);
   Xe_.leftCols(b_).noalias() = X1 * Z_.transpose();  // Y
   Xe_.rightCols(n_ - b_) = vol_r_.dual().rightCols(n_ - b_);
-  JeP_.noalias() = Je1 * pinv_;                 // k x m
+  JeP_.noalias() = Je1 * pinv_;                        // k x m
   M_.noalias() = JeP_.transpose() * Xe_.leftCols(b_);  // M = (Je1 A^+)^T Y
   Xc_.noalias() = W_.transpose() * M_;
 

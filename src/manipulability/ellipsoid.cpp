@@ -11,7 +11,7 @@ Ellipsoid velocity_ellipsoid(const Eigen::Ref<const Eigen::MatrixXd>& J) {
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullU);
   const Eigen::Index k = J.rows(), m = svd.singularValues().size();
   Ellipsoid e;
-  e.semi_axes = Eigen::VectorXd::Zero(k);  // k > n: the missing sigma are 0
+  e.semi_axes = Eigen::VectorXd::Zero(k);      // k > n: the missing sigma are 0
   e.semi_axes.head(m) = svd.singularValues();  // JacobiSVD sorts descending
   e.directions = svd.matrixU();
   return e;

@@ -20,9 +20,11 @@ EllipsoidAxisGradient::EllipsoidAxisGradient(int rows, int cols)
       J_(Eigen::MatrixXd::Zero(three_rows() ? 0 : rows, three_rows() ? 0 : cols)),
       X_(Eigen::MatrixXd::Zero(rows, cols)) {}
 
-bool EllipsoidAxisGradient::decompose(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::MatrixXd>& dJ,
+bool EllipsoidAxisGradient::decompose(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& dJ,
                                       const Eigen::Ref<Eigen::VectorXd>& grad) {
-  if (J.rows() != rows_ || J.cols() != cols_ || dJ.rows() != rows_ || dJ.cols() != cols_ * cols_ || grad.size() != cols_)
+  if (J.rows() != rows_ || J.cols() != cols_ || dJ.rows() != rows_ || dJ.cols() != cols_ * cols_ ||
+      grad.size() != cols_)
     return false;
   if (rows_ > cols_ || rows_ == 0) return true;
   if (three_rows()) {
@@ -52,7 +54,8 @@ void EllipsoidAxisGradient::add_outer(double scale, int i) {
 }
 
 double EllipsoidAxisGradient::min_semi_axis(const Eigen::Ref<const Eigen::MatrixXd>& J,
-                                            const Eigen::Ref<const Eigen::MatrixXd>& dJ, Eigen::Ref<Eigen::VectorXd> grad) {
+                                            const Eigen::Ref<const Eigen::MatrixXd>& dJ,
+                                            Eigen::Ref<Eigen::VectorXd> grad) {
   if (!decompose(J, dJ, grad)) {
     grad.setConstant(kNaN);
     return kNaN;
@@ -67,7 +70,8 @@ double EllipsoidAxisGradient::min_semi_axis(const Eigen::Ref<const Eigen::Matrix
 }
 
 double EllipsoidAxisGradient::inverse_condition(const Eigen::Ref<const Eigen::MatrixXd>& J,
-                                                const Eigen::Ref<const Eigen::MatrixXd>& dJ, Eigen::Ref<Eigen::VectorXd> grad) {
+                                                const Eigen::Ref<const Eigen::MatrixXd>& dJ,
+                                                Eigen::Ref<Eigen::VectorXd> grad) {
   if (!decompose(J, dJ, grad)) {
     grad.setConstant(kNaN);
     return kNaN;

@@ -14,8 +14,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 void check_range(double q, double lower, double upper, bool allow_locked) {
   if (std::isnan(q) || std::isnan(lower) || std::isnan(upper) || lower > upper || (!allow_locked && lower == upper))
     throw Error({"", 0, "joint_limits"}, "expected lower " + std::string(allow_locked ? "<=" : "<") +
-                                             " upper and a number q, got lower " + std::to_string(lower) +
-                                             ", upper " + std::to_string(upper) + ", q " + std::to_string(q));
+                                             " upper and a number q, got lower " + std::to_string(lower) + ", upper " +
+                                             std::to_string(upper) + ", q " + std::to_string(q));
 }
 
 }  // namespace
@@ -59,7 +59,8 @@ void extended_jacobian(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::
 }
 
 double extended_manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::VectorXd>& q,
-                               const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                               const Eigen::Ref<const Eigen::VectorXd>& qd,
+                               const Eigen::Ref<const Eigen::VectorXd>& lower,
                                const Eigen::Ref<const Eigen::VectorXd>& upper) {
   Eigen::MatrixXd J_em(J.rows(), J.cols());
   extended_jacobian(J, q, qd, lower, upper, J_em);

@@ -31,17 +31,19 @@ void ExtendedManipulabilityGradient::penalty(double q, double lower, double uppe
     return;
   }
   const double a = upper - q, b = q - lower, range = upper - lower, mid = 2.0 * q - upper - lower;
-  const double h = range * range * mid / (4.0 * a * a * b * b);                    // eq 2.62 (corrected numerator)
+  const double h = range * range * mid / (4.0 * a * a * b * b);  // eq 2.62 (corrected numerator)
   const double h_prime = range * range * (a * b + mid * mid) / (2.0 * a * a * a * b * b * b);  // dh/dq > 0
   const double s = 1.0 + std::abs(h);
   p = 1.0 / std::sqrt(s);  // eqs 2.63-2.64, the side towards the nearer limit = min(p-, p+)
   if (h != 0.0) dp = -(h > 0.0 ? 1.0 : -1.0) * h_prime / (2.0 * s * std::sqrt(s));
 }
 
-double ExtendedManipulabilityGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::MatrixXd>& dJ,
+double ExtendedManipulabilityGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                               const Eigen::Ref<const Eigen::MatrixXd>& dJ,
                                                const Eigen::Ref<const Eigen::VectorXd>& q,
                                                const Eigen::Ref<const Eigen::VectorXd>& lower,
-                                               const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::VectorXd> grad) {
+                                               const Eigen::Ref<const Eigen::VectorXd>& upper,
+                                               Eigen::Ref<Eigen::VectorXd> grad) {
   const int k = rows_, n = cols_;
   if (J.rows() != k || J.cols() != n || dJ.rows() != k || dJ.cols() != n * n || grad.size() != n || q.size() != n ||
       lower.size() != n || upper.size() != n) {
@@ -56,9 +58,9 @@ double ExtendedManipulabilityGradient::compute(const Eigen::Ref<const Eigen::Mat
   }
   const double tolerance = static_cast<double>(n) * std::numeric_limits<double>::epsilon() * J_em_.norm();
   const double w = volume_.compute_weighted(J_em_, tolerance, true);  // eq 2.66
-  const Eigen::MatrixXd& Gt = volume_.tall_side_weights();           // G^T, n x k: dw_em = <G, dJ_em>
+  const Eigen::MatrixXd& Gt = volume_.tall_side_weights();            // G^T, n x k: dw_em = <G, dJ_em>
   for (int i = 0; i < n; ++i) X_.col(i) = p_[i] * Gt.row(i).transpose();
-  contract_derivatives(X_, dJ, grad);                                   // <G diag(p), dJ_j>
+  contract_derivatives(X_, dJ, grad);                                       // <G diag(p), dJ_j>
   for (int j = 0; j < n; ++j) grad[j] += dp_[j] * Gt.row(j).dot(J.col(j));  // + p'_j <G_:j, J_:j>
   return w;
 }

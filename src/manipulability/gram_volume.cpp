@@ -48,8 +48,10 @@ GramVolume::GramVolume(int rows, int cols)
       dual_(Eigen::MatrixXd::Zero(rows, cols)) {}
 
 double GramVolume::factor(const Eigen::Ref<const Eigen::MatrixXd>& J) {
-  if (wide_) qr_ = J.transpose();
-  else qr_ = J;
+  if (wide_)
+    qr_ = J.transpose();
+  else
+    qr_ = J;
   detail::householder_qr(qr_, tau_);
   double w = 1.0;
   for (int i = 0; i < small_; ++i) w *= std::abs(qr_(i, i));  // sqrt(det(R^T R))
@@ -68,14 +70,17 @@ void GramVolume::weights() {
   for (int c = 0; c < small_; ++c) detail::apply_q(qr_, tau_, q1_adj_.col(c).data());
 }
 
-double GramVolume::compute_weighted(const Eigen::Ref<const Eigen::MatrixXd>& J, double rank_tolerance, bool with_weights) {
+double GramVolume::compute_weighted(const Eigen::Ref<const Eigen::MatrixXd>& J, double rank_tolerance,
+                                    bool with_weights) {
   factor(J);
   double w = 1.0;
   bool deficient = false;  // some pivot at or below the tolerance (also NaN): w = 0, never NaN
   for (int i = 0; i < small_; ++i) {
     const double r = std::abs(qr_(i, i));
-    if (!(r > rank_tolerance)) deficient = true;
-    else w *= r;
+    if (!(r > rank_tolerance))
+      deficient = true;
+    else
+      w *= r;
   }
   if (with_weights) weights();  // from the adjugate, whatever w is
   return deficient ? 0.0 : w;
@@ -94,7 +99,7 @@ double GramVolume::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, bool with
     const double det = G.determinant();
     const double scale = G.trace() / 3.0;
     if (det > 1e-3 * scale * scale * scale) {  // cond(G) <~ 1e3: w exact to ~1e-13 relative
-      if (with_dual) {  // X = (J J^T)^-1 J
+      if (with_dual) {                         // X = (J J^T)^-1 J
         const Eigen::Matrix3d G_inv = G.inverse();
         for (Eigen::Index c = 0; c < cols; ++c) {
           const Eigen::Vector3d x = J.col(c);
@@ -112,8 +117,10 @@ double GramVolume::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, bool with
   }
   weights();
   const double inv_w = 1.0 / w;  // X = G / w
-  if (wide_) dual_ = inv_w * q1_adj_.transpose();
-  else dual_ = inv_w * q1_adj_;
+  if (wide_)
+    dual_ = inv_w * q1_adj_.transpose();
+  else
+    dual_ = inv_w * q1_adj_;
   return w;
 }
 

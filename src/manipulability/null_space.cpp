@@ -14,8 +14,8 @@ void check_failed(Eigen::Index n, std::span<const int> failed) {
   std::vector<bool> seen(static_cast<std::size_t>(n), false);
   for (const int i : failed) {
     if (i < 0 || i >= n)
-      throw Error({"", 0, "failed_joints"}, "expected joint indices 0.." + std::to_string(n - 1) + ", got " +
-                                                std::to_string(i));
+      throw Error({"", 0, "failed_joints"},
+                  "expected joint indices 0.." + std::to_string(n - 1) + ", got " + std::to_string(i));
     if (seen[static_cast<std::size_t>(i)])
       throw Error({"", 0, "failed_joints"}, "expected distinct joint indices, got " + std::to_string(i) + " twice");
     seen[static_cast<std::size_t>(i)] = true;
@@ -43,7 +43,7 @@ double null_space_manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J, std
   const auto& s = svd.singularValues();
   const double tol = static_cast<double>(std::max(k, n)) * std::numeric_limits<double>::epsilon() * s[0];
   if (!(s[k - 1] > tol)) return 0.0;  // end-effector control already lost
-  if (f > n - k) return 0.0;                    // J_wrm has fewer columns than rows
+  if (f > n - k) return 0.0;          // J_wrm has fewer columns than rows
   // N: orthonormal basis of null(J); N_F its rows of the failed joints; w_rm = sqrt(det(N_F N_F^T)).
   const auto N = svd.matrixV().rightCols(n - k);
   Eigen::MatrixXd NF(f, n - k);

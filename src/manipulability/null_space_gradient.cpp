@@ -15,7 +15,8 @@ std::vector<int> healthy_joints(int cols, std::span<const int> failed) {
   std::vector<bool> is_failed(static_cast<std::size_t>(std::max(cols, 0)), false);
   for (const int i : failed) {
     if (i < 0 || i >= cols)
-      throw Error({"", 0, "failed_joints"}, "expected joint indices 0.." + std::to_string(cols - 1) + ", got " + std::to_string(i));
+      throw Error({"", 0, "failed_joints"},
+                  "expected joint indices 0.." + std::to_string(cols - 1) + ", got " + std::to_string(i));
     if (is_failed[static_cast<std::size_t>(i)])
       throw Error({"", 0, "failed_joints"}, "expected distinct joint indices, got " + std::to_string(i) + " twice");
     is_failed[static_cast<std::size_t>(i)] = true;
@@ -41,7 +42,8 @@ NullSpaceManipulabilityGradient::NullSpaceManipulabilityGradient(int rows, int c
       J_wrm_(Eigen::MatrixXd::Zero(rows, static_cast<Eigen::Index>(healthy_.size()))),
       X_(Eigen::MatrixXd::Zero(rows, cols)) {}
 
-double NullSpaceManipulabilityGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::MatrixXd>& dJ,
+double NullSpaceManipulabilityGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                                const Eigen::Ref<const Eigen::MatrixXd>& dJ,
                                                 Eigen::Ref<Eigen::VectorXd> grad) {
   const int k = rows_, n = cols_, h = static_cast<int>(healthy_.size());
   if (J.rows() != k || J.cols() != n || dJ.rows() != k || dJ.cols() != n * n || grad.size() != n) {

@@ -27,7 +27,7 @@ double point_manipulability(const model::Robot& robot, const Eigen::Ref<const Ei
   ws.resize(k, n);
   kinematics::compute_forward(robot, q, kin);
   kinematics::point_jacobian(robot, kin, point, ws.jacobian);
-  const auto J = ws.jacobian.topRows(k);  // eq 4.1's selection S
+  const auto J = ws.jacobian.topRows(k);          // eq 4.1's selection S
   if (grad.size() == 0) return yoshikawa(J, ws);  // eq 2.49, no derivative term
   kinematics::point_jacobian_derivatives(robot, kin, point, ws.jacobian_derivatives);
   return yoshikawa_with_gradient(J, ws.jacobian_derivatives.topRows(k), grad, ws);

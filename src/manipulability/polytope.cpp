@@ -55,7 +55,8 @@ double hull_volume(Eigen::MatrixXd& V) {
   std::fclose(errors);
   const std::string message(text ? text : "", text_size);
   std::free(text);
-  if (exitcode != 0) throw Error({"", 0, "velocity_polytope"}, "qhull failed (" + std::to_string(exitcode) + "): " + message);
+  if (exitcode != 0)
+    throw Error({"", 0, "velocity_polytope"}, "qhull failed (" + std::to_string(exitcode) + "): " + message);
   return volume;
 }
 
@@ -83,8 +84,7 @@ double velocity_polytope_volume(const Eigen::Ref<const Eigen::MatrixXd>& J,
                                 const Eigen::Ref<const Eigen::VectorXd>& qd_max) {
   check_box(J, qd_min, qd_max);
   const Eigen::Index k = J.rows();
-  if (k < 2 || k > 6)
-    throw Error({"", 0, "velocity_polytope"}, "expected 2..6 task rows, got " + std::to_string(k));
+  if (k < 2 || k > 6) throw Error({"", 0, "velocity_polytope"}, "expected 2..6 task rows, got " + std::to_string(k));
   // A zonotope spanned by the generators J_i (qd_max_i - qd_min_i) of rank < k is flat: volume 0
   // (and Qhull would reject the flat initial simplex).
   const Eigen::MatrixXd generators = J * (qd_max - qd_min).asDiagonal();

@@ -56,7 +56,7 @@ double yoshikawa_with_gradient(const Eigen::Ref<const Eigen::MatrixXd>& J, const
   }
   const Eigen::Index k = J.rows(), n = J.cols();
   grad.setZero();
-  if (k > n) return 0.0;   // w == 0 identically
+  if (k > n) return 0.0;  // w == 0 identically
   if (k == 0) return 1.0;
   ws.resize(static_cast<int>(k), static_cast<int>(n));
   // w and G = w (J J^T)^-1 J = sign(det R) adj(R) Q^T from GramVolume's QR route (gram_volume.hpp).

@@ -17,7 +17,8 @@ double sign(double x) { return x > 0.0 ? 1.0 : x < 0.0 ? -1.0 : 0.0; }
 ZonotopeVolumeGradient::ZonotopeVolumeGradient(int rows, int cols)
     : rows_(rows), cols_(cols), G_(Eigen::MatrixXd::Zero(rows, cols)), X_(Eigen::MatrixXd::Zero(rows, cols)) {}
 
-double ZonotopeVolumeGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::VectorXd>& qd_max,
+double ZonotopeVolumeGradient::compute(const Eigen::Ref<const Eigen::MatrixXd>& J,
+                                       const Eigen::Ref<const Eigen::VectorXd>& qd_max,
                                        const Eigen::Ref<const Eigen::MatrixXd>& dJ, Eigen::Ref<Eigen::VectorXd> grad) {
   const bool with_gradient = grad.size() > 0;
   if ((rows_ != 2 && rows_ != 3) || J.rows() != rows_ || J.cols() != cols_ || qd_max.size() != cols_ ||

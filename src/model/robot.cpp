@@ -30,7 +30,10 @@ void validate_limits(const JointLimits& limits, int dof, const std::string& sour
 
 Robot::Robot(std::string name, std::vector<Joint> joints, std::vector<LinkPlacement> links, JointLimits limits,
              std::string source)
-    : name_(std::move(name)), joints_(std::move(joints)), links_(std::move(links)), limits_(std::move(limits)),
+    : name_(std::move(name)),
+      joints_(std::move(joints)),
+      links_(std::move(links)),
+      limits_(std::move(limits)),
       source_(std::move(source)) {
   if (joints_.empty()) throw Error({source_, 0, "chain"}, "expected at least one moving joint, got none");
   if (links_.empty()) throw Error({source_, 0, "chain"}, "expected the chain's links");
@@ -66,9 +69,11 @@ PointOnLink Robot::point_on_link(const std::string& point_name, const std::strin
   throw Error({source_, 0, point_name}, "link '" + link + "' is not on the chain (links: " + known + ")");
 }
 
-PointOnLink Robot::point_on_frame(const std::string& point_name, int frame, const Eigen::Vector3d& offset_in_frame_m) const {
+PointOnLink Robot::point_on_frame(const std::string& point_name, int frame,
+                                  const Eigen::Vector3d& offset_in_frame_m) const {
   if (frame < 0 || frame > dof())
-    throw Error({source_, 0, point_name}, "expected a frame 0.." + std::to_string(dof()) + ", got " + std::to_string(frame));
+    throw Error({source_, 0, point_name},
+                "expected a frame 0.." + std::to_string(dof()) + ", got " + std::to_string(frame));
   PointOnLink p;
   p.name = point_name;
   p.frame = frame;

@@ -58,8 +58,8 @@ ElementLines index_elements(const std::string& xml, const std::string& source) {
     if (!parent || !child) continue;  // urdfdom reports the missing element
     const std::string key = std::string("joint ") + name;
     if (std::string(parent) == child)
-      throw Error({source, e->Row(), key}, std::string("expected a child link other than the parent, got '") + child +
-                                               "' for both (a loop)");
+      throw Error({source, e->Row(), key},
+                  std::string("expected a child link other than the parent, got '") + child + "' for both (a loop)");
     const auto [it, inserted] = parent_of.emplace(child, Edge{parent, name, e->Row()});
     if (!inserted)
       throw Error({source, e->Row(), key}, std::string("link '") + child + "' is already the child of joint '" +
@@ -131,7 +131,8 @@ std::string number(double v) {
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  t.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z).toRotationMatrix();
+  t.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z).toRotationMatrix();
   return t;
 }
 
@@ -146,7 +147,9 @@ struct ChainWalker {
     const auto it = m.find(name);
     return it == m.end() ? 0 : it->second;
   }
-  ErrorLocation at_link(const std::string& name) const { return {source, find(lines.links, name), "link '" + name + "'"}; }
+  ErrorLocation at_link(const std::string& name) const {
+    return {source, find(lines.links, name), "link '" + name + "'"};
+  }
   ErrorLocation at_joint(const std::string& name) const {
     return {source, find(lines.joints, name), "joint '" + name + "'"};
   }
@@ -157,8 +160,8 @@ struct ChainWalker {
       if (link->child_links.size() > 1) {
         std::string names;
         for (const auto& c : link->child_links) names += (names.empty() ? "" : ", ") + c->name;
-        throw Error(at_link(link->name), "the tree branches here (children: " + names +
-                                             "); name the chain's tip link explicitly");
+        throw Error(at_link(link->name),
+                    "the tree branches here (children: " + names + "); name the chain's tip link explicitly");
       }
       link = link->child_links.front();
     }
@@ -238,8 +241,9 @@ Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std:
       case urdf::Joint::CONTINUOUS: j.type = JointType::Revolute; break;
       case urdf::Joint::PRISMATIC: j.type = JointType::Prismatic; break;
       default:
-        throw Error(walker.at_joint(uj->name), std::string("joint type '") + joint_type_name(uj->type) +
-                                                   "' not supported (expected revolute, continuous, prismatic or fixed)");
+        throw Error(walker.at_joint(uj->name),
+                    std::string("joint type '") + joint_type_name(uj->type) +
+                        "' not supported (expected revolute, continuous, prismatic or fixed)");
     }
     j.parent_T_joint = pending;
     j.axis_in_joint = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);

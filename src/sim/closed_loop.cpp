@@ -123,7 +123,8 @@ void ClosedLoop::command(double t_s) noexcept {
   controller_->step(row_.theta_meas_rad, t_s, u_prev_, command_);
   kinematics::compute_forward(*problem_->robot, row_.theta_meas_rad, kin_);
   row_.pm_m = kinematics::point_position_m(kin_, tip);
-  if (!problem_->position_only)  // phi_d(t); a held orientation is latched from the measured start, as the controllers do
+  if (!problem_
+           ->position_only)  // phi_d(t); a held orientation is latched from the measured start, as the controllers do
     orientation_.desired(t_s, kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip)), rpy_d_, rpy_rate_);
   if (m_ > 0) compute_constraint_velocity(kin_, command_.u, row_.vc);
 }
@@ -231,8 +232,8 @@ Log run(const task::TrackingProblem& problem, control::Controller& controller, P
 }
 
 int run(const task::TrackingProblem& problem, control::Controller& controller, Plant& plant,
-        const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, LogSink& sink,
-        const Progress& progress, const std::atomic<bool>* stop) {
+        const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, double duration_s, LogSink& sink, const Progress& progress,
+        const std::atomic<bool>* stop) {
   ClosedLoop loop(problem, controller, plant);
   const LogHeader header = loop.reset(theta0_rad, duration_s);
   sink.begin(header);

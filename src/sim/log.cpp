@@ -41,7 +41,8 @@ std::int64_t row_count_wide(double duration_s, double period_s) {
 }
 
 int row_count(double duration_s, double period_s) {
-  return static_cast<int>(std::min<std::int64_t>(row_count_wide(duration_s, period_s), std::numeric_limits<int>::max()));
+  return static_cast<int>(
+      std::min<std::int64_t>(row_count_wide(duration_s, period_s), std::numeric_limits<int>::max()));
 }
 
 LogHeader header_of(const Log& log) {

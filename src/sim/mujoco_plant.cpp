@@ -57,7 +57,9 @@ MujocoPlant::MujocoPlant(const model::Robot& robot, const MujocoPlantSettings& s
   const std::string& path = settings_.mjcf_path;
   const ErrorLocation where{path, 0, "plant.mjcf"};
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(where, "no MuJoCo model (MJCF) file at '" + path + "' (plant.mjcf; by default the model's URDF with extension .xml)");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error(where, "no MuJoCo model (MJCF) file at '" + path +
+                           "' (plant.mjcf; by default the model's URDF with extension .xml)");
   {
     char message[1000] = "";
     std::lock_guard<std::mutex> lock(load_mutex());
@@ -81,7 +83,8 @@ MujocoPlant::MujocoPlant(const model::Robot& robot, const MujocoPlantSettings& s
       const int id = mj_name2id(model_, mjOBJ_JOINT, joint.c_str());
       if (id < 0) throw Error(where, "no joint named '" + joint + "' in the model");
       const int type = model_->jnt_type[id];
-      if (type != mjJNT_HINGE && type != mjJNT_SLIDE) throw Error(where, "joint '" + joint + "' is not a hinge or slide");
+      if (type != mjJNT_HINGE && type != mjJNT_SLIDE)
+        throw Error(where, "joint '" + joint + "' is not a hinge or slide");
       int actuator = -1;
       for (int a = 0; a < model_->nu; ++a)
         if (model_->actuator_trntype[a] == mjTRN_JOINT && model_->actuator_trnid[2 * a] == id) actuator = a;
@@ -93,9 +96,9 @@ MujocoPlant::MujocoPlant(const model::Robot& robot, const MujocoPlantSettings& s
       dof_.push_back(model_->jnt_dofadr[id]);
       actuator_.push_back(actuator);
       damping_[i] = model_->dof_damping[model_->jnt_dofadr[id]];
-      effort_[i] = model_->actuator_forcelimited[actuator]
-                       ? std::min(-model_->actuator_forcerange[2 * actuator], model_->actuator_forcerange[2 * actuator + 1])
-                       : INFINITY;
+      effort_[i] = model_->actuator_forcelimited[actuator] ? std::min(-model_->actuator_forcerange[2 * actuator],
+                                                                      model_->actuator_forcerange[2 * actuator + 1])
+                                                           : INFINITY;
       if (!(effort_[i] > 0.0)) throw Error(where, "the actuator of joint '" + joint + "' has no positive force range");
       // The scenario's robot sets the ranges: position limits (limit constraints) and velocity limits (ctrl).
       model_->jnt_limited[id] = 1;
@@ -187,7 +190,8 @@ void MujocoPlant::substep(int history_column) noexcept {
   for (int i = 0; i < dof(); ++i) {
     const auto j = static_cast<std::size_t>(i);
     const int a = actuator_[j], v = dof_[j];
-    const double u = std::clamp(commands_.command(i, history_column), -limits_.velocity_max[i], limits_.velocity_max[i]);
+    const double u =
+        std::clamp(commands_.command(i, history_column), -limits_.velocity_max[i], limits_.velocity_max[i]);
     // Feed-forward of the drive: D u (the model's damping at the commanded speed) and, with compensation, g + c.
     double feedforward = damping_[i] * u;
     if (settings_.gravity_compensation) feedforward += data_->qfrc_bias[v];

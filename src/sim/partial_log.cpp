@@ -6,7 +6,8 @@ namespace holotrack::sim {
 
 void keep_rows(Log& log, int rows) {
   if (rows <= 0 || rows > log.rows())
-    throw Error({"", 0, "log"}, "expected 1.." + std::to_string(log.rows()) + " rows to keep, got " + std::to_string(rows));
+    throw Error({"", 0, "log"},
+                "expected 1.." + std::to_string(log.rows()) + " rows to keep, got " + std::to_string(rows));
   const auto r = static_cast<Eigen::Index>(rows);
   auto columns = [r](auto& matrix) { matrix.conservativeResize(Eigen::NoChange, r); };
   log.t_s.conservativeResize(r);

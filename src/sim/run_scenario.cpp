@@ -40,8 +40,7 @@ class Labelled final : public LogSink {
 
 std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
   switch (spec.kind) {
-    case io::PlantKind::Ideal:
-      return std::make_unique<IdealPlant>(robot.dof());
+    case io::PlantKind::Ideal: return std::make_unique<IdealPlant>(robot.dof());
     case io::PlantKind::Kinematic: {
       auto settings = with_measurement<KinematicPlantSettings>(spec);
       settings.substeps = spec.substeps;

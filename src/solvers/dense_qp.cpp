@@ -111,10 +111,10 @@ DenseQp::Constraint DenseQp::decode(int id) const {
 
 bool DenseQp::input_is_valid(const Problem& p, Eigen::Index x_size) const {
   const Eigen::Index n = p.H.rows(), m_eq = p.Ae.rows(), m_in = p.Ai.rows();
-  const bool sizes = n >= 1 && n <= n_max_ && p.H.cols() == n && p.g.size() == n && x_size == n &&
-                     m_eq <= m_eq_max_ && (m_eq == 0 || p.Ae.cols() == n) && p.be.size() == m_eq &&
-                     m_in <= m_in_max_ && (m_in == 0 || p.Ai.cols() == n) && p.cl.size() == m_in &&
-                     p.cu.size() == m_in && p.xl.size() == p.xu.size() && (p.xl.size() == 0 || p.xl.size() == n);
+  const bool sizes = n >= 1 && n <= n_max_ && p.H.cols() == n && p.g.size() == n && x_size == n && m_eq <= m_eq_max_ &&
+                     (m_eq == 0 || p.Ae.cols() == n) && p.be.size() == m_eq && m_in <= m_in_max_ &&
+                     (m_in == 0 || p.Ai.cols() == n) && p.cl.size() == m_in && p.cu.size() == m_in &&
+                     p.xl.size() == p.xu.size() && (p.xl.size() == 0 || p.xl.size() == n);
   if (!sizes || !valid_limits(p.cl, p.cu) || !valid_limits(p.xl, p.xu)) return false;
   return !settings_.check_finite ||
          (p.H.allFinite() && p.g.allFinite() && p.Ae.allFinite() && p.be.allFinite() && p.Ai.allFinite());
@@ -169,8 +169,9 @@ double DenseQp::slack(const Problem& p, int id) const {
 }
 
 // With a start factor that has leading zeros, a row's trailing zeros are left out of the product (exactly: they
-// only add 0 * J), and so are the columns of J that are zero in the rows left (top_). For the staircase rows of a multi-stage program with a lower-triangular
-// start factor this is about a quarter of the product, and d keeps trailing zeros, which add_active skips.
+// only add 0 * J), and so are the columns of J that are zero in the rows left (top_). For the staircase rows of a
+// multi-stage program with a lower-triangular start factor this is about a quarter of the product, and d keeps trailing
+// zeros, which add_active skips.
 void DenseQp::compute_d(const Problem& p, int id) {
   const Constraint c = decode(id);
   const double sign = c.upper ? -1.0 : 1.0;
@@ -430,12 +431,13 @@ QpInfo DenseQp::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::R
   return solve_factored(p, x);
 }
 
-QpInfo DenseQp::solve_with_inverse_factor(const Eigen::Ref<const Eigen::MatrixXd>& inverse_factor,
-                                          const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
-                                          const Eigen::Ref<const Eigen::MatrixXd>& Ae, const Eigen::Ref<const Eigen::VectorXd>& be,
-                                          const Eigen::Ref<const Eigen::MatrixXd>& Ai, const Eigen::Ref<const Eigen::VectorXd>& cl,
-                                          const Eigen::Ref<const Eigen::VectorXd>& cu, const Eigen::Ref<const Eigen::VectorXd>& xl,
-                                          const Eigen::Ref<const Eigen::VectorXd>& xu, Eigen::Ref<Eigen::VectorXd> x) noexcept {
+QpInfo DenseQp::solve_with_inverse_factor(
+    const Eigen::Ref<const Eigen::MatrixXd>& inverse_factor, const Eigen::Ref<const Eigen::MatrixXd>& H,
+    const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& Ae,
+    const Eigen::Ref<const Eigen::VectorXd>& be, const Eigen::Ref<const Eigen::MatrixXd>& Ai,
+    const Eigen::Ref<const Eigen::VectorXd>& cl, const Eigen::Ref<const Eigen::VectorXd>& cu,
+    const Eigen::Ref<const Eigen::VectorXd>& xl, const Eigen::Ref<const Eigen::VectorXd>& xu,
+    Eigen::Ref<Eigen::VectorXd> x) noexcept {
   const Problem p{H, g, Ae, be, Ai, cl, cu, xl, xu};
   QpInfo info;
   if (settings_.validate() != nullptr || !input_is_valid(p, x.size()) || inverse_factor.rows() != H.rows() ||

@@ -58,7 +58,8 @@ void inequalities(unsigned p, double* result, unsigned n, const double* x, doubl
   auto* cache = static_cast<NloptSlsqp::Cache*>(data);
   cache->at(x);
   Eigen::Map<Eigen::VectorXd>(result, p) = -cache->h;
-  if (grad) Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, p, n) = -cache->hjac;
+  if (grad)
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, p, n) = -cache->hjac;
 }
 
 // The linear rows as 2r inequalities fc <= 0: rows 0..r-1 R x - upper, rows r..2r-1 lower - R x (a free side: -1,
@@ -68,17 +69,22 @@ void linear_rows(unsigned two_r, double* result, unsigned n, const double* x, do
   const LinearRows rows = cache->problem->linear_rows();
   const int r = static_cast<int>(two_r / 2);
   const Eigen::Map<const Eigen::VectorXd> point(x, n);
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> g(grad, grad ? two_r : 0, grad ? n : 0);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> g(grad, grad ? two_r : 0,
+                                                                                       grad ? n : 0);
   for (int i = 0; i < r; ++i) {
     const double rx = rows.matrix->row(i).dot(point);
     const double up = (*rows.upper)[i], lo = (*rows.lower)[i];
     result[i] = std::isfinite(up) ? rx - up : -1.0;
     result[r + i] = std::isfinite(lo) ? lo - rx : -1.0;
     if (grad) {
-      if (std::isfinite(up)) g.row(i) = rows.matrix->row(i);
-      else g.row(i).setZero();
-      if (std::isfinite(lo)) g.row(r + i) = -rows.matrix->row(i);
-      else g.row(r + i).setZero();
+      if (std::isfinite(up))
+        g.row(i) = rows.matrix->row(i);
+      else
+        g.row(i).setZero();
+      if (std::isfinite(lo))
+        g.row(r + i) = -rows.matrix->row(i);
+      else
+        g.row(r + i).setZero();
     }
   }
 }
@@ -99,8 +105,10 @@ NloptSlsqp::NloptSlsqp(int variables, int equalities_count, double tolerance, in
       row_tolerances_(Eigen::VectorXd::Constant(2 * row_count, tolerance)) {
   nlopt_set_min_objective(opt_, objective, cache_);
   if (m_ > 0) nlopt_add_equality_mconstraint(opt_, static_cast<unsigned>(m_), equalities, cache_, c_tolerances_.data());
-  if (p_ > 0) nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(p_), inequalities, cache_, h_tolerances_.data());
-  if (r_ > 0) nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(2 * r_), linear_rows, cache_, row_tolerances_.data());
+  if (p_ > 0)
+    nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(p_), inequalities, cache_, h_tolerances_.data());
+  if (r_ > 0)
+    nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(2 * r_), linear_rows, cache_, row_tolerances_.data());
   nlopt_set_xtol_rel(opt_, tolerance);
   // The objective is flat near the optimum (|f| ~ 0.1, changes ~1e-12): a relative f tolerance would
   // stop SLSQP early (KKT residual ~1e-7 measured), so only the x tolerance stops it.
@@ -110,7 +118,9 @@ NloptSlsqp::NloptSlsqp(int variables, int equalities_count, double tolerance, in
 
 void NloptSlsqp::stop_on_objective_change(double ftol_abs) { nlopt_set_ftol_abs(opt_, ftol_abs); }
 
-void NloptSlsqp::set_time_budget_us(double budget_us) { nlopt_set_maxtime(opt_, budget_us > 0.0 ? 1e-6 * budget_us : 0.0); }
+void NloptSlsqp::set_time_budget_us(double budget_us) {
+  nlopt_set_maxtime(opt_, budget_us > 0.0 ? 1e-6 * budget_us : 0.0);
+}
 
 NloptSlsqp::~NloptSlsqp() {
   nlopt_destroy(opt_);
@@ -139,12 +149,18 @@ SqpResult NloptSlsqp::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen
   // ROUNDOFF_LIMITED at a feasible point is as good an answer as the tolerance allows.
   const bool success = (last_code_ > 0 && last_code_ != NLOPT_MAXEVAL_REACHED && last_code_ != NLOPT_MAXTIME_REACHED) ||
                        last_code_ == NLOPT_ROUNDOFF_LIMITED;
-  if (!std::isfinite(result.objective)) result.status = SqpStatus::Failed;
-  else if (last_code_ == NLOPT_MAXEVAL_REACHED) result.status = SqpStatus::MaxIterations;
-  else if (last_code_ == NLOPT_MAXTIME_REACHED) result.status = SqpStatus::TimeLimit;
-  else if (success && result.constraint_violation <= tolerance_) result.status = SqpStatus::Converged;
-  else if (success) result.status = SqpStatus::Infeasible;
-  else result.status = SqpStatus::Failed;
+  if (!std::isfinite(result.objective))
+    result.status = SqpStatus::Failed;
+  else if (last_code_ == NLOPT_MAXEVAL_REACHED)
+    result.status = SqpStatus::MaxIterations;
+  else if (last_code_ == NLOPT_MAXTIME_REACHED)
+    result.status = SqpStatus::TimeLimit;
+  else if (success && result.constraint_violation <= tolerance_)
+    result.status = SqpStatus::Converged;
+  else if (success)
+    result.status = SqpStatus::Infeasible;
+  else
+    result.status = SqpStatus::Failed;
   return result;
 }
 

@@ -40,15 +40,43 @@ SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings, 
       empty_rows_(0, n_),
       identity_(Eigen::MatrixXd::Identity(n_, n_)),
       factor_(std::max(n_, 1)),
-      x_(n_), x_trial_(n_), d_(Eigen::VectorXd::Zero(n_)), grad_(n_), grad_trial_(n_), c_(m_), c_trial_(m_),
-      h_(Eigen::VectorXd::Zero(p_)), h_trial_(Eigen::VectorXd::Zero(p_)), g_elastic_(n_), neg_c_(m_), jd_(m_), hd_(p_),
-      bounds_lower_(n_), bounds_upper_(n_), d_lower_(n_), d_upper_(n_), d_row_lower_(r_ + p_), d_row_upper_(r_ + p_),
-      row_x_(r_), row_work_(r_), empty_vec_(0),
-      lambda_(Eigen::VectorXd::Zero(m_)), mu_(Eigen::VectorXd::Zero(p_)), sigma_(Eigen::VectorXd::Zero(r_)),
-      lambda_bounds_(Eigen::VectorXd::Zero(n_)), penalties_(Eigen::VectorXd::Zero(m_)),
-      row_penalties_(Eigen::VectorXd::Zero(r_)), ineq_penalties_(Eigen::VectorXd::Zero(p_)),
-      s_(n_), y_(n_), Bs_(n_), soc_zero_(Eigen::VectorXd::Zero(n_)), soc_step_(n_),
-      best_x_(n_), best_c_(Eigen::VectorXd::Zero(m_)), c_result_(Eigen::VectorXd::Zero(m_)) {
+      x_(n_),
+      x_trial_(n_),
+      d_(Eigen::VectorXd::Zero(n_)),
+      grad_(n_),
+      grad_trial_(n_),
+      c_(m_),
+      c_trial_(m_),
+      h_(Eigen::VectorXd::Zero(p_)),
+      h_trial_(Eigen::VectorXd::Zero(p_)),
+      g_elastic_(n_),
+      neg_c_(m_),
+      jd_(m_),
+      hd_(p_),
+      bounds_lower_(n_),
+      bounds_upper_(n_),
+      d_lower_(n_),
+      d_upper_(n_),
+      d_row_lower_(r_ + p_),
+      d_row_upper_(r_ + p_),
+      row_x_(r_),
+      row_work_(r_),
+      empty_vec_(0),
+      lambda_(Eigen::VectorXd::Zero(m_)),
+      mu_(Eigen::VectorXd::Zero(p_)),
+      sigma_(Eigen::VectorXd::Zero(r_)),
+      lambda_bounds_(Eigen::VectorXd::Zero(n_)),
+      penalties_(Eigen::VectorXd::Zero(m_)),
+      row_penalties_(Eigen::VectorXd::Zero(r_)),
+      ineq_penalties_(Eigen::VectorXd::Zero(p_)),
+      s_(n_),
+      y_(n_),
+      Bs_(n_),
+      soc_zero_(Eigen::VectorXd::Zero(n_)),
+      soc_step_(n_),
+      best_x_(n_),
+      best_c_(Eigen::VectorXd::Zero(m_)),
+      c_result_(Eigen::VectorXd::Zero(m_)) {
   // The main QPs see only data this solver has checked (finite evaluations, B and F finite): skip their O(n^2)
   // finiteness scan. The correction's QP keeps it (its data is a trial point's).
   for (DenseQp* qp : {&qp_, &elastic_qp_}) {
@@ -154,8 +182,10 @@ bool SqpSolver::begin(SmoothProblem& problem, const Eigen::Ref<const Eigen::Vect
 double SqpSolver::merit_slope() {
   double slope = grad_.dot(d_);
   if (m_ > 0) {
-    if (elastic_) slope += settings_.elastic_weight * c_.dot(jd_);
-    else slope -= penalties_.dot(c_.cwiseAbs());
+    if (elastic_)
+      slope += settings_.elastic_weight * c_.dot(jd_);
+    else
+      slope -= penalties_.dot(c_.cwiseAbs());
   }
   if (r_ > 0) slope -= row_violation(row_x_);  // R (x + d) meets the merit's rows
   if (p_ > 0) {
@@ -226,8 +256,10 @@ bool SqpSolver::update_hessian(const LineSearch& search) {
     return false;
   s_ = x_trial_ - x_;
   lagrangian_change();
-  if (search.corrected) Bs_.noalias() = B_ * s_;
-  else Bs_ *= search.length;
+  if (search.corrected)
+    Bs_.noalias() = B_ * s_;
+  else
+    Bs_ *= search.length;
   // KKT at x + d after a full QP step: y - B s is the Lagrangian's gradient there with the QP's multipliers, the
   // rows and bounds hold with the QP's active set. Small, with c and h met: a first-order point.
   const bool kkt_point = !elastic_ && !search.corrected && search.length == 1.0 && merit_rows_from_ == 0 &&

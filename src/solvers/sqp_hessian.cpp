@@ -22,7 +22,8 @@ void SqpSolver::shift_hessian(int block) noexcept {
   factor_current_ = false;
   const int stages = n_ / block;
   for (int j = 0; j + 1 < stages; ++j)
-    for (int k = 0; k + 1 < stages; ++k) B_.block(k * block, j * block, block, block) = B_.block((k + 1) * block, (j + 1) * block, block, block);
+    for (int k = 0; k + 1 < stages; ++k)
+      B_.block(k * block, j * block, block, block) = B_.block((k + 1) * block, (j + 1) * block, block, block);
   const int last = (stages - 1) * block;
   for (int k = 0; k + 1 < stages; ++k) {
     B_.block(last, k * block, block, block).setZero();

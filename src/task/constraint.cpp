@@ -37,18 +37,18 @@ void validate(const HolonomicConstraint& c, bool position_only, const std::strin
   if (!c.D.allFinite()) throw Error({source, 0, key + ".D"}, "NaN or infinite value");
   if (m >= 6) throw Error({source, 0, key + ".D"}, "expected m < 6 rows (thesis 2.5), got " + std::to_string(m));
   if (m >= b)
-    throw Error({source, 0, key},
-                "expected m < b (thesis 2.5): " + std::to_string(m) + " rows on frame " + std::to_string(b) +
-                    " leave no freedom before the constraint");
+    throw Error({source, 0, key}, "expected m < b (thesis 2.5): " + std::to_string(m) + " rows on frame " +
+                                      std::to_string(b) + " leave no freedom before the constraint");
   for (int r = 0; r < m; ++r) {
     const auto row = c.D.row(r);
     const std::string rkey = key + ".D[" + std::to_string(r + 1) + "]";
-    if (std::abs(row.norm() - 1.0) > 1e-9) throw Error({source, 0, rkey}, "expected a unit row, norm is " + std::to_string(row.norm()));
+    if (std::abs(row.norm() - 1.0) > 1e-9)
+      throw Error({source, 0, rkey}, "expected a unit row, norm is " + std::to_string(row.norm()));
     const bool displacement = row.tail<3>().isZero(0.0), rotation = row.head<3>().isZero(0.0);
     if (!displacement && !rotation)
-      throw Error({source, 0, rkey}, "a row is either a displacement (first 3 columns) or a rotation (last 3), not both");
-    if (position_only && !displacement)
-      throw Error({source, 0, rkey}, "rotation row in a position-only task");
+      throw Error({source, 0, rkey},
+                  "a row is either a displacement (first 3 columns) or a rotation (last 3), not both");
+    if (position_only && !displacement) throw Error({source, 0, rkey}, "rotation row in a position-only task");
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(c.D.transpose());
   qr.setThreshold(1e-9);

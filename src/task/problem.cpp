@@ -21,9 +21,9 @@ std::optional<std::string> feedback_gain_problem(double gain_per_s) {
 std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints) {
   for (std::size_t k = 1; k < waypoints.size(); ++k)
     if (!(waypoints[k].t_s > waypoints[k - 1].t_s))
-      return std::pair{k, "expected times that increase strictly, got t = " +
-                              io::format_field_number(waypoints[k].t_s) + " s after " +
-                              io::format_field_number(waypoints[k - 1].t_s) + " s"};
+      return std::pair{k,
+                       "expected times that increase strictly, got t = " + io::format_field_number(waypoints[k].t_s) +
+                           " s after " + io::format_field_number(waypoints[k - 1].t_s) + " s"};
   return std::nullopt;
 }
 
@@ -47,9 +47,9 @@ void TrackingProblem::validate(const std::string& source) const {
       if (other.frame() <= c.frame()) rows_up_to += other.rows();
     if (rows_up_to >= c.frame())
       throw Error({source, 0, "constraints." + c.name},
-                  "expected fewer constraint rows on frames 1.." + std::to_string(c.frame()) + " than b = " +
-                      std::to_string(c.frame()) + " (thesis 2.5: m < b, all constraints up to this link), got " +
-                      std::to_string(rows_up_to));
+                  "expected fewer constraint rows on frames 1.." + std::to_string(c.frame()) +
+                      " than b = " + std::to_string(c.frame()) +
+                      " (thesis 2.5: m < b, all constraints up to this link), got " + std::to_string(rows_up_to));
   }
   if (remote_centre) {
     task::validate(*remote_centre, source);

@@ -31,19 +31,19 @@ void SinusoidTrajectory::evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> positi
 
 SinusoidTrajectory SinusoidTrajectory::thesis_4_9(const Eigen::Vector3d& start_m) {
   using std::numbers::pi;
-  return SinusoidTrajectory(start_m, Eigen::Vector3d::Zero(),
-                            {std::vector<SinusoidTerm>{{0.015, pi / 20, 0.0}},
-                             std::vector<SinusoidTerm>{{0.045, 2 * pi / 20, 0.0}},
-                             std::vector<SinusoidTerm>{{0.030, 2 * pi / 20, 0.0}}});
+  return SinusoidTrajectory(
+      start_m, Eigen::Vector3d::Zero(),
+      {std::vector<SinusoidTerm>{{0.015, pi / 20, 0.0}}, std::vector<SinusoidTerm>{{0.045, 2 * pi / 20, 0.0}},
+       std::vector<SinusoidTerm>{{0.030, 2 * pi / 20, 0.0}}});
 }
 
 SinusoidTrajectory SinusoidTrajectory::thesis_4_15(const Eigen::Vector3d& start_m) {
   using std::numbers::pi;
   // 66 cos(x) - 66 = 66 sin(x + pi/2) - 66
-  return SinusoidTrajectory(start_m, Eigen::Vector3d(0.0, -0.066, 0.0),
-                            {std::vector<SinusoidTerm>{{0.015, pi / 20, 0.0}},
-                             std::vector<SinusoidTerm>{{0.066, 2 * pi / 20, pi / 2}},
-                             std::vector<SinusoidTerm>{{0.030, 2 * pi / 20, 0.0}}});
+  return SinusoidTrajectory(
+      start_m, Eigen::Vector3d(0.0, -0.066, 0.0),
+      {std::vector<SinusoidTerm>{{0.015, pi / 20, 0.0}}, std::vector<SinusoidTerm>{{0.066, 2 * pi / 20, pi / 2}},
+       std::vector<SinusoidTerm>{{0.030, 2 * pi / 20, 0.0}}});
 }
 
 }  // namespace holotrack::task

@@ -17,7 +17,8 @@ WaypointTrajectory::WaypointTrajectory(const std::vector<Waypoint>& waypoints, c
   for (Eigen::Index k = 0; k < n; ++k) {
     const Waypoint& w = waypoints[static_cast<std::size_t>(k)];
     const std::string key = "waypoints[" + std::to_string(k + 1) + "]";
-    if (!std::isfinite(w.t_s) || !w.position_m.allFinite()) throw Error({"", 0, key}, "expected finite time and position");
+    if (!std::isfinite(w.t_s) || !w.position_m.allFinite())
+      throw Error({"", 0, key}, "expected finite time and position");
     t_[static_cast<std::size_t>(k)] = w.t_s;
     p_.col(k) = origin_m + w.position_m;
   }
@@ -30,7 +31,8 @@ WaypointTrajectory::WaypointTrajectory(const std::vector<Waypoint>& waypoints, c
   // with the end rows 2 h_0 M_0 + h_0 M_1 = 6 d_0 and h_{n-2} M_{n-2} + 2 h_{n-2} M_{n-1} = -6 d_{n-2}.
   // Strictly diagonally dominant, so the Thomas algorithm needs no pivoting.
   std::vector<double> h(static_cast<std::size_t>(n - 1));
-  for (Eigen::Index k = 0; k + 1 < n; ++k) h[static_cast<std::size_t>(k)] = t_[static_cast<std::size_t>(k + 1)] - t_[static_cast<std::size_t>(k)];
+  for (Eigen::Index k = 0; k + 1 < n; ++k)
+    h[static_cast<std::size_t>(k)] = t_[static_cast<std::size_t>(k + 1)] - t_[static_cast<std::size_t>(k)];
   auto H = [&](Eigen::Index k) { return h[static_cast<std::size_t>(k)]; };
   Eigen::VectorXd sub(n), diag(n), sup(n);
   Eigen::Matrix3Xd rhs(3, n);
@@ -39,8 +41,10 @@ WaypointTrajectory::WaypointTrajectory(const std::vector<Waypoint>& waypoints, c
     sub[k] = first ? 0.0 : H(k - 1);
     sup[k] = last ? 0.0 : H(k);
     diag[k] = 2.0 * ((first ? 0.0 : H(k - 1)) + (last ? 0.0 : H(k)));
-    const Eigen::Vector3d d_right = last ? Eigen::Vector3d::Zero() : Eigen::Vector3d((p_.col(k + 1) - p_.col(k)) / H(k));
-    const Eigen::Vector3d d_left = first ? Eigen::Vector3d::Zero() : Eigen::Vector3d((p_.col(k) - p_.col(k - 1)) / H(k - 1));
+    const Eigen::Vector3d d_right =
+        last ? Eigen::Vector3d::Zero() : Eigen::Vector3d((p_.col(k + 1) - p_.col(k)) / H(k));
+    const Eigen::Vector3d d_left =
+        first ? Eigen::Vector3d::Zero() : Eigen::Vector3d((p_.col(k) - p_.col(k - 1)) / H(k - 1));
     rhs.col(k) = 6.0 * (d_right - d_left);  // end slopes are zero, so the end rows have the same form
   }
   for (Eigen::Index k = 1; k < n; ++k) {
@@ -65,8 +69,10 @@ void WaypointTrajectory::evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> positi
   const double t0 = t_[static_cast<std::size_t>(k)], h = t_[static_cast<std::size_t>(k + 1)] - t0;
   const double b = (t_s - t0) / h, a = 1.0 - b;
   // s = a p_k + b p_{k+1} + ((a^3 - a) M_k + (b^3 - b) M_{k+1}) h^2 / 6, and its derivative in t.
-  position_m = a * p_.col(k) + b * p_.col(k + 1) + ((a * a * a - a) * accel_.col(k) + (b * b * b - b) * accel_.col(k + 1)) * (h * h / 6.0);
-  velocity_mps = (p_.col(k + 1) - p_.col(k)) / h + ((1.0 - 3.0 * a * a) * accel_.col(k) + (3.0 * b * b - 1.0) * accel_.col(k + 1)) * (h / 6.0);
+  position_m = a * p_.col(k) + b * p_.col(k + 1) +
+               ((a * a * a - a) * accel_.col(k) + (b * b * b - b) * accel_.col(k + 1)) * (h * h / 6.0);
+  velocity_mps = (p_.col(k + 1) - p_.col(k)) / h +
+                 ((1.0 - 3.0 * a * a) * accel_.col(k) + (3.0 * b * b - 1.0) * accel_.col(k + 1)) * (h / 6.0);
 }
 
 }  // namespace holotrack::task

@@ -139,7 +139,8 @@ TEST(Metrics, CountsExtremesAndSolveTimes) {
     ratio = std::max({ratio, std::abs(1.5 * std::sin(0.1 * k)) / 2.0, std::abs(3.0 * std::cos(0.05 * k)) / 4.0});
     max_u = std::max({max_u, std::abs(1.5 * std::sin(0.1 * k)), std::abs(3.0 * std::cos(0.05 * k))});
     if (k > 0) {  // the command's change, from the same formulas
-      const double d1 = 1.5 * (std::sin(0.1 * k) - std::sin(0.1 * (k - 1))), d2 = 3.0 * (std::cos(0.05 * k) - std::cos(0.05 * (k - 1)));
+      const double d1 = 1.5 * (std::sin(0.1 * k) - std::sin(0.1 * (k - 1))),
+                   d2 = 3.0 * (std::cos(0.05 * k) - std::cos(0.05 * (k - 1)));
       change_sq += d1 * d1 + d2 * d2;
     }
     margin = std::min(margin, 0.5 - 0.001 * k + 0.2 * std::sin(0.01 * k));

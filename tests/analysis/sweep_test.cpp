@@ -117,10 +117,10 @@ TEST(Feasibility, TheThesisRuleJudgesOnlyItsWindowAndNotTheStatuses) {
   log.e_m = Eigen::Matrix3Xd::Constant(3, rows, 0.001);
   log.d_m = Eigen::Matrix3Xd::Constant(3, rows, 0.0005);  // |e + d| = 1.5 mm everywhere but the spikes
   log.vc_plant = Eigen::MatrixXd::Constant(1, rows, 0.002);
-  log.vd = Eigen::MatrixXd::Constant(1, rows, 0.001);       // |vc_plant - vd| = 1 mm/s everywhere but the excursion
-  log.e_m(1, 40) = 0.02;    // t = 2 s: in the start-up
-  log.e_m(2, 195) = -0.03;  // t = 9.75 s: in the last second
-  log.vc_plant(0, 100) = 0.011;  // t = 5 s: 10 mm/s, inside the window [5, 9] s
+  log.vd = Eigen::MatrixXd::Constant(1, rows, 0.001);  // |vc_plant - vd| = 1 mm/s everywhere but the excursion
+  log.e_m(1, 40) = 0.02;                               // t = 2 s: in the start-up
+  log.e_m(2, 195) = -0.03;                             // t = 9.75 s: in the last second
+  log.vc_plant(0, 100) = 0.011;                        // t = 5 s: 10 mm/s, inside the window [5, 9] s
   double brute_e = 0.0, brute_v = 0.0;
   int brute_rows = 0;
   for (int k = 0; k < rows; ++k) {

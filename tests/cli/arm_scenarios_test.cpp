@@ -40,7 +40,7 @@ constexpr double kTrackingBoundM = 1e-3;
 constexpr double kConstraintBoundM = 5e-4;
 
 struct ArmScenario {
-  std::string file;            // under examples/arms/
+  std::string file;  // under examples/arms/
   test::PublishedArm (*arm)();
   std::string constraint_key;  // the summary's measure of the constraint
 };

@@ -117,8 +117,8 @@ TEST_F(Interrupt, RunStopsBetweenStepsAndWritesAValidPartialLogAndSummary) {
 
 TEST_F(Interrupt, SweepResumesWithoutRecomputingAndMatchesAnUninterruptedSweep) {
   // 101 runs of 60 s (about 0.5 s in all on two cores; at 20 s the whole sweep once finished before the 100 ms signal).
-  const std::vector<std::string> sweep{"sweep", "long.yaml", "--method", "sqp", "--alpha", "0:0.01:1",
-                                       "--set", "task.duration_s=60", "--jobs", "2"};
+  const std::vector<std::string> sweep{"sweep",    "long.yaml", "--method",           "sqp",    "--alpha",
+                                       "0:0.01:1", "--set",     "task.duration_s=60", "--jobs", "2"};
   auto with_out = [&](const std::string& out, bool resume) {
     auto args = sweep;
     args.insert(args.end(), {"--out", out});

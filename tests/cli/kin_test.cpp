@@ -20,7 +20,8 @@ struct Result {
 };
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("holotrack_kin_test_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("holotrack_kin_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 std::string read(const std::string& path) {
@@ -146,7 +147,8 @@ TEST(KinCommand, ToolOffsetOverrideMovesTheTipAlongItsZ) {
   const Eigen::Vector3d moved = vec(r1["tip_position_m"]) - vec(r0["tip_position_m"]);
   EXPECT_LT((moved - 0.1 * rotation(vec(r0["tip_rpy_rad"])).col(2)).norm(), 1e-12);
   // Options before the positional take one value each and leave the scenario path alone.
-  const Result before = run({"kin", "--set", "model.tool_offset_m=[0, 0, 0.1]", q_option(vec(r0["q_rad"])), kExperiment, "--json"});
+  const Result before =
+      run({"kin", "--set", "model.tool_offset_m=[0, 0, 0.1]", q_option(vec(r0["q_rad"])), kExperiment, "--json"});
   ASSERT_EQ(before.exit_code, 0) << before.err;
   EXPECT_EQ(nlohmann::json::parse(before.out)["tip_position_m"], r1["tip_position_m"]);
 }
@@ -180,7 +182,8 @@ TEST(KinCommand, BadScenarioIsOneLineAndExitCode2) {
   EXPECT_TRUE(r.out.empty());
   EXPECT_EQ(line_count(r.err), 1) << r.err;
   // The URDF is checked before the methods, and it is not next to the copy: the first error is model.urdf.
-  const std::string urdf_line = std::to_string(1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(text.find("  urdf:")), '\n')));
+  const std::string urdf_line = std::to_string(
+      1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(text.find("  urdf:")), '\n')));
   EXPECT_EQ(r.err.rfind("holotrack: " + path + ":" + urdf_line + ": model.urdf: no URDF file at ", 0), 0u) << r.err;
 
   // With the URDF path made absolute the scenario's own mistake is reported, at its line and key.
@@ -193,7 +196,10 @@ TEST(KinCommand, BadScenarioIsOneLineAndExitCode2) {
   std::filesystem::remove(path);
   EXPECT_EQ(k.exit_code, 2);
   EXPECT_EQ(line_count(k.err), 1) << k.err;
-  EXPECT_EQ(k.err.rfind("holotrack: " + path + ":" + std::to_string(line) + ": methods.kc_kb5_kr10.k_bb: unknown key 'k_bb'", 0), 0u)
+  EXPECT_EQ(
+      k.err.rfind("holotrack: " + path + ":" + std::to_string(line) + ": methods.kc_kb5_kr10.k_bb: unknown key 'k_bb'",
+                  0),
+      0u)
       << k.err;
 }
 
@@ -210,7 +216,8 @@ TEST(KinCommand, UsageErrorsExitWith2) {
   EXPECT_EQ(bad_q.exit_code, 2);
   EXPECT_NE(bad_q.err.find("joint 4, got 'x'"), std::string::npos) << bad_q.err;
 
-  for (const auto& args : std::vector<std::vector<std::string>>{{"kin"}, {"frobnicate"}, {"kin", kExperiment, "--nope"}, {}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"kin"}, {"frobnicate"}, {"kin", kExperiment, "--nope"}, {}}) {
     const Result r = run(args);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(line_count(r.err), 1) << r.err;

@@ -149,9 +149,9 @@ TEST(LongRun, ALogLargerThanTheFreeSpaceIsRefusedBeforeItStarts) {
   expect_refused(dir, refused, "the disk has 1000000 bytes free");
   EXPECT_NE(refused.err.find("duration_s = 40 s needs up to 1000042 bytes"), std::string::npos) << refused.err;
   // ... and below 2e6, which lets the same run through.
-  const test::ProcessResult fits = test::run_shell(
-      dir.root(), std::string("HOLOTRACK_TEST_FREE_BYTES=2000000 ") + HOLOTRACK_CLI_PATH + " run " +
-                      dir.path("long.yaml") + " --no-report --out out");
+  const test::ProcessResult fits =
+      test::run_shell(dir.root(), std::string("HOLOTRACK_TEST_FREE_BYTES=2000000 ") + HOLOTRACK_CLI_PATH + " run " +
+                                      dir.path("long.yaml") + " --no-report --out out");
   EXPECT_EQ(fits.code, 0) << fits.err;
   EXPECT_LT(fs::file_size(dir.root() / "out" / "kc" / "log.csv"), 2000000u);
 }

@@ -76,14 +76,16 @@ TEST_F(MapCommand, DrawsOneFigurePerIndexAndRefusesBadAxes) {
   ASSERT_EQ(cli("map " + scenario + " --x 5 --y 6 --steps 11 --out r"), 0) << err();
   ASSERT_TRUE(fs::exists(dir_ / "r" / "map.csv"));
   if (fs::exists(dir_ / "r" / "report.html")) {  // the report needs Debian's matplotlib
-    for (const char* name : {"map_w", "map_w_b", "map_w_r"}) EXPECT_TRUE(fs::exists(dir_ / "r" / "figures" / (std::string(name) + ".png")));
+    for (const char* name : {"map_w", "map_w_b", "map_w_r"})
+      EXPECT_TRUE(fs::exists(dir_ / "r" / "figures" / (std::string(name) + ".png")));
   }
   for (const std::string args : {" --x 9 --y 3", " --x 2 --y 2", " --x 2:1:0 --y 3", " --x 2 --y 3 --steps 1"}) {
     EXPECT_EQ(cli("map " + scenario + args + " --no-report --out bad"), 2) << args;
     EXPECT_EQ(err().rfind("holotrack: ", 0), 0u) << args << "\n" << err();
     EXPECT_FALSE(fs::exists(dir_ / "bad" / "map.csv")) << args;
   }
-  EXPECT_NE((cli("map " + scenario + " --x 9 --y 3 --no-report --out bad"), err().find("--x")), std::string::npos) << err();
+  EXPECT_NE((cli("map " + scenario + " --x 9 --y 3 --no-report --out bad"), err().find("--x")), std::string::npos)
+      << err();
 }
 
 }  // namespace

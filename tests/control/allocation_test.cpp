@@ -105,8 +105,8 @@ control::MethodSpec sqp_horizon(const std::string& label, int horizon, control::
 // 0..5: min_semi_axis, inverse_condition, polytope_volume, extended, null-space, avoidance) or all (-1) of them.
 control::SqpObjectiveWeights index_terms(int which = -1) {
   control::SqpObjectiveWeights w;
-  double* weights[] = {&w.min_semi_axis, &w.inverse_condition, &w.polytope_volume, &w.extended_manipulability,
-                       &w.null_space_manipulability, &w.avoidance};
+  double* weights[] = {&w.min_semi_axis,           &w.inverse_condition,         &w.polytope_volume,
+                       &w.extended_manipulability, &w.null_space_manipulability, &w.avoidance};
   for (int i = 0; i < 6; ++i)
     if (which < 0 || which == i) *weights[i] = 1.0;
   if (which >= 0) w.thesis = 0.0;
@@ -129,7 +129,10 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       sqp("sqp", 0.9),
       sqp_horizon("sqp horizon 5, smoothing", 5, {.thesis = 1.0}, 0.1),
       sqp_horizon("sqp one step, every objective term", 1,
-                  {.thesis = 1.0, .tip_manipulability = 1.0, .joint_limit_distance = 1.0, .velocity_norm = 0.1,
+                  {.thesis = 1.0,
+                   .tip_manipulability = 1.0,
+                   .joint_limit_distance = 1.0,
+                   .velocity_norm = 0.1,
                    .relative_manipulability = 1.0},
                   0.0),
       sqp_horizon("sqp one step, min_semi_axis", 1, index_terms(0), 0.0),
@@ -181,9 +184,9 @@ std::vector<Case> cases() {
     problem.robot = std::make_shared<const model::Robot>(problem.robot->with_limits(tight));
     kinematics::Workspace ws(*problem.robot);
     kinematics::compute_forward(*problem.robot, start, ws);
-    problem.trajectory = std::make_shared<task::SinusoidTrajectory>(
-        kinematics::point_position_m(ws, problem.tip), Eigen::Vector3d(0.5, 0.0, 0.0),
-        std::array<std::vector<task::SinusoidTerm>, 3>{});
+    problem.trajectory = std::make_shared<task::SinusoidTrajectory>(kinematics::point_position_m(ws, problem.tip),
+                                                                    Eigen::Vector3d(0.5, 0.0, 0.0),
+                                                                    std::array<std::vector<task::SinusoidTerm>, 3>{});
     for (const auto& m : method_cases(3)) all.push_back({m.label + ", unreachable", problem, m, start});
   }
   // The constraint feedback on (k_c = 0.2 / T), a remote centre, and two constraints on different links.
@@ -216,8 +219,7 @@ std::vector<Case> cases() {
     for (const auto& m : method_cases(3))
       if (m.kind != control::MethodKind::Kc || (m.kc.k_b == 0.0 && m.kc.k_r == 0.0))
         all.push_back({m.label + ", remote centre", rcm, m, start});
-    all.push_back({"kc K_0, remote centre",
-                   rcm,
+    all.push_back({"kc K_0, remote centre", rcm,
                    kc("kc K_0", 0.0, 0.0, control::WbPushMode::JointSpace, control::VelocityLimitMode::Scale, 0.5),
                    start});
   }

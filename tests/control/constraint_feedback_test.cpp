@@ -73,7 +73,7 @@ double drift_error(double sample_s) {
 
 TEST(ConstraintDrift, MatchesTheIntegralOfItsDefinitionToSecondOrder) {
   const double coarse = drift_error(0.05), fine = drift_error(0.025);
-  EXPECT_LT(coarse, 1e-5);  // 10 um over a drift of mm at the thesis' T
+  EXPECT_LT(coarse, 1e-5);                                 // 10 um over a drift of mm at the thesis' T
   EXPECT_GT(coarse / fine, 3.0) << coarse << " " << fine;  // second order: halving the sample time quarters the error
 }
 

@@ -16,7 +16,8 @@ task::TrackingProblem problem_with_obstacles() {
   auto p = test::thesis_4_5_problem(0.05, false);
   auto& set = p.obstacles;
   set.obstacles.push_back({"ball", geometry::Sphere{Eigen::Vector3d(0.9, -0.2, 0.4), 0.05}});
-  set.obstacles.push_back({"post", geometry::Capsule{Eigen::Vector3d(0.7, 0.3, -0.2), Eigen::Vector3d(0.7, 0.3, 0.6), 0.04}});
+  set.obstacles.push_back(
+      {"post", geometry::Capsule{Eigen::Vector3d(0.7, 0.3, -0.2), Eigen::Vector3d(0.7, 0.3, 0.6), 0.04}});
   set.obstacles.push_back({"table", geometry::Plane{Eigen::Vector3d::UnitZ(), -0.3}});
   set.bodies.push_back({"tool", p.tip, p.tip, 0.02});
   set.bodies.push_back({"forearm", p.robot->point_on_frame("f5", 5, Eigen::Vector3d::Zero()), p.tip, 0.04});
@@ -46,10 +47,12 @@ TEST(DistanceConstraints, RowsAreTheDistanceGradients) {
       minus.compute(wm, false);
       for (int k = 0; k < dc.pairs(); ++k) {
         // one-sided slopes differ where the nearest point switches (a kink): skip those rare samples
-        const double right = (plus.distances()[k] - dc.distances()[k]) / h, left = (dc.distances()[k] - minus.distances()[k]) / h;
+        const double right = (plus.distances()[k] - dc.distances()[k]) / h,
+                     left = (dc.distances()[k] - minus.distances()[k]) / h;
         if (std::abs(right - left) > 1e-5) continue;
         // central differences with h = 1e-7 rad: truncation ~h^2 ~ 1e-14, roundoff ~eps / h ~ 2e-9 (m/rad)
-        EXPECT_NEAR(dc.rows()(k, j), (plus.distances()[k] - minus.distances()[k]) / (2 * h), 1e-6) << "pair " << k << " joint " << j;
+        EXPECT_NEAR(dc.rows()(k, j), (plus.distances()[k] - minus.distances()[k]) / (2 * h), 1e-6)
+            << "pair " << k << " joint " << j;
         ++checked;
       }
     }
@@ -70,8 +73,10 @@ TEST(DistanceConstraints, DamperSidesFollowTheFormula) {
   dc.damper_lower_bounds(lower);
   for (int k = 0; k < dc.pairs(); ++k) {
     const double d = dc.distances()[k];
-    if (d < 0.11) EXPECT_DOUBLE_EQ(lower[k], -0.2 * (d - 0.01) / 0.1);
-    else EXPECT_EQ(lower[k], -INFINITY);
+    if (d < 0.11)
+      EXPECT_DOUBLE_EQ(lower[k], -0.2 * (d - 0.01) / 0.1);
+    else
+      EXPECT_EQ(lower[k], -INFINITY);
   }
 }
 

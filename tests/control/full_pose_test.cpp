@@ -38,10 +38,14 @@ TEST(OrientationReference, RotationAngleMatchesAngleAxis) {
   std::uniform_real_distribution<double> angle(-pi, pi), half(-pi / 2, pi / 2);
   for (int trial = 0; trial < 1000; ++trial) {
     const Eigen::Vector3d a(angle(rng), half(rng), angle(rng)), b(angle(rng), half(rng), angle(rng));
-    const Eigen::Matrix3d Ra = (Eigen::AngleAxisd(a.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a.y(), Eigen::Vector3d::UnitY()) *
-                                Eigen::AngleAxisd(a.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
-    const Eigen::Matrix3d Rb = (Eigen::AngleAxisd(b.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b.y(), Eigen::Vector3d::UnitY()) *
-                                Eigen::AngleAxisd(b.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
+    const Eigen::Matrix3d Ra =
+        (Eigen::AngleAxisd(a.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(a.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+    const Eigen::Matrix3d Rb =
+        (Eigen::AngleAxisd(b.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(b.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     EXPECT_NEAR(control::rotation_angle_between(a, b), Eigen::AngleAxisd(Ra.transpose() * Rb).angle(), 1e-9);
   }
   // Small angles stay accurate (acos of the trace would lose them below ~1e-8 rad).

@@ -119,9 +119,9 @@ TEST(GuardCommand, OutOfRangeNanAndDegeneratePeriods) {
   VectorXd u(3);
   u << 0.4, -0.3, 0.2;
   EXPECT_TRUE(control::guard_command(limits, theta, 0.1, u));
-  EXPECT_DOUBLE_EQ(u[0], -0.5);               // 0.2 rad away: back at the velocity limit
-  EXPECT_NEAR(u[1], 0.1, 1e-12);              // 0.01 rad away: exactly back to the range in one period
-  EXPECT_DOUBLE_EQ(u[2], 0.2);                // inside: untouched
+  EXPECT_DOUBLE_EQ(u[0], -0.5);   // 0.2 rad away: back at the velocity limit
+  EXPECT_NEAR(u[1], 0.1, 1e-12);  // 0.01 rad away: exactly back to the range in one period
+  EXPECT_DOUBLE_EQ(u[2], 0.2);    // inside: untouched
   // NaN angle: that joint stops; NaN command: 0 then clipped; both flagged.
   theta << kNan, 0.0, 0.0;
   u << 0.3, kNan, 0.1;

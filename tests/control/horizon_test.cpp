@@ -58,47 +58,50 @@ task::TrackingProblem every_row_problem() {
 // Every kind of row at N = 1 (eq 3.83-3.85 with the features), 5 and 10; the simpler variants at N = 3.
 TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
   for (const int variant : {0, 1, 2})
-  for (const int N : variant == 2 ? std::vector<int>{1, 5, 10} : std::vector<int>{3}) {
-    SCOPED_TRACE(variant == 0   ? "no constraint"
-                 : variant == 1 ? "with the 4.5 constraint"
-                                : "full pose, constraint, feedback, RCM");
-    SCOPED_TRACE(N);
-    const auto problem = variant == 2 ? every_row_problem() : test::thesis_4_5_problem(0.05, variant == 1);
-    auto s = horizon_settings(N, 0.5);
-    s.smoothing_weight = 0.3;
-    s.objective = {.thesis = 1.0, .tip_manipulability = 0.7, .joint_limit_distance = 0.5, .velocity_norm = 0.2,
-                   .relative_manipulability = 0.4};  // every term at once
-    if (variant == 2) {  // and the practitioner's settings, which move the targets, not the derivatives
-      s.latency_s = 0.01;
-      s.tracking_gain_per_s = 4.0;
+    for (const int N : variant == 2 ? std::vector<int>{1, 5, 10} : std::vector<int>{3}) {
+      SCOPED_TRACE(variant == 0   ? "no constraint"
+                   : variant == 1 ? "with the 4.5 constraint"
+                                  : "full pose, constraint, feedback, RCM");
+      SCOPED_TRACE(N);
+      const auto problem = variant == 2 ? every_row_problem() : test::thesis_4_5_problem(0.05, variant == 1);
+      auto s = horizon_settings(N, 0.5);
+      s.smoothing_weight = 0.3;
+      s.objective = {.thesis = 1.0,
+                     .tip_manipulability = 0.7,
+                     .joint_limit_distance = 0.5,
+                     .velocity_norm = 0.2,
+                     .relative_manipulability = 0.4};  // every term at once
+      if (variant == 2) {  // and the practitioner's settings, which move the targets, not the derivatives
+        s.latency_s = 0.01;
+        s.tracking_gain_per_s = 4.0;
+      }
+      control::HorizonProblem nlp(problem, s);
+      const int nv = nlp.variables(), ne = nlp.equalities();
+      if (variant == 2) {
+        ASSERT_EQ(nlp.stage_equalities(), 6 + 1 + 2);
+      }
+      Eigen::VectorXd lower(nv), upper(nv);
+      std::mt19937 rng(3);
+      std::uniform_real_distribution<double> uniform(-0.4, 0.4);
+      Eigen::VectorXd u_prev(7);
+      for (int i = 0; i < 7; ++i) u_prev[i] = uniform(rng);
+      nlp.set_step(test::table_4_2_start(), 0.7, u_prev, lower, upper);
+      Eigen::VectorXd U(nv);
+      for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
+      Eigen::VectorXd grad(nv), c(ne), gp(nv), cp(ne), cm(ne);
+      Eigen::MatrixXd J(ne, nv), Jp(ne, nv);
+      nlp.evaluate(U, grad, c, J);
+      // h = 1e-6: truncation h^2 |f'''| ~ 1e-12, rounding eps |f| / h ~ 1e-10 (|f|, |c| ~ 1).
+      const double h = 1e-6;
+      for (int j = 0; j < nv; ++j) {
+        Eigen::VectorXd Up = U, Um = U;
+        Up[j] += h, Um[j] -= h;
+        const double fp = nlp.evaluate(Up, gp, cp, Jp), fm = nlp.evaluate(Um, gp, cm, Jp);
+        EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-8 + 1e-6 * std::abs(grad[j])) << "variable " << j;
+        const Eigen::VectorXd dc = (cp - cm) / (2 * h);
+        for (int r = 0; r < ne; ++r) EXPECT_NEAR(J(r, j), dc[r], 1e-8) << "row " << r << " variable " << j;
+      }
     }
-    control::HorizonProblem nlp(problem, s);
-    const int nv = nlp.variables(), ne = nlp.equalities();
-    if (variant == 2) {
-      ASSERT_EQ(nlp.stage_equalities(), 6 + 1 + 2);
-    }
-    Eigen::VectorXd lower(nv), upper(nv);
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> uniform(-0.4, 0.4);
-    Eigen::VectorXd u_prev(7);
-    for (int i = 0; i < 7; ++i) u_prev[i] = uniform(rng);
-    nlp.set_step(test::table_4_2_start(), 0.7, u_prev, lower, upper);
-    Eigen::VectorXd U(nv);
-    for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
-    Eigen::VectorXd grad(nv), c(ne), gp(nv), cp(ne), cm(ne);
-    Eigen::MatrixXd J(ne, nv), Jp(ne, nv);
-    nlp.evaluate(U, grad, c, J);
-    // h = 1e-6: truncation h^2 |f'''| ~ 1e-12, rounding eps |f| / h ~ 1e-10 (|f|, |c| ~ 1).
-    const double h = 1e-6;
-    for (int j = 0; j < nv; ++j) {
-      Eigen::VectorXd Up = U, Um = U;
-      Up[j] += h, Um[j] -= h;
-      const double fp = nlp.evaluate(Up, gp, cp, Jp), fm = nlp.evaluate(Um, gp, cm, Jp);
-      EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-8 + 1e-6 * std::abs(grad[j])) << "variable " << j;
-      const Eigen::VectorXd dc = (cp - cm) / (2 * h);
-      for (int r = 0; r < ne; ++r) EXPECT_NEAR(J(r, j), dc[r], 1e-8) << "row " << r << " variable " << j;
-    }
-  }
 }
 
 task::TrackingProblem obstacle_problem() { return test::thesis_4_5_obstacle_problem(); }
@@ -177,7 +180,8 @@ TEST(HorizonProblem, DistanceInequalitiesMatchFclAndCentralDifferences) {
 // Each objective term alone, against central differences of the stage objective in theta and u.
 TEST(HorizonProblem, EveryObjectiveTermHasItsExactGradient) {
   const auto problem = test::thesis_4_5_problem(0.05, true);
-  const control::SqpObjectiveWeights terms[] = {{.thesis = 1}, {.thesis = 0, .tip_manipulability = 1},
+  const control::SqpObjectiveWeights terms[] = {{.thesis = 1},
+                                                {.thesis = 0, .tip_manipulability = 1},
                                                 {.thesis = 0, .joint_limit_distance = 1},
                                                 {.thesis = 0, .velocity_norm = 1},
                                                 {.thesis = 0, .relative_manipulability = 1}};

@@ -68,7 +68,8 @@ double reference_index(const std::string& name, const task::TrackingProblem& p, 
   }
   if (name == "polytope_volume") return manipulability::velocity_polytope_volume(Jp, l.velocity_max);
   if (name == "extended_manipulability")
-    return manipulability::extended_manipulability(Jp, theta, Eigen::VectorXd::Zero(robot.dof()), l.position_lower, l.position_upper);
+    return manipulability::extended_manipulability(Jp, theta, Eigen::VectorXd::Zero(robot.dof()), l.position_lower,
+                                                   l.position_upper);
   if (name == "null_space_manipulability") {
     const int failed[] = {kFailedJoint};
     return manipulability::null_space_manipulability(Jp, failed);

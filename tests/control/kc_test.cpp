@@ -76,8 +76,8 @@ VectorXd fd_task_rate(const task::TrackingProblem& p, const VectorXd& q, const V
 }
 
 // Twist [v; omega] of a point, expressed in the point's frame, by central differences of its pose (same h).
-Eigen::Matrix<double, 6, 1> fd_point_twist(const model::Robot& robot, const model::PointOnLink& point, const VectorXd& q,
-                                          const VectorXd& qdot) {
+Eigen::Matrix<double, 6, 1> fd_point_twist(const model::Robot& robot, const model::PointOnLink& point,
+                                           const VectorXd& q, const VectorXd& qdot) {
   const double h = 1e-6;
   kinematics::Workspace ws(robot);
   kinematics::compute_forward(robot, q + h * qdot, ws);
@@ -89,7 +89,8 @@ Eigen::Matrix<double, 6, 1> fd_point_twist(const model::Robot& robot, const mode
   const Eigen::Matrix3d w_hat = (plus.linear() - minus.linear()) / (2 * h) * R.transpose();
   Eigen::Matrix<double, 6, 1> twist;
   twist << R.transpose() * (plus.translation() - minus.translation()) / (2 * h),
-      R.transpose() * Eigen::Vector3d(w_hat(2, 1) - w_hat(1, 2), w_hat(0, 2) - w_hat(2, 0), w_hat(1, 0) - w_hat(0, 1)) / 2;
+      R.transpose() * Eigen::Vector3d(w_hat(2, 1) - w_hat(1, 2), w_hat(0, 2) - w_hat(2, 0), w_hat(1, 0) - w_hat(0, 1)) /
+          2;
   return twist;
 }
 
@@ -107,7 +108,8 @@ VectorXd fd_constraint_residual(const task::TrackingProblem& p, const VectorXd& 
 }
 
 // u_p = K_p (p_d(t) - p(q)) + p_d'(t) from the trajectory and forward kinematics (position rows).
-Eigen::Vector3d expected_task_velocity(const task::TrackingProblem& p, const VectorXd& kp, const VectorXd& q, double t) {
+Eigen::Vector3d expected_task_velocity(const task::TrackingProblem& p, const VectorXd& kp, const VectorXd& q,
+                                       double t) {
   Eigen::Vector3d pd, vd;
   p.trajectory->evaluate(t, pd, vd);
   return kp.head<3>().cwiseProduct(pd - tip_position(p, q)) + vd;
@@ -162,7 +164,8 @@ RandomCase random_case(std::mt19937& rng, int n, bool position_only, int m, doub
     c.vd = {0.01 * VectorXd::Random(m), 0.02 * VectorXd::Random(m), 1.3, 0.2};
     p.constraints.push_back(c);
   }
-  p.trajectory = std::make_shared<task::SinusoidTrajectory>(task::SinusoidTrajectory::thesis_4_9(tip_position(p, k.q0)));
+  p.trajectory =
+      std::make_shared<task::SinusoidTrajectory>(task::SinusoidTrajectory::thesis_4_9(tip_position(p, k.q0)));
   return k;
 }
 
@@ -255,7 +258,8 @@ TEST(JointLimitPotential, GradientMatchesCentralDifferencesAndVanishesAtMidRange
       qp[i] += 1e-5;
       qm[i] -= 1e-5;
       // beta is quadratic: central differences are exact up to roundoff ~eps / h ~ 1e-11.
-      EXPECT_NEAR(g[i], (control::joint_limit_potential(limits, qp) - control::joint_limit_potential(limits, qm)) / 2e-5, 1e-9);
+      EXPECT_NEAR(
+          g[i], (control::joint_limit_potential(limits, qp) - control::joint_limit_potential(limits, qm)) / 2e-5, 1e-9);
     }
   }
   const VectorXd mid = 0.5 * (limits.position_lower + limits.position_upper);
@@ -313,8 +317,8 @@ TEST(KinematicControl, UnconstrainedCommandIsTheMinimumNormSolutionOfTheTracking
     EXPECT_LT((cmd.u - reference_pinv(task.jacobian(), 1e-9) * u_p).norm(), 1e-9 * std::max(1.0, cmd.u.norm()));
   }
   EXPECT_GT(checked, test::scaled_count(120) / 3);
-  std::cout << "[ max err  ] unconstrained |J u - u_p|: analytic J " << worst_lib << ", FD of FK " << worst_fd << " (" << checked
-            << " cases)\n";
+  std::cout << "[ max err  ] unconstrained |J u - u_p|: analytic J " << worst_lib << ", FD of FK " << worst_fd << " ("
+            << checked << " cases)\n";
 }
 
 // In an ideal loop (theta' = u) eq 2.35 gives e' = -K_p e: e(t) = e(0) exp(-K_p t) per axis, whatever p_d(t).
@@ -389,8 +393,8 @@ TEST(KinematicControl, ThesisSettingMeetsTheConstraintAndTheTrackingEqualityAlon
       worst_a = std::max(worst_a, a);
       worst_fd = std::max(worst_fd, fd);
       worst_track = std::max(worst_track, track);
-      EXPECT_LT(a, 1e-10) << "t = " << t;   // roundoff of Z and A^+ on entries ~1
-      EXPECT_LT(fd, 1e-8) << "t = " << t;   // FD of the constraint point (see fd_task_rate)
+      EXPECT_LT(a, 1e-10) << "t = " << t;  // roundoff of Z and A^+ on entries ~1
+      EXPECT_LT(fd, 1e-8) << "t = " << t;  // FD of the constraint point (see fd_task_rate)
       EXPECT_LT(track, 1e-10) << "t = " << t;
       EXPECT_LT(cmd.info.constraint_residual, 1e-10);
     }
@@ -445,8 +449,8 @@ TEST(KinematicControl, RandomConstrainedChainsMeetBothEqualitiesIncludingRheonom
     EXPECT_LT(cmd.info.tracking_residual_m, 1e-9);
   }
   EXPECT_GT(checked, test::scaled_count(150) / 4);
-  std::cout << "[ max err  ] random constrained chains (" << checked << "): FD |D V_c - v_d| " << worst_c << ", FD |p' - u_p| "
-            << worst_t << "\n";
+  std::cout << "[ max err  ] random constrained chains (" << checked << "): FD |D V_c - v_d| " << worst_c
+            << ", FD |p' - u_p| " << worst_t << "\n";
 }
 
 // Thesis 4.6's rheonomic constraint, v_d = 0.01 sin(t) m/s, with the 4.5 geometry. Eq 3.12 as printed solves
@@ -472,7 +476,8 @@ TEST(KinematicControl, RheonomicConstraintKeepsTrackingThanksToTheParticularSolu
     kinematics::compute_forward(*p.robot, q, ws);
     cj.compute(ws, false);
     const MatrixXd A = cj.constraint_rows();
-    const VectorXd particular = A.transpose() * (A * A.transpose()).inverse() * VectorXd::Constant(1, 0.01 * std::sin(t));
+    const VectorXd particular =
+        A.transpose() * (A * A.transpose()).inverse() * VectorXd::Constant(1, 0.01 * std::sin(t));
     largest_term = std::max(largest_term, (cj.tip_jacobian().topRows<3>().leftCols(4) * particular).norm());
     q += p.period_s * cmd.u;
   }
@@ -552,8 +557,8 @@ TEST(KinematicControl, NullSpaceGainsRaiseTheirIndexOverAShortClosedLoop) {
   const VectorXd q_r = run_loop(p, push_r, steps, c2);
   const double wb0 = w_index(p, q_plain, true), wb1 = w_index(p, q_b, true);
   const double wr0 = w_index(p, q_plain, false), wr1 = w_index(p, q_r, false);
-  std::cout << "[ measured ] after 2 s: w_b " << wb0 << " (k_b = 0) -> " << wb1 << " (k_b = 1000, task null space); w_r "
-            << wr0 << " (k_r = 0) -> " << wr1 << " (k_r = 10)\n";
+  std::cout << "[ measured ] after 2 s: w_b " << wb0 << " (k_b = 0) -> " << wb1
+            << " (k_b = 1000, task null space); w_r " << wr0 << " (k_r = 0) -> " << wr1 << " (k_r = 10)\n";
   EXPECT_GT(wb1, wb0 * 1.01);
   EXPECT_GT(wr1, wr0 * 1.01);
   // The pushes live in the null spaces: the constraint holds in every step (residual at the returned u).
@@ -597,7 +602,8 @@ TEST(KinematicControl, RejectsConstraintsOnTwoLinksAndInvalidSettings) {
     control::KinematicControl kc(p, kc_settings());
     FAIL() << "expected holotrack::Error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("KC supports constraints on one link only; use qp or sqp"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("KC supports constraints on one link only; use qp or sqp"), std::string::npos)
+        << e.what();
   }
   control::MethodSpec spec;
   spec.kind = control::MethodKind::Kc;

@@ -60,8 +60,8 @@ double objective_w(const task::TrackingProblem& p, double alpha_b, double alpha_
 }
 
 // Eqs 3.25-3.26 as printed, over every joint (joint 1 included).
-void literal_eq_3_25_3_26(const task::TrackingProblem& p, double ab, double ar, const VectorXd& q, double d, VectorXd& grad,
-                          MatrixXd& H) {
+void literal_eq_3_25_3_26(const task::TrackingProblem& p, double ab, double ar, const VectorXd& q, double d,
+                          VectorXd& grad, MatrixXd& H) {
   const int n = p.dof();
   auto gradient = [&](const VectorXd& x) {
     VectorXd g(n);
@@ -134,7 +134,8 @@ TEST(ManipulabilityModel, FiniteDifferenceModeIsEqs325And326AsPrinted) {
     EXPECT_LT((model.hessian() - H).cwiseAbs().maxCoeff(), 1e-8 * scale_h) << "trial " << trial;
     EXPECT_NEAR(model.value(), objective_w(p, 1.0, 0.7, q), 1e-14);
   }
-  std::cout << "[ max err  ] FD model vs literal eqs 3.25-3.26: gradient " << worst_g << ", Hessian " << worst_h << " (relative)\n";
+  std::cout << "[ max err  ] FD model vs literal eqs 3.25-3.26: gradient " << worst_g << ", Hessian " << worst_h
+            << " (relative)\n";
 }
 
 TEST(ManipulabilityModel, IndexesDoNotDependOnTheFirstJoint) {
@@ -160,9 +161,9 @@ TEST(ManipulabilityModel, ExactModeMatchesIndependentDifferencesOfW) {
     kinematics::Workspace ws(*p.robot);
     model.compute(q, ws);
     const int n = p.dof();
-    // Fourth-order central differences of W values, h = 1e-3: truncation h^4 |W^(5)| ~ 1e-12, roundoff eps W / h ~ 1e-13.
-    // The Hessian by the second-order 4-point stencil at h and h/2, Richardson-extrapolated (4 H(h/2) - H(h)) / 3:
-    // truncation O(h^4), roundoff ~eps W / (h/2)^2 ~ 1e-9 W.
+    // Fourth-order central differences of W values, h = 1e-3: truncation h^4 |W^(5)| ~ 1e-12, roundoff eps W / h ~
+    // 1e-13. The Hessian by the second-order 4-point stencil at h and h/2, Richardson-extrapolated (4 H(h/2) - H(h)) /
+    // 3: truncation O(h^4), roundoff ~eps W / (h/2)^2 ~ 1e-9 W.
     VectorXd g(n);
     MatrixXd H(n, n);
     const double h = 1e-3;
@@ -187,7 +188,8 @@ TEST(ManipulabilityModel, ExactModeMatchesIndependentDifferencesOfW) {
     // reference above is good to ~3e-6 relative (observed), hence 3e-5.
     EXPECT_LT((model.hessian() - H).cwiseAbs().maxCoeff(), 3e-5 * scale_h) << "trial " << trial;
   }
-  std::cout << "[ max err  ] exact model vs differences of W: gradient " << worst_g << ", Hessian " << worst_h << " (relative)\n";
+  std::cout << "[ max err  ] exact model vs differences of W: gradient " << worst_g << ", Hessian " << worst_h
+            << " (relative)\n";
 }
 
 // W(theta + u T) = W + T grad' u + T^2/2 u' H u + O(T^3): the expansion the QP objective is built on (the rate
@@ -223,9 +225,10 @@ struct Kkt {
 };
 
 // KKT residuals of min 0.5 u'Hu + g'u s.t. E u = e, l <= u <= h at u, with the multipliers solved here:
-// H u + g = E' lambda + sum_active mu_i e_i (least squares over the active set found from u), mu_i >= 0 at l, <= 0 at h.
-Kkt kkt(const MatrixXd& H, const VectorXd& g, const MatrixXd& E, const VectorXd& e, const VectorXd& lo, const VectorXd& hi,
-        const VectorXd& u) {
+// H u + g = E' lambda + sum_active mu_i e_i (least squares over the active set found from u), mu_i >= 0 at l, <= 0 at
+// h.
+Kkt kkt(const MatrixXd& H, const VectorXd& g, const MatrixXd& E, const VectorXd& e, const VectorXd& lo,
+        const VectorXd& hi, const VectorXd& u) {
   const int n = static_cast<int>(u.size()), m = static_cast<int>(E.rows());
   std::vector<int> active;
   for (int i = 0; i < n; ++i)
@@ -258,13 +261,17 @@ TEST(QpControl, KktConditionsHoldAlongTheThesisClosedLoopAndOnRandomChains) {
   std::vector<Run> runs;
   for (const auto d : {control::QpDerivatives::FiniteDifference, control::QpDerivatives::Exact})
     runs.push_back({test::thesis_4_5_problem(0.05, true), test::table_4_2_start(), qp_settings(1.0, 1.0, d), 200});
-  runs.push_back({test::thesis_4_5_problem(0.012, true), test::table_4_2_start(), qp_settings(2.0, 0.2), 200});  // thesis T
+  runs.push_back(
+      {test::thesis_4_5_problem(0.012, true), test::table_4_2_start(), qp_settings(2.0, 0.2), 200});  // thesis T
   std::mt19937 rng(24);
   for (int trial = 0; trial < test::scaled_count(6); ++trial) {
     auto p = random_problem(rng, 8, trial % 3, 0.02);
     const VectorXd q0 = 0.5 * test::random_configuration(rng, *p.robot);
     set_trajectory_through_tip(p, q0);
-    runs.push_back({p, q0, qp_settings(0.5, 0.5, trial % 2 ? control::QpDerivatives::Exact : control::QpDerivatives::FiniteDifference), 30});
+    runs.push_back(
+        {p, q0,
+         qp_settings(0.5, 0.5, trial % 2 ? control::QpDerivatives::Exact : control::QpDerivatives::FiniteDifference),
+         30});
   }
   Kkt worst;
   int solved = 0, total = 0;
@@ -299,14 +306,16 @@ TEST(QpControl, KktConditionsHoldAlongTheThesisClosedLoopAndOnRandomChains) {
                     1e-12 * std::max(1.0, em.eigenvalues().cwiseAbs().maxCoeff()));
       EXPECT_LT((qp.hessian() * qp.model_hessian() - qp.model_hessian() * qp.hessian()).norm(),
                 1e-12 * std::max(1.0, qp.model_hessian().squaredNorm()));
-      EXPECT_LT((qp.model_hessian() + run.problem.period_s * qp.model().hessian()).norm(), 1e-15 * std::max(1.0, qp.model_hessian().norm()));
+      EXPECT_LT((qp.model_hessian() + run.problem.period_s * qp.model().hessian()).norm(),
+                1e-15 * std::max(1.0, qp.model_hessian().norm()));
       EXPECT_EQ(qp.gradient(), -qp.model().gradient());
       q += run.problem.period_s * cmd.u;
     }
   }
   EXPECT_GT(solved, total * 3 / 4);
-  std::cout << "[ max err  ] QP KKT over " << solved << "/" << total << " solved steps: stationarity " << worst.stationarity
-            << ", equality " << worst.equality << ", bounds " << worst.bound << ", multiplier sign " << worst.sign << "\n";
+  std::cout << "[ max err  ] QP KKT over " << solved << "/" << total << " solved steps: stationarity "
+            << worst.stationarity << ", equality " << worst.equality << ", bounds " << worst.bound
+            << ", multiplier sign " << worst.sign << "\n";
 }
 
 TEST(QpControl, EqualitiesAreTheTrackingAndConstraintVelocitiesOfTheMotion) {
@@ -372,8 +381,10 @@ TEST(QpControl, MatchesBruteForceActiveSetEnumeration) {
         VectorXd u = VectorXd::Zero(n);
         std::vector<int> free;
         for (int i = 0; i < n; ++i) {
-          if (state[i] == 0) free.push_back(i);
-          else u[i] = state[i] == 1 ? lo[i] : hi[i];
+          if (state[i] == 0)
+            free.push_back(i);
+          else
+            u[i] = state[i] == 1 ? lo[i] : hi[i];
         }
         const int f = static_cast<int>(free.size());
         MatrixXd K = MatrixXd::Zero(f + m, f + m);
@@ -388,7 +399,8 @@ TEST(QpControl, MatchesBruteForceActiveSetEnumeration) {
         if (lu.rank() < f + m) continue;
         const VectorXd x = lu.solve(r);
         for (int a = 0; a < f; ++a) u[free[a]] = x[a];
-        if ((u - lo).minCoeff() < -1e-9 || (hi - u).minCoeff() < -1e-9 || (E * u - e).cwiseAbs().maxCoeff() > 1e-8) continue;
+        if ((u - lo).minCoeff() < -1e-9 || (hi - u).minCoeff() < -1e-9 || (E * u - e).cwiseAbs().maxCoeff() > 1e-8)
+          continue;
         const double obj = 0.5 * u.dot(H * u) + g.dot(u);
         if (obj < best) {
           best = obj;
@@ -488,10 +500,12 @@ TEST(QpControl, ManipulabilityObjectiveRaisesWOverOnePeriodComparedWithMinimumNo
     const double t = k * p.period_s;
     with.step(q, t, cw.u, cw);
     without.step(q, t, c0.u, c0);
-    const bool inside = ((cw.u - with.lower_bounds()).array() > 1e-9).all() && ((with.upper_bounds() - cw.u).array() > 1e-9).all();
+    const bool inside =
+        ((cw.u - with.lower_bounds()).array() > 1e-9).all() && ((with.upper_bounds() - cw.u).array() > 1e-9).all();
     if (inside && cw.info.status == control::StepStatus::Solved) {
       ++interior;
-      const double w_with = objective_w(p, 1.0, 1.0, q + p.period_s * cw.u), w_without = objective_w(p, 1.0, 1.0, q + p.period_s * c0.u);
+      const double w_with = objective_w(p, 1.0, 1.0, q + p.period_s * cw.u),
+                   w_without = objective_w(p, 1.0, 1.0, q + p.period_s * c0.u);
       if (w_with > w_without) ++better;
     }
     q += p.period_s * cw.u;
@@ -501,7 +515,8 @@ TEST(QpControl, ManipulabilityObjectiveRaisesWOverOnePeriodComparedWithMinimumNo
   // alpha = 0: H = regularization I, g = 0, the minimum-norm solution of the equalities.
   EXPECT_EQ(without.hessian(), 1e-6 * MatrixXd::Identity(7, 7));
   const VectorXd u_min = without.equality_matrix().completeOrthogonalDecomposition().solve(without.equality_rhs());
-  const bool free = ((u_min - without.lower_bounds()).array() > 0).all() && ((without.upper_bounds() - u_min).array() > 0).all();
+  const bool free =
+      ((u_min - without.lower_bounds()).array() > 0).all() && ((without.upper_bounds() - u_min).array() > 0).all();
   if (free) {
     EXPECT_LT((c0.u - u_min).norm(), 1e-9);
   }

@@ -24,8 +24,10 @@ task::TrackingProblem rcm_problem() {
   rcm.shaft_end = p.robot->point_on_frame("p2", 7, Eigen::Vector3d(0.0, 0.0, 0.25));
   kinematics::Workspace ws(*p.robot);
   kinematics::compute_forward(*p.robot, test::table_4_2_start(), ws);
-  const Eigen::Vector3d a = kinematics::point_position_m(ws, rcm.shaft_start), b = kinematics::point_position_m(ws, rcm.shaft_end);
-  rcm.trocar_m = a + 0.15 * (b - a).normalized() + Eigen::Vector3d(2e-4, -1e-4, 0.0);  // ~0.2 mm off: an error one SQP period can remove
+  const Eigen::Vector3d a = kinematics::point_position_m(ws, rcm.shaft_start),
+                        b = kinematics::point_position_m(ws, rcm.shaft_end);
+  rcm.trocar_m = a + 0.15 * (b - a).normalized() +
+                 Eigen::Vector3d(2e-4, -1e-4, 0.0);  // ~0.2 mm off: an error one SQP period can remove
   p.remote_centre = rcm;
   p.tip = rcm.shaft_end;  // the tool tip tracks eq 4.9 about its own start
   p.trajectory = std::make_shared<task::SinusoidTrajectory>(task::SinusoidTrajectory::thesis_4_9(b));
@@ -99,7 +101,8 @@ TEST(RemoteCentre, EachMethodImposesItsFormOfTheConstraint) {
     control::Command command(p.dof());
     controller->step(q, 0.0, Eigen::VectorXd::Zero(p.dof()), command);
     ASSERT_EQ(command.info.status, control::StepStatus::Solved)
-        << "tracking residual " << command.info.tracking_residual_m << " constraint residual " << command.info.constraint_residual;
+        << "tracking residual " << command.info.tracking_residual_m << " constraint residual "
+        << command.info.constraint_residual;
     if (kind == control::MethodKind::Sqp) {
       // e(theta + uT) = 0: the shaft passes through the trocar at the end of the period.
       kinematics::Workspace next(*p.robot);

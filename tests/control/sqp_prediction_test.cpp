@@ -36,7 +36,8 @@ Eigen::Vector3d desired_m(const task::TrackingProblem& p, double t_s) {
 
 // The ideal plant with a pure delay L < T: the command computed from theta_k acts on [t_k + L, t_k + T + L], so the
 // angles when it ends are theta_k + L u_(k-1) + T u_k. Returns the largest tip error at those instants over steps
-// 40..79 (after the start-up, whose first seconds the trust box may make infeasible), where the equality asks p_d(t_k + L + T).
+// 40..79 (after the start-up, whose first seconds the trust box may make infeasible), where the equality asks p_d(t_k +
+// L + T).
 double worst_error_at_command_ends_m(double plant_latency_s, double method_latency_s, int horizon) {
   const auto p = test::thesis_4_5_problem();
   auto s = tight_settings(horizon);

@@ -60,12 +60,15 @@ void expect_derivatives_match_central_differences(const task::TrackingProblem& p
       const double fp = nlp.evaluate(up, gp, cp, jp), fm = nlp.evaluate(um, gm, cm, jm);
       EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-9 + 1e-6 * grad.cwiseAbs().maxCoeff()) << "df/du_" << j + 1;
       const Eigen::VectorXd fd = (cp - cm) / (2 * h);
-      EXPECT_LT((jac.col(j) - fd).lpNorm<Eigen::Infinity>(), 1e-9 + 1e-6 * jac.cwiseAbs().maxCoeff()) << "dc/du_" << j + 1;
+      EXPECT_LT((jac.col(j) - fd).lpNorm<Eigen::Infinity>(), 1e-9 + 1e-6 * jac.cwiseAbs().maxCoeff())
+          << "dc/du_" << j + 1;
     }
   }
 }
 
-TEST(SqpStepProblem, DerivativesMatchCentralDifferences) { expect_derivatives_match_central_differences(test::thesis_4_5_problem()); }
+TEST(SqpStepProblem, DerivativesMatchCentralDifferences) {
+  expect_derivatives_match_central_differences(test::thesis_4_5_problem());
+}
 
 // With the constraint feedback on (it moves only the targets) and a remote centre: its 2 rows e(theta + uT) with
 // the Jacobian T J_rcm(theta + uT).
@@ -130,7 +133,8 @@ TEST(SqpController, OwnAndNloptBackendsAgree) {
     // equalities, and its optimal command is not unique.
     Eigen::VectorXd scaled = (a.u - b.u).cwiseQuotient(p.robot->limits().velocity_max);
     scaled[6] = 0.0;
-    EXPECT_LT(scaled.lpNorm<Eigen::Infinity>(), 1e-6) << "step " << k << "\nown   " << a.u.transpose() << "\nnlopt " << b.u.transpose();
+    EXPECT_LT(scaled.lpNorm<Eigen::Infinity>(), 1e-6)
+        << "step " << k << "\nown   " << a.u.transpose() << "\nnlopt " << b.u.transpose();
   }
   EXPECT_GE(compared, 15);
 }
@@ -183,7 +187,8 @@ TEST(SqpController, IdealClosedLoopTracksToSolverResidualAndKeepsTheConstraint) 
     kinematics::compute_forward(*p.robot, theta, ws);
     const double t_next = (k + 1) * p.period_s;
     if (cmd.info.status == control::StepStatus::Solved)
-      worst_error_m = std::max(worst_error_m, (p.trajectory->position_m(t_next) - kinematics::point_position_m(ws, p.tip)).norm());
+      worst_error_m =
+          std::max(worst_error_m, (p.trajectory->position_m(t_next) - kinematics::point_position_m(ws, p.tip)).norm());
     ASSERT_TRUE(u.allFinite());
   }
   // In the ideal plant the tracking error is the solver's residual (tolerance 1e-10, 1e-8 margin).
@@ -195,8 +200,9 @@ TEST(SqpController, UnreachableTargetIsReportedAndTheCommandStaysBounded) {
   kinematics::Workspace ws(*p.robot);
   kinematics::compute_forward(*p.robot, test::table_4_2_start(), ws);
   // A target 3 m away cannot be reached in one period of 0.05 s at <= 4 rad/s.
-  p.trajectory = std::make_shared<task::SinusoidTrajectory>(kinematics::point_position_m(ws, p.tip) + Eigen::Vector3d(3, 0, 0),
-                                                            Eigen::Vector3d::Zero(), std::array<std::vector<task::SinusoidTerm>, 3>{});
+  p.trajectory = std::make_shared<task::SinusoidTrajectory>(
+      kinematics::point_position_m(ws, p.tip) + Eigen::Vector3d(3, 0, 0), Eigen::Vector3d::Zero(),
+      std::array<std::vector<task::SinusoidTerm>, 3>{});
   control::SqpController sqp(p, thesis_settings());
   control::Command cmd(7);
   const Eigen::VectorXd theta = test::table_4_2_start();

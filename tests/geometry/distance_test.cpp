@@ -15,10 +15,10 @@ namespace holotrack {
 namespace {
 
 using geometry::body_distance;
-using test::allocations_during;
 using geometry::Capsule;
 using geometry::Plane;
 using geometry::Sphere;
+using test::allocations_during;
 
 Eigen::Vector3d random_point(std::mt19937& rng, double scale = 0.5) {
   std::uniform_real_distribution<double> u(-scale, scale);
@@ -44,13 +44,15 @@ TEST(BodyDistance, PointToPlaneIsTheSignedHeight) {
     EXPECT_NEAR(body_distance(x, x, r, Plane{normal, offset}).distance_m, normal.dot(x) - offset - r, 1e-15);
     // A segment: the lower of its ends.
     const Eigen::Vector3d y = random_point(rng);
-    EXPECT_NEAR(body_distance(x, y, r, Plane{normal, offset}).distance_m, std::min(normal.dot(x), normal.dot(y)) - offset - r, 1e-15);
+    EXPECT_NEAR(body_distance(x, y, r, Plane{normal, offset}).distance_m,
+                std::min(normal.dot(x), normal.dot(y)) - offset - r, 1e-15);
   }
 }
 
 // Brute force: the minimum over a 201 x 201 grid of (s, t), refined three times by grids of the same size around the
 // best point (final spacing 1e-8 in s and t).
-double brute_segment_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
+double brute_segment_distance(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                              const Eigen::Vector3d& q2) {
   double best = INFINITY, bs = 0, bt = 0;
   auto scan = [&](double s0, double s1, double t0, double t1) {
     const int N = 200;
@@ -87,7 +89,8 @@ TEST(BodyDistance, AgreesWithFclOnSeparatedShapes) {
   for (int k = 0; k < 300; ++k) {
     const Eigen::Vector3d p = random_point(rng), q = random_point(rng);
     const double r = 0.03;
-    const geometry::Shape shapes[3] = {Sphere{random_point(rng), 0.08}, Capsule{random_point(rng), random_point(rng), 0.05},
+    const geometry::Shape shapes[3] = {Sphere{random_point(rng), 0.08},
+                                       Capsule{random_point(rng), random_point(rng), 0.05},
                                        Plane{random_point(rng).normalized(), -0.6}};
     for (const auto& shape : shapes) {
       const double closed = body_distance(p, q, r, shape).distance_m;
@@ -106,13 +109,15 @@ TEST(BodyDistance, DerivativeIsTheNormalAlongTheNearestPointsMotion) {
   const double h = 1e-7;
   for (int k = 0; k < 300; ++k) {
     const Eigen::Vector3d p = random_point(rng), q = random_point(rng), vp = random_point(rng), vq = random_point(rng);
-    const geometry::Shape shapes[3] = {Sphere{random_point(rng), 0.05}, Capsule{random_point(rng), random_point(rng), 0.05},
+    const geometry::Shape shapes[3] = {Sphere{random_point(rng), 0.05},
+                                       Capsule{random_point(rng), random_point(rng), 0.05},
                                        Plane{random_point(rng).normalized(), -0.6}};
     for (const auto& shape : shapes) {
       const auto n = body_distance(p, q, 0.02, shape);
       const double analytic = n.normal.dot((1 - n.s) * vp + n.s * vq);
       const double fd = (body_distance(p + h * vp, q + h * vq, 0.02, shape).distance_m -
-                         body_distance(p - h * vp, q - h * vq, 0.02, shape).distance_m) / (2 * h);
+                         body_distance(p - h * vp, q - h * vq, 0.02, shape).distance_m) /
+                        (2 * h);
       // central differences: truncation ~h^2 |d'''| ~ 1e-12, roundoff ~eps / h ~ 2e-9; kinks (the nearest point
       // switching end, a tie of the plane's ends) are where the two sides differ: skip those rare samples.
       const double left = (n.distance_m - body_distance(p - h * vp, q - h * vq, 0.02, shape).distance_m) / h;
@@ -141,7 +146,8 @@ TEST(BodyDistance, ClosedFormAllocatesNothingAndFclQueriesAreCounted) {
     d += query.distance(p, q);  // first query
     const Eigen::Vector3d shift(0.01, 0.02, 0.0);
     const long allocations = allocations_during([&] { d += query.distance(p + shift, q + shift); });
-    std::printf("[ measured ] FCL capsule-%s distance query on prebuilt objects: %ld heap allocations\n", names[k], allocations);
+    std::printf("[ measured ] FCL capsule-%s distance query on prebuilt objects: %ld heap allocations\n", names[k],
+                allocations);
     RecordProperty(std::string("fcl_allocations_") + std::to_string(k), static_cast<int>(allocations));
   }
   EXPECT_TRUE(std::isfinite(d));

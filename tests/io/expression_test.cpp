@@ -25,16 +25,16 @@ TEST(Expression, NumbersAndPiFractions) {
   EXPECT_EQ(parse_expression("pi/6"), pi / 6);
   EXPECT_EQ(parse_expression("3*pi/4"), 3 * pi / 4);
   EXPECT_EQ(parse_expression(" 2 * ( pi / 8 ) + 1e-3 "), 2 * (pi / 8) + 1e-3);
-  EXPECT_EQ(parse_expression("1 - 2 - 3"), (1.0 - 2.0) - 3.0);     // left associative
+  EXPECT_EQ(parse_expression("1 - 2 - 3"), (1.0 - 2.0) - 3.0);  // left associative
   EXPECT_EQ(parse_expression("8 / 4 / 2"), (8.0 / 4.0) / 2.0);
-  EXPECT_EQ(parse_expression("1 + 2 * 3"), 7.0);                    // precedence
+  EXPECT_EQ(parse_expression("1 + 2 * 3"), 7.0);  // precedence
   EXPECT_EQ(parse_expression("--1"), 1.0);
   EXPECT_EQ(parse_expression("-(pi/2)"), -pi / 2);
 }
 
 TEST(Expression, RefusesOtherText) {
-  for (const char* text : {"", " ", "fast", "pi pi", "1 +", "(1", "1)", "2pi", "e5", "1e", "0x10", ".nan", ".inf", "nan", "inf",
-                           "1,5", "pi/", "sin(1)", "true"})
+  for (const char* text : {"", " ", "fast", "pi pi", "1 +", "(1", "1)", "2pi", "e5", "1e", "0x10", ".nan", ".inf",
+                           "nan", "inf", "1,5", "pi/", "sin(1)", "true"})
     EXPECT_FALSE(parse_expression(text).has_value()) << "'" << text << "'";
 }
 
@@ -45,12 +45,13 @@ TEST(Expression, OverflowIsInfiniteAndDivisionByZeroToo) {
 }
 
 TEST(NearestWord, SuggestsCloseKeysOnly) {
-  const std::vector<std::string> keys{"period_s", "duration_s", "position_only", "trajectory", "constraints", "alpha", "k_b"};
-  EXPECT_EQ(io::nearest_word("perod_s", keys), "period_s");     // a deletion
-  EXPECT_EQ(io::nearest_word("aplha", keys), "alpha");          // a swap
+  const std::vector<std::string> keys{"period_s", "duration_s", "position_only", "trajectory", "constraints",
+                                      "alpha",    "k_b"};
+  EXPECT_EQ(io::nearest_word("perod_s", keys), "period_s");  // a deletion
+  EXPECT_EQ(io::nearest_word("aplha", keys), "alpha");       // a swap
   EXPECT_EQ(io::nearest_word("trajectroy", keys), "trajectory");
   EXPECT_EQ(io::nearest_word("k_bb", keys), "k_b");
-  EXPECT_EQ(io::nearest_word("velocity", keys), "");            // nothing close
+  EXPECT_EQ(io::nearest_word("velocity", keys), "");  // nothing close
   EXPECT_EQ(io::nearest_word("xyz", keys), "");
 }
 

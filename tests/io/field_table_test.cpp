@@ -22,9 +22,7 @@ std::string with_block(const std::string& type, const std::string& lines, const 
          "\n" + lines;
 }
 
-std::string with_plant(const std::string& lines) {
-  return with_block("kc", "", "plant:\n  type: kinematic\n" + lines);
-}
+std::string with_plant(const std::string& lines) { return with_block("kc", "", "plant:\n  type: kinematic\n" + lines); }
 
 // A value of field f outside its range (nullopt when the range is unbounded), as YAML text.
 template <class S>
@@ -69,8 +67,7 @@ TEST(FieldTables, OutOfRangeValuesAreRefusedAtTheirLine) {
   expect_ranges_refused(
       control::sqp_fields(), [](const std::string& l) { return with_block("sqp", l); }, "methods.m.", "    ");
   expect_ranges_refused(
-      control::sqp_objective_fields(),
-      [](const std::string& l) { return with_block("sqp", "    objective:\n" + l); },
+      control::sqp_objective_fields(), [](const std::string& l) { return with_block("sqp", "    objective:\n" + l); },
       "methods.m.objective.", "      ");
   expect_ranges_refused(io::PlantSpec::fields(), with_plant, "plant.", "  ");
 }
@@ -161,10 +158,10 @@ TEST(FieldTables, EveryMemberTheReaderSetsHasItsKey) {
   const std::string plant = "plant:\n" + every_key(io::PlantSpec::fields(), "  ", context);
   const std::string text = test::thesis_4_5_scenario_head("fields", "1", true) + plant +
                            "methods:\n"
-                           "  - name: kc\n    type: kc\n" + every_key(control::kc_fields(), "    ", context) +
-                           "  - name: qp\n    type: qp\n" + every_key(control::qp_fields(), "    ", context) +
-                           "  - name: sqp\n    type: sqp\n" + every_key(control::sqp_fields(), "    ", context) +
-                           objective;
+                           "  - name: kc\n    type: kc\n" +
+                           every_key(control::kc_fields(), "    ", context) + "  - name: qp\n    type: qp\n" +
+                           every_key(control::qp_fields(), "    ", context) + "  - name: sqp\n    type: sqp\n" +
+                           every_key(control::sqp_fields(), "    ", context) + objective;
   SCOPED_TRACE(text);
   const io::Scenario s = test::load_text(text);
   ASSERT_EQ(s.methods.size(), 3u);

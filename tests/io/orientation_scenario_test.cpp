@@ -38,7 +38,8 @@ TEST(OrientationScenario, SinusoidsAreRelativeToTheStartOrientation) {
 TEST(OrientationScenario, ConstantWaypointsAndHold) {
   const auto c = io::load_scenario(kExample, {{"task.orientation", "{type: constant, rpy_deg: [10, 20, 30]}"}});
   EXPECT_LT((rpy_at(c, 3.0) - Eigen::Vector3d(10, 20, 30) * std::numbers::pi / 180).norm(), 1e-15);
-  const auto w = io::load_scenario(kExample, {{"task.orientation", "{type: waypoints, points_rad: [[0, 0, 0, 0], [4, 0.1, -0.1, 0.2]]}"}});
+  const auto w = io::load_scenario(
+      kExample, {{"task.orientation", "{type: waypoints, points_rad: [[0, 0, 0, 0], [4, 0.1, -0.1, 0.2]]}"}});
   EXPECT_LT((rpy_at(w, 4.0) - start_rpy(w) - Eigen::Vector3d(0.1, -0.1, 0.2)).norm(), 1e-15);
   const auto h = io::load_scenario(kExample, {{"task.orientation", "{type: hold}"}});
   EXPECT_FALSE(h.problem.orientation_rpy);
@@ -50,10 +51,12 @@ void expect_error(const std::vector<std::pair<std::string, std::string>>& overri
 }
 
 TEST(OrientationScenario, BadInputIsRefusedWithItsKey) {
-  expect_error({{"task.position_only", "true"}, {"methods.kc.kp_per_s", "[1, 1, 1]"}}, "task.orientation", "position_only: false");
+  expect_error({{"task.position_only", "true"}, {"methods.kc.kp_per_s", "[1, 1, 1]"}}, "task.orientation",
+               "position_only: false");
   expect_error({{"task.orientation", "{type: constant, rpy_deg: [0, 89, 0]}"}}, "task.orientation", "singular");
   expect_error({{"task.orientation", "{type: spin}"}}, "task.orientation.type", "spin");
-  expect_error({{"task.orientation", "{type: waypoints, points_rad: [[1, 0, 0, 0], [1, 0, 0, 0]]}"}}, "task.orientation.points_rad", "increase");
+  expect_error({{"task.orientation", "{type: waypoints, points_rad: [[1, 0, 0, 0], [1, 0, 0, 0]]}"}},
+               "task.orientation.points_rad", "increase");
 }
 
 }  // namespace

@@ -24,7 +24,10 @@ const std::string kRcm =
 // The scenario with the elbow constraint replaced by `task_extra`, and KC's k_b removed (KC with an RCM needs 0).
 std::string rcm_scenario(const std::string& rcm = kRcm) {
   std::string s = base_scenario();
-  s = replace(s, "  constraints:\n    - name: elbow_plane\n      link: right_lower_elbow\n      offset_m: [0.05, 0, 0]\n" + kRows, rcm);
+  s = replace(
+      s,
+      "  constraints:\n    - name: elbow_plane\n      link: right_lower_elbow\n      offset_m: [0.05, 0, 0]\n" + kRows,
+      rcm);
   return replace(s, "    k_b: 5\n", "");
 }
 
@@ -37,11 +40,12 @@ TEST(ScenarioConstraintKeys, FeedbackGainDefaultsToAFifthOfThePeriodsRate) {
   const auto s = io::load_scenario(dir.write("a.yaml", base_scenario()));
   EXPECT_FALSE(s.problem.constraint_feedback_per_s.has_value());
   EXPECT_DOUBLE_EQ(s.problem.constraint_gain_per_s(), 0.2 / 0.05);
-  const auto off = io::load_scenario(dir.write("b.yaml", replace(base_scenario(), "  period_s: 0.05\n",
-                                                                     "  period_s: 0.05\n  constraint_feedback_per_s: 0\n")));
+  const auto off = io::load_scenario(dir.write(
+      "b.yaml", replace(base_scenario(), "  period_s: 0.05\n", "  period_s: 0.05\n  constraint_feedback_per_s: 0\n")));
   EXPECT_EQ(off.problem.constraint_gain_per_s(), 0.0);
   expect_error(replace(base_scenario(), "  period_s: 0.05\n", "  period_s: 0.05\n  constraint_feedback_per_s: -1\n"),
-               "task.constraint_feedback_per_s", "constraint_feedback_per_s: -1", "expected a constraint feedback gain");
+               "task.constraint_feedback_per_s", "constraint_feedback_per_s: -1",
+               "expected a constraint feedback gain");
 }
 
 TEST(ScenarioConstraintKeys, RemoteCentreIsReadOnTheShaftAtTheStart) {
@@ -50,12 +54,15 @@ TEST(ScenarioConstraintKeys, RemoteCentreIsReadOnTheShaftAtTheStart) {
   ASSERT_TRUE(s.problem.remote_centre.has_value());
   EXPECT_TRUE(s.warnings.empty());
   EXPECT_EQ(s.problem.remote_centre->frame(), 7);
-  EXPECT_NEAR((s.problem.remote_centre->shaft_end.offset_in_frame_m - s.problem.remote_centre->shaft_start.offset_in_frame_m).norm(),
-              0.25, 1e-12);
+  EXPECT_NEAR(
+      (s.problem.remote_centre->shaft_end.offset_in_frame_m - s.problem.remote_centre->shaft_start.offset_in_frame_m)
+          .norm(),
+      0.25, 1e-12);
 }
 
 TEST(ScenarioConstraintKeys, RemoteCentreErrorsNameTheirKey) {
-  expect_error(rcm_scenario(replace(kRcm, "    trocar_along_shaft_m: 0.15\n", "    trocar_along_shaft_m: 0.15\n    trocar_m: [1, 0, 0]\n")),
+  expect_error(rcm_scenario(replace(kRcm, "    trocar_along_shaft_m: 0.15\n",
+                                    "    trocar_along_shaft_m: 0.15\n    trocar_m: [1, 0, 0]\n")),
                "task.remote_centre.trocar_along_shaft_m", "trocar_along_shaft_m", "got both");
   expect_error(rcm_scenario(replace(kRcm, "trocar_along_shaft_m: 0.15", "trocar_along_shaft_m: 0.3")),
                "task.remote_centre.trocar_along_shaft_m", "trocar_along_shaft_m", "along the shaft");

@@ -15,9 +15,9 @@ using test::replace;
 
 struct Case {
   const char* name;
-  std::string text;     // the scenario
-  std::string key;      // expected dotted key
-  std::string needle;   // text of the line the error must point at
+  std::string text;                // the scenario
+  std::string key;                 // expected dotted key
+  std::string needle;              // text of the line the error must point at
   std::vector<std::string> parts;  // fragments the message must contain
 };
 
@@ -50,9 +50,15 @@ TEST(ScenarioErrors, UnknownKeysSuggestTheNearest) {
                 "modle",
                 "modle:",
                 {"unknown key 'modle'", "did you mean 'model'"}});
-  expect_error({"in a method", replace(b, "    alpha: 0.9\n", "    aplha: 0.9\n"), "methods.sqp.aplha", "aplha",
+  expect_error({"in a method",
+                replace(b, "    alpha: 0.9\n", "    aplha: 0.9\n"),
+                "methods.sqp.aplha",
+                "aplha",
                 {"did you mean 'alpha'", "expected one of"}});
-  expect_error({"another method's setting", replace(b, kKc, kKc + "    alpha: 0.3\n"), "methods.kc.alpha", "alpha: 0.3",
+  expect_error({"another method's setting",
+                replace(b, kKc, kKc + "    alpha: 0.3\n"),
+                "methods.kc.alpha",
+                "alpha: 0.3",
                 {"setting of sqp methods"}});
   expect_error({"in a constraint",
                 replace(b, kRows, kRows + "      ofset_m: [0, 0, 0]\n"),
@@ -68,11 +74,17 @@ TEST(ScenarioErrors, UnknownKeysSuggestTheNearest) {
 
 TEST(ScenarioErrors, WrongTypesAndNonFiniteNumbers) {
   const std::string b = base_scenario();
-  expect_error({"word for a number", replace(b, "period_s: 0.05", "period_s: fast"), "task.period_s", "period_s: fast",
+  expect_error({"word for a number",
+                replace(b, "period_s: 0.05", "period_s: fast"),
+                "task.period_s",
+                "period_s: fast",
                 {"expected a number", "got 'fast'"}});
   expect_error({"NaN", replace(b, "period_s: 0.05", "period_s: .nan"), "task.period_s", "period_s", {"finite"}});
-  expect_error({"inf in a vector", replace(b, "offset_m: [0.05, 0, 0]", "offset_m: [0.05, .inf, 0]"),
-                "task.constraints.elbow_plane.offset_m[2]", "offset_m", {"finite"}});
+  expect_error({"inf in a vector",
+                replace(b, "offset_m: [0.05, 0, 0]", "offset_m: [0.05, .inf, 0]"),
+                "task.constraints.elbow_plane.offset_m[2]",
+                "offset_m",
+                {"finite"}});
   expect_error({"overflow", replace(b, "alpha: 0.9", "alpha: 1e999"), "methods.sqp.alpha", "alpha", {"finite"}});
   expect_error({"mapping for a number",
                 replace(b, "duration_s: 40", "duration_s: {s: 40}"),
@@ -89,7 +101,10 @@ TEST(ScenarioErrors, WrongTypesAndNonFiniteNumbers) {
                 "plant.substeps",
                 "substeps",
                 {"integer"}});
-  expect_error({"enum", replace(b, kKc, kKc + "    wb_push: sideways\n"), "methods.kc.wb_push", "wb_push",
+  expect_error({"enum",
+                replace(b, kKc, kKc + "    wb_push: sideways\n"),
+                "methods.kc.wb_push",
+                "wb_push",
                 {"joint_space | task_null_space", "got 'sideways'"}});
   expect_error({"trajectory type",
                 replace(b, "type: thesis_4_9", "type: thesis_4_10"),
@@ -129,22 +144,34 @@ TEST(ScenarioErrors, MissingKeysAndWrongLengths) {
                 "task.trajectory.x[1]",
                 "x: [",
                 {"missing key 'omega_radps'"}});
-  expect_error({"no waypoints", replace(b, "type: thesis_4_9", "type: waypoints"), "task.trajectory", "trajectory:",
+  expect_error({"no waypoints",
+                replace(b, "type: thesis_4_9", "type: waypoints"),
+                "task.trajectory",
+                "trajectory:",
                 {"points_m, points_mm or file"}});
 }
 
 TEST(ScenarioErrors, OutOfRangeValues) {
   const std::string b = base_scenario();
   expect_error({"T = 0", replace(b, "period_s: 0.05", "period_s: 0"), "task.period_s", "period_s", {"T > 0"}});
-  expect_error({"negative duration", replace(b, "duration_s: 40", "duration_s: -1"), "task.duration_s", "duration_s",
+  expect_error({"negative duration",
+                replace(b, "duration_s: 40", "duration_s: -1"),
+                "task.duration_s",
+                "duration_s",
                 {"duration > 0"}});
   expect_error(
       {"alpha > 1", replace(b, "alpha: 0.9", "alpha: 1.5"), "methods.sqp.alpha", "alpha: 1.5", {"alpha in [0, 1]"}});
-  expect_error({"too few gains", replace(b, kKc, kKc + "    kp_per_s: [1, 2]\n"), "methods.kc.kp_per_s", "kp_per_s",
+  expect_error({"too few gains",
+                replace(b, kKc, kKc + "    kp_per_s: [1, 2]\n"),
+                "methods.kc.kp_per_s",
+                "kp_per_s",
                 {"expected 3 gains"}});
   // A default that the block's task makes invalid: 3 default gains for a 6-row (pose) task.
-  expect_error({"failing default", replace(b, "position_only: true", "position_only: false"), "methods.kc.kp_per_s",
-                "- name: kc", {"expected 6 gains", "the default value"}});
+  expect_error({"failing default",
+                replace(b, "position_only: true", "position_only: false"),
+                "methods.kc.kp_per_s",
+                "- name: kc",
+                {"expected 6 gains", "the default value"}});
   expect_error({"negative bandwidth",
                 replace(b, "methods:\n", "plant:\n  bandwidth_hz: -10\nmethods:\n"),
                 "plant.bandwidth_hz",
@@ -190,10 +217,16 @@ TEST(ScenarioErrors, Constraints) {
                 "task.constraints.elbow_plane.rows[1]",
                 "rows:",
                 {"unit row"}});
-  expect_error({"rotation row in a position task", replace(b, kRows, "      rows: [[0, 0, 0, 1, 0, 0]]\n"),
-                "task.constraints.elbow_plane.rows[1]", "rows:", {"rotation row"}});
-  expect_error({"dependent rows", replace(b, kRows, "      rows: [[1, 0, 0, 0, 0, 0], [1, 0, 0, 0, 0, 0]]\n"),
-                "task.constraints.elbow_plane.rows", "rows:", {"linearly dependent"}});
+  expect_error({"rotation row in a position task",
+                replace(b, kRows, "      rows: [[0, 0, 0, 1, 0, 0]]\n"),
+                "task.constraints.elbow_plane.rows[1]",
+                "rows:",
+                {"rotation row"}});
+  expect_error({"dependent rows",
+                replace(b, kRows, "      rows: [[1, 0, 0, 0, 0, 0], [1, 0, 0, 0, 0, 0]]\n"),
+                "task.constraints.elbow_plane.rows",
+                "rows:",
+                {"linearly dependent"}});
   expect_error({"m >= b",
                 replace(b, "link: right_lower_elbow", "frame: 1"),
                 "task.constraints.elbow_plane.frame",
@@ -218,8 +251,11 @@ TEST(ScenarioErrors, Constraints) {
 
 TEST(ScenarioErrors, Methods) {
   const std::string b = base_scenario();
-  expect_error({"duplicate names", replace(b, kSqpBlock, "  - {name: kc, type: sqp, alpha: 0.9}\n"), "methods.kc.name",
-                "{name: kc", {"unique method names", "first at line " + std::to_string(line_of(b, "- name: kc"))}});
+  expect_error({"duplicate names",
+                replace(b, kSqpBlock, "  - {name: kc, type: sqp, alpha: 0.9}\n"),
+                "methods.kc.name",
+                "{name: kc",
+                {"unique method names", "first at line " + std::to_string(line_of(b, "- name: kc"))}});
   // Without names the labels default to the types, which then collide.
   expect_error({"duplicate default names",
                 replace(b, kSqpBlock, "  - {type: sqp}\n  - {type: sqp, alpha: 0.2}\n"),
@@ -227,16 +263,22 @@ TEST(ScenarioErrors, Methods) {
                 "alpha: 0.2}",
                 {"unique method names", "give each block a name"}});
   // The own SQP has one Hessian model (damped BFGS, docs/methods.md) and no key to choose it: `hessian` is unknown.
-  expect_error({"sqp hessian", replace(b, kSqpBlock, kSqpBlock + "    hessian: bfgs\n"), "methods.sqp.hessian",
-                "hessian: bfgs", {"unknown key 'hessian'"}});
+  expect_error({"sqp hessian",
+                replace(b, kSqpBlock, kSqpBlock + "    hessian: bfgs\n"),
+                "methods.sqp.hessian",
+                "hessian: bfgs",
+                {"unknown key 'hessian'"}});
 }
 
 TEST(ScenarioErrors, Waypoints) {
   const std::string b = base_scenario();
   const std::string points =
       "    type: waypoints\n    points_m:\n      - [0, 0, 0, 0]\n      - [2, 0, 0, 0.01]\n      - [1, 0, 0, 0]\n";
-  expect_error({"times not increasing", replace(b, "    type: thesis_4_9\n", points), "task.trajectory.points_m[3]",
-                "[1, 0, 0, 0]", {"increase strictly", "t = 1 s after 2 s"}});
+  expect_error({"times not increasing",
+                replace(b, "    type: thesis_4_9\n", points),
+                "task.trajectory.points_m[3]",
+                "[1, 0, 0, 0]",
+                {"increase strictly", "t = 1 s after 2 s"}});
   expect_error({"short point",
                 replace(b, "    type: thesis_4_9\n", "    type: waypoints\n    points_mm: [[0, 0, 0]]\n"),
                 "task.trajectory.points_mm[1]",
@@ -248,8 +290,11 @@ TEST(ScenarioErrors, Waypoints) {
        "task.trajectory.file",
        "file: a.csv",
        {"either"}});
-  expect_error({"missing CSV", replace(b, "    type: thesis_4_9\n", "    type: waypoints\n    file: none.csv\n"),
-                "task.trajectory.file", "file: none.csv", {"cannot read the waypoint file", "none.csv"}});
+  expect_error({"missing CSV",
+                replace(b, "    type: thesis_4_9\n", "    type: waypoints\n    file: none.csv\n"),
+                "task.trajectory.file",
+                "file: none.csv",
+                {"cannot read the waypoint file", "none.csv"}});
 }
 
 TEST(ScenarioErrors, MissingOrBadUrdf) {
@@ -264,7 +309,10 @@ TEST(ScenarioErrors, MissingOrBadUrdf) {
                 "model.tip_link",
                 "tip_link",
                 {"no link named 'no_such_link'", test::thesis_urdf()}});
-  expect_error({"base link", replace(b, "base_link: base", "base_link: nowhere"), "model.base_link", "base_link",
+  expect_error({"base link",
+                replace(b, "base_link: base", "base_link: nowhere"),
+                "model.base_link",
+                "base_link",
                 {"no link named 'nowhere'"}});
 }
 
@@ -337,8 +385,9 @@ TEST(ScenarioErrors, ProblemValidationIsPlacedInTheFile) {
   expect_small_error(small_scenario("q_rad: [0, 0]"), "model.urdf", "urdf:", "velocity_max_radps");
   // Two one-row constraints on a two-joint chain leave no freedom.
   const std::string limits = "  limits:\n    velocity_max_radps: [0.5, 3]\n";
-  const std::string two = "  constraints:\n    - {name: a, frame: 2, rows: [[0, 1, 0, 0, 0, 0]]}\n"
-                          "    - {name: b, frame: 2, rows: [[0, 0, 1, 0, 0, 0]]}\n";
+  const std::string two =
+      "  constraints:\n    - {name: a, frame: 2, rows: [[0, 1, 0, 0, 0, 0]]}\n"
+      "    - {name: b, frame: 2, rows: [[0, 0, 1, 0, 0, 0]]}\n";
   expect_small_error(small_scenario("q_rad: [0, 0]", limits, two), "task.constraints",
                      "constraints:", "fewer constraint rows");
 }

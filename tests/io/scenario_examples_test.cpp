@@ -30,7 +30,8 @@ const control::MethodSpec& method(const io::Scenario& s, const std::string& labe
 
 TEST(ScenarioExamples, EveryExampleLoads) {
   int count = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(HOLOTRACK_SOURCE_DIR) + "/examples")) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(std::string(HOLOTRACK_SOURCE_DIR) + "/examples")) {
     if (entry.path().extension() != ".yaml") continue;
     if (entry.path().parent_path().filename() == "study") continue;  // study files: tests/study/study_file_test.cpp
     SCOPED_TRACE(entry.path().string());
@@ -52,7 +53,7 @@ TEST(ScenarioExamples, Preliminary) {
   EXPECT_EQ(s.problem.period_s, 0.05);
   EXPECT_EQ(method(s, "kc").kc.kp_per_s, Eigen::Vector3d(2.5, 3.0, 3.75));  // thesis 4.2
   EXPECT_EQ(method(s, "qp").qp.k1_per_s, 6.0);
-  EXPECT_EQ(method(s, "qp").period_s, 0.012);                                // the QP's own T
+  EXPECT_EQ(method(s, "qp").period_s, 0.012);  // the QP's own T
   EXPECT_EQ(s.problem_for(method(s, "qp")).period_s, 0.012);
   EXPECT_EQ(s.problem_for(method(s, "sqp")).period_s, 0.05);
   EXPECT_EQ(method(s, "sqp").sqp.alpha, 0.5);
@@ -69,8 +70,8 @@ TEST(ScenarioExamples, ScleronomicConstraintOfThesis43) {
     EXPECT_LT((s.start_q - table_4_2()).norm(), 1e-15);
     ASSERT_EQ(s.problem.constraints.size(), 1u);
     const auto& c = s.problem.constraints[0];
-    EXPECT_EQ(c.frame(), 4);                                              // b = 4
-    EXPECT_EQ(c.point.offset_in_frame_m, Eigen::Vector3d(0.05, 0, 0));    // L_c = 50 mm along x of F4
+    EXPECT_EQ(c.frame(), 4);                                                         // b = 4
+    EXPECT_EQ(c.point.offset_in_frame_m, Eigen::Vector3d(0.05, 0, 0));               // L_c = 50 mm along x of F4
     EXPECT_EQ(c.D, (Eigen::Matrix<double, 1, 6>() << 1, 0, 0, 0, 0, 0).finished());  // eq 4.10
     EXPECT_TRUE(c.vd.is_scleronomic());
     // p(0) = FK(theta(0)) = Table 4.3 within 5 mm (the table prints whole mm of a fitted tool length).

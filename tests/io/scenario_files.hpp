@@ -82,7 +82,8 @@ inline void expect_load_error(const std::string& text, const std::string& key, c
 }
 
 // Loading the scenario file at path with overrides throws a holotrack::Error whose text names key and holds words.
-inline void expect_override_error(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides,
+inline void expect_override_error(const std::string& path,
+                                  const std::vector<std::pair<std::string, std::string>>& overrides,
                                   const std::string& key, const std::string& words) {
   try {
     io::load_scenario(path, overrides);

@@ -24,8 +24,9 @@ void expect_error(const char* name, const std::string& text, const std::string& 
 }
 
 TEST(ScenarioHorizon, ReadsHorizonAndObjectiveWeights) {
-  const auto s = load(replace(base_scenario(), kAlpha,
-                              kAlpha + "    horizon: 10\n    horizon_metric: 0.01\n    objective: {velocity_norm: 0.5, thesis: 2}\n"));
+  const auto s = load(
+      replace(base_scenario(), kAlpha,
+              kAlpha + "    horizon: 10\n    horizon_metric: 0.01\n    objective: {velocity_norm: 0.5, thesis: 2}\n"));
   const auto& sqp = s.methods.back().sqp;
   EXPECT_EQ(sqp.horizon, 10);
   EXPECT_EQ(sqp.horizon_metric, 0.01);
@@ -41,10 +42,12 @@ TEST(ScenarioHorizon, ReadsHorizonAndObjectiveWeights) {
 
 TEST(ScenarioHorizon, RefusesBadValues) {
   const std::string b = base_scenario();
-  expect_error("horizon 0", replace(b, kAlpha, kAlpha + "    horizon: 0\n"), "methods.sqp.horizon", "horizon: 0", "[1, 50]");
-  expect_error("horizon 2.5", replace(b, kAlpha, kAlpha + "    horizon: 2.5\n"), "methods.sqp.horizon", "horizon: 2.5", "integer");
-  expect_error("unknown term", replace(b, kAlpha, kAlpha + "    objective:\n      speed: 1\n"), "methods.sqp.objective.speed",
-               "speed: 1", "unknown key 'speed'");
+  expect_error("horizon 0", replace(b, kAlpha, kAlpha + "    horizon: 0\n"), "methods.sqp.horizon", "horizon: 0",
+               "[1, 50]");
+  expect_error("horizon 2.5", replace(b, kAlpha, kAlpha + "    horizon: 2.5\n"), "methods.sqp.horizon", "horizon: 2.5",
+               "integer");
+  expect_error("unknown term", replace(b, kAlpha, kAlpha + "    objective:\n      speed: 1\n"),
+               "methods.sqp.objective.speed", "speed: 1", "unknown key 'speed'");
   expect_error("negative weight", replace(b, kAlpha, kAlpha + "    objective:\n      velocity_norm: -1\n"),
                "methods.sqp.objective.velocity_norm", "velocity_norm: -1", "weight >= 0");
   expect_error("objective not a mapping", replace(b, kAlpha, kAlpha + "    objective: 3\n"), "methods.sqp.objective",

@@ -30,9 +30,9 @@ Error error_of(const Overrides& overrides, const std::string& text = test::base_
 
 TEST(ScenarioOverrides, SetValuesByKeyIndexAndName) {
   const auto s = load_with({{"task.period_s", "0.012"},
-                            {"methods.0.k_b", "7"},         // index, counted from 0
-                            {"methods.sqp.alpha", "0.3"},   // by name
-                            {"plant.type", "kinematic"},    // a block the file lacks
+                            {"methods.0.k_b", "7"},        // index, counted from 0
+                            {"methods.sqp.alpha", "0.3"},  // by name
+                            {"plant.type", "kinematic"},   // a block the file lacks
                             {"plant.latency_s", "0.024"},
                             {"task.constraints.elbow_plane.offset_mm", "[25, 0, 0]"}});  // replaces offset_m
   EXPECT_EQ(s.problem.period_s, 0.012);

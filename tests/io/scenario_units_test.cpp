@@ -17,17 +17,21 @@ std::string scenario(const std::string& units) {
   const std::string L = mm ? "_mm" : "_m", A = mm ? "_deg" : "_rad";
   auto len = [&](const std::string& si, const std::string& milli) { return mm ? milli : si; };
   auto ang = [&](const std::string& si, const std::string& deg) { return mm ? deg : si; };
-  return "model:\n  urdf: " + test::thesis_urdf() + "\n  tip_link: thesis_end_effector\n" +
-         "  tool_offset" + L + ": " + len("[0, 0.01, 0.02]", "[0, 10, 20]") + "\n" +
-         "  limits:\n    position_lower" + A + ": " + ang("[-pi/2, -pi/2, -pi, -0.05, -pi, -pi/2, -pi]", "[-90, -90, -180, -2.8647889756541161, -180, -90, -180]") + "\n" +
-         "    velocity_max_" + (mm ? "degps" : "radps") + ": " + ang("[pi/2, pi/2, pi/2, pi/2, pi, pi, pi]", "[90, 90, 90, 90, 180, 180, 180]") + "\n" +
-         "start:\n  q" + A + ": " + ang("[pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]", "[30, -30, 60, 45, -60, 45, 0]") + "\n" +
-         "task:\n  period_s: 0.05\n  duration_s: 10\n  trajectory:\n    type: waypoints\n" +
-         "    points" + L + ": " + len("[[0, 0, 0, 0], [2, 0.015, -0.045, 0.03], [5, 0, 0.01, 0]]", "[[0, 0, 0, 0], [2, 15, -45, 30], [5, 0, 10, 0]]") + "\n" +
-         "  constraints:\n    - name: c\n      link: right_lower_elbow\n      offset" + L + ": " + len("[0.05, 0, 0]", "[50, 0, 0]") + "\n" +
-         "      rows: [[1, 0, 0, 0, 0, 0]]\n      vd: {offset: [0], amplitude: [0.01], omega_radps: 1, phase" + A + ": " + ang("pi/2", "90") + "}\n" +
-         "plant:\n  encoder_resolution" + A + ": " + ang("pi/180", "1") + "\n  angle_noise" + A + ": " + ang("pi/360", "0.5") + "\n" +
-         "  position_disturbance" + L + ": " + len("0.005", "5") + "\n";
+  return "model:\n  urdf: " + test::thesis_urdf() + "\n  tip_link: thesis_end_effector\n" + "  tool_offset" + L + ": " +
+         len("[0, 0.01, 0.02]", "[0, 10, 20]") + "\n" + "  limits:\n    position_lower" + A + ": " +
+         ang("[-pi/2, -pi/2, -pi, -0.05, -pi, -pi/2, -pi]", "[-90, -90, -180, -2.8647889756541161, -180, -90, -180]") +
+         "\n" + "    velocity_max_" + (mm ? "degps" : "radps") + ": " +
+         ang("[pi/2, pi/2, pi/2, pi/2, pi, pi, pi]", "[90, 90, 90, 90, 180, 180, 180]") + "\n" + "start:\n  q" + A +
+         ": " + ang("[pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]", "[30, -30, 60, 45, -60, 45, 0]") + "\n" +
+         "task:\n  period_s: 0.05\n  duration_s: 10\n  trajectory:\n    type: waypoints\n" + "    points" + L + ": " +
+         len("[[0, 0, 0, 0], [2, 0.015, -0.045, 0.03], [5, 0, 0.01, 0]]",
+             "[[0, 0, 0, 0], [2, 15, -45, 30], [5, 0, 10, 0]]") +
+         "\n" + "  constraints:\n    - name: c\n      link: right_lower_elbow\n      offset" + L + ": " +
+         len("[0.05, 0, 0]", "[50, 0, 0]") + "\n" +
+         "      rows: [[1, 0, 0, 0, 0, 0]]\n      vd: {offset: [0], amplitude: [0.01], omega_radps: 1, phase" + A +
+         ": " + ang("pi/2", "90") + "}\n" + "plant:\n  encoder_resolution" + A + ": " + ang("pi/180", "1") +
+         "\n  angle_noise" + A + ": " + ang("pi/360", "0.5") + "\n" + "  position_disturbance" + L + ": " +
+         len("0.005", "5") + "\n";
 }
 
 TEST(ScenarioUnits, MillimetresAndDegreesEqualMetresAndRadians) {
@@ -44,7 +48,9 @@ TEST(ScenarioUnits, MillimetresAndDegreesEqualMetresAndRadians) {
   EXPECT_LT((lsi.velocity_max - lmm.velocity_max).norm(), tol);
   EXPECT_NEAR(lmm.velocity_max[4], pi, tol);
   EXPECT_LT((si.problem.tip.offset_in_frame_m - mm.problem.tip.offset_in_frame_m).norm(), tol);
-  EXPECT_LT((si.problem.constraints[0].point.offset_in_frame_m - mm.problem.constraints[0].point.offset_in_frame_m).norm(), tol);
+  EXPECT_LT(
+      (si.problem.constraints[0].point.offset_in_frame_m - mm.problem.constraints[0].point.offset_in_frame_m).norm(),
+      tol);
   EXPECT_NEAR(mm.problem.constraints[0].point.offset_in_frame_m.x(), 0.05, tol);
   EXPECT_NEAR(mm.problem.constraints[0].vd.phase_rad, pi / 2, tol);
   EXPECT_NEAR(mm.plant.encoder_resolution_rad, pi / 180, tol);

@@ -11,7 +11,8 @@ namespace {
 
 TEST(WaypointsCsv, ReadsMetresAndMillimetres) {
   test::TempFolder dir;
-  const auto m = io::read_waypoints_csv(dir.write("m.csv", "t_s,x_m,y_m,z_m\n0,0,0,0\n# a comment\n\n1.5, 0.01, -0.02, 0.03\n"));
+  const auto m =
+      io::read_waypoints_csv(dir.write("m.csv", "t_s,x_m,y_m,z_m\n0,0,0,0\n# a comment\n\n1.5, 0.01, -0.02, 0.03\n"));
   ASSERT_EQ(m.size(), 2u);
   EXPECT_EQ(m[1].t_s, 1.5);
   EXPECT_EQ(m[1].position_m, Eigen::Vector3d(0.01, -0.02, 0.03));
@@ -49,7 +50,8 @@ TEST(WaypointsCsv, ErrorsNameFileAndLine) {
 TEST(WaypointsCsv, ScenarioReadsTheFileRelativeToItself) {
   test::TempFolder dir;
   dir.write("path.csv", "t_s,x_mm,y_mm,z_mm\n0,0,0,0\n4,20,0,-10\n8,0,0,0\n");
-  std::string text = test::replace(test::base_scenario(), "    type: thesis_4_9\n", "    type: waypoints\n    file: path.csv\n");
+  std::string text =
+      test::replace(test::base_scenario(), "    type: thesis_4_9\n", "    type: waypoints\n    file: path.csv\n");
   const auto s = io::load_scenario(dir.write("s.yaml", text));
   EXPECT_TRUE(s.warnings.empty());
   const Eigen::Vector3d start = s.problem.trajectory->position_m(0.0);
@@ -71,13 +73,14 @@ TEST(WaypointsCsv, AbsoluteWaypointsAwayFromTheStartWarn) {
   // relative: false puts the points in the base frame; the start tip (Table 4.2) is near (1.072, -0.106, 0.328) m,
   // so a first point at (1.072, -0.106, 0.318) is about 10 mm away: the warning must say so.
   test::TempFolder dir;
-  const std::string text = test::replace(
-      test::base_scenario(), "    type: thesis_4_9\n",
-      "    type: waypoints\n    relative: false\n    points_m: [[0, 1.07225, -0.10623, 0.31828], [5, 1.08, -0.1, 0.33]]\n");
+  const std::string text = test::replace(test::base_scenario(), "    type: thesis_4_9\n",
+                                         "    type: waypoints\n    relative: false\n    points_m: [[0, 1.07225, "
+                                         "-0.10623, 0.31828], [5, 1.08, -0.1, 0.33]]\n");
   const auto s = io::load_scenario(dir.write("s.yaml", text));
   kinematics::Workspace ws(*s.problem.robot);
   kinematics::compute_forward(*s.problem.robot, s.start_q, ws);
-  const double gap_mm = 1e3 * (kinematics::point_position_m(ws, s.problem.tip) - Eigen::Vector3d(1.07225, -0.10623, 0.31828)).norm();
+  const double gap_mm =
+      1e3 * (kinematics::point_position_m(ws, s.problem.tip) - Eigen::Vector3d(1.07225, -0.10623, 0.31828)).norm();
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("task.trajectory"), std::string::npos) << s.warnings[0];
   char expected[32];

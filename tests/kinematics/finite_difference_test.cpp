@@ -97,8 +97,8 @@ void for_each_case(const std::function<void(const Case&)>& fn) {
   for (int c = 0; c < chains; ++c) {
     const model::Robot robot = test::random_chain(rng, size(rng));
     for (int k = 0; k < 5; ++k) {
-      model::PointOnLink p = robot.point_on_frame(
-          "p", std::uniform_int_distribution<int>(0, robot.dof())(rng), 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      model::PointOnLink p = robot.point_on_frame("p", std::uniform_int_distribution<int>(0, robot.dof())(rng),
+                                                  0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)));
       p.frame_R_point = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
       if (k == 0) p = test::tip_point(robot);
       fn({&robot, p, test::random_configuration(rng, robot),
@@ -158,7 +158,9 @@ TEST(FiniteDifference, JacobianAngularRowsAreRotationDerivatives) {
   for_each_case([&](const Case& c) {
     const Eigen::Matrix3Xd fd = central_columns(
         c, [&](const Workspace& ws) -> Eigen::Matrix3d { return kinematics::point_rotation(ws, c.point); },
-        [](const Eigen::Matrix3d& plus, const Eigen::Matrix3d& minus) { return omega_from_rotations(plus, minus, kStep); });
+        [](const Eigen::Matrix3d& plus, const Eigen::Matrix3d& minus) {
+          return omega_from_rotations(plus, minus, kStep);
+        });
     check.compare(jacobian_at(c).bottomRows<3>(), fd, c.label);
   });
 }

@@ -22,9 +22,11 @@ model::Robot one_joint(const Eigen::Vector3d& axis, model::JointType type = mode
   j.axis_in_joint = axis;
   j.parent_T_joint = origin;
   const double inf = std::numeric_limits<double>::infinity();
-  model::JointLimits limits{Eigen::VectorXd::Constant(1, -inf), Eigen::VectorXd::Constant(1, inf), Eigen::VectorXd::Ones(1)};
-  return model::Robot("one", {j}, {{"base", 0, Eigen::Isometry3d::Identity()}, {"tip", 1, Eigen::Isometry3d::Identity()}},
-                      limits, "test");
+  model::JointLimits limits{Eigen::VectorXd::Constant(1, -inf), Eigen::VectorXd::Constant(1, inf),
+                            Eigen::VectorXd::Ones(1)};
+  return model::Robot("one", {j},
+                      {{"base", 0, Eigen::Isometry3d::Identity()}, {"tip", 1, Eigen::Isometry3d::Identity()}}, limits,
+                      "test");
 }
 
 double ulps(double a, double b) {

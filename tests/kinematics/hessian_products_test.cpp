@@ -56,7 +56,8 @@ TEST(HessianProducts, ContractionEqualsTheFullHessianContracted) {
       expected[j] = X.cwiseProduct(kinematics::jacobian_derivative_block(dJ, n, j).topLeftCorner(rows, cols)).sum();
     // Same products summed in another order: roundoff ~n eps |X| |J|^2 with |J| <~ n * 0.5 m (links <= 0.3 m).
     const double scale = 1.0 + expected.cwiseAbs().maxCoeff();
-    EXPECT_LT((got - expected).lpNorm<Eigen::Infinity>(), 1e-12 * scale) << "n = " << n << ", " << rows << " x " << cols;
+    EXPECT_LT((got - expected).lpNorm<Eigen::Infinity>(), 1e-12 * scale)
+        << "n = " << n << ", " << rows << " x " << cols;
     worst = std::max(worst, (got - expected).lpNorm<Eigen::Infinity>() / scale);
   }
   std::cout << "[ max err  ] contraction vs full Hessian (relative to 1 + max|g|): " << worst << "\n";
@@ -99,7 +100,8 @@ TEST(HessianProducts, DirectionalProductEqualsTheFullHessianAndCentralDifference
       worst_fd = std::max(worst_fd, (got.col(j) - fd).lpNorm<Eigen::Infinity>() / scale);
     }
   }
-  std::cout << "[ max err  ] (dJ/dq_j) v vs full Hessian: " << worst_exact << ", vs central differences: " << worst_fd << "\n";
+  std::cout << "[ max err  ] (dJ/dq_j) v vs full Hessian: " << worst_exact << ", vs central differences: " << worst_fd
+            << "\n";
 }
 
 }  // namespace

@@ -115,7 +115,8 @@ TEST(KdlOracle, RandomChainsWrittenAsUrdf) {
     const model::Robot robot = model::parse_urdf(xml, {source.base_link(), source.tip_link()}, "random.urdf");
     const KDL::Chain chain = test::kdl_chain_from_string(xml, source.base_link(), source.tip_link());
     for (int k = 0; k < 10; ++k) {
-      compare_with_kdl(robot, chain, test::random_configuration(rng, robot), worst, source.name() + " #" + std::to_string(c));
+      compare_with_kdl(robot, chain, test::random_configuration(rng, robot), worst,
+                       source.name() + " #" + std::to_string(c));
       if (::testing::Test::HasFatalFailure()) return;
     }
   }
@@ -132,7 +133,8 @@ TEST(KdlOracle, RandomUrdfTextWithFixedAndContinuousJoints) {
     const model::Robot robot = model::parse_urdf(xml, {"base", "tip"}, "random_text.urdf");
     const KDL::Chain chain = test::kdl_chain_from_string(xml, "base", "tip");
     for (int k = 0; k < 10; ++k) {
-      compare_with_kdl(robot, chain, test::random_configuration_finite(rng, robot), worst, robot.name() + " #" + std::to_string(c));
+      compare_with_kdl(robot, chain, test::random_configuration_finite(rng, robot), worst,
+                       robot.name() + " #" + std::to_string(c));
       if (::testing::Test::HasFatalFailure()) return;
     }
   }

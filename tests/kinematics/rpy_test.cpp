@@ -20,9 +20,8 @@ Eigen::Matrix3d eq_2_9(const Eigen::Vector3d& phi) {
   const double cx = std::cos(phi.x()), sx = std::sin(phi.x()), cy = std::cos(phi.y()), sy = std::sin(phi.y()),
                cz = std::cos(phi.z()), sz = std::sin(phi.z());
   Eigen::Matrix3d r;
-  r << cy * cz, sx * sy * cz - cx * sz, cx * sy * cz + sx * sz,
-       cy * sz, sx * sy * sz + cx * cz, cx * sy * sz - sx * cz,
-       -sy, sx * cy, cx * cy;
+  r << cy * cz, sx * sy * cz - cx * sz, cx * sy * cz + sx * sz, cy * sz, sx * sy * sz + cx * cz, cx * sy * sz - sx * cz,
+      -sy, sx * cy, cx * cy;
   return r;
 }
 
@@ -30,9 +29,7 @@ Eigen::Matrix3d eq_2_9(const Eigen::Vector3d& phi) {
 Eigen::Matrix3d eq_2_28_as_printed(const Eigen::Vector3d& phi) {
   const double cx = std::cos(phi.x()), sx = std::sin(phi.x()), cy = std::cos(phi.y()), sy = std::sin(phi.y());
   Eigen::Matrix3d m;
-  m << 1.0, 0.0, sy,
-       0.0, cx, -cy * sx,
-       0.0, sx, cy * cx;
+  m << 1.0, 0.0, sy, 0.0, cx, -cy * sx, 0.0, sx, cy * cx;
   return m;
 }
 

@@ -29,7 +29,11 @@ TEST(ManipulabilityAllocation, CounterSeesHeapAllocations) {
   EXPECT_EQ(allocations_during([&] { p = allocate(64); }), 1)
       << "malloc is not the counting one: another replacement in this executable?";
   std::free(p);
-  EXPECT_GE(allocations_during([] { Eigen::VectorXd v(100); v.setZero(); }), 1);
+  EXPECT_GE(allocations_during([] {
+              Eigen::VectorXd v(100);
+              v.setZero();
+            }),
+            1);
 }
 
 TEST(ManipulabilityAllocation, GradientPathDoesNotAllocateOnceSized) {

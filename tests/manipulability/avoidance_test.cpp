@@ -90,7 +90,8 @@ TEST(ManipulabilityAvoidance, ExtremeCases) {
     EXPECT_EQ(free.rank, 3);
   }
   // Shoulder point (frame 1, only joint 1 moves it) with a pose task: M = J_A1 n n^T, rank <= 1.
-  for (const auto& p : baxter_pairs(5, 1, 6)) EXPECT_LE(manipulability::avoidance_manipulability(p.link, p.end).rank, 1);
+  for (const auto& p : baxter_pairs(5, 1, 6))
+    EXPECT_LE(manipulability::avoidance_manipulability(p.link, p.end).rank, 1);
   EXPECT_THROW(manipulability::avoidance_matrix(Eigen::MatrixXd::Zero(3, 6), Eigen::MatrixXd::Zero(6, 7)), Error);
 }
 

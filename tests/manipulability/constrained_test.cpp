@@ -54,7 +54,8 @@ Case random_case(std::mt19937& rng) {
 }
 
 // Twist of the constraint point in F_c by central differences of its pose along qdot.
-Eigen::Matrix<double, 6, 1> fd_point_twist_in_point_frame(const Case& k, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
+Eigen::Matrix<double, 6, 1> fd_point_twist_in_point_frame(const Case& k, const Eigen::VectorXd& q,
+                                                          const Eigen::VectorXd& qdot) {
   const double h = 1e-6;
   kinematics::Workspace ws(k.robot);
   kinematics::compute_forward(k.robot, q + h * qdot, ws);
@@ -72,7 +73,9 @@ Eigen::Matrix<double, 6, 1> fd_point_twist_in_point_frame(const Case& k, const E
   return twist;
 }
 
-double relative_error(double a, double b, double floor) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), floor}); }
+double relative_error(double a, double b, double floor) {
+  return std::abs(a - b) / std::max({std::abs(a), std::abs(b), floor});
+}
 
 TEST(ConstrainedJacobian, ConstraintRowsEqualFiniteDifferenceOfConstrainedPointVelocity) {
   std::mt19937 rng(11);
@@ -146,11 +149,14 @@ TEST(ConstrainedJacobian, WrIsInvariantUnderChangeOfNullBasisAndEqualsProjectorF
     Eigen::MatrixXd Jr(rows, n - m);
     const auto Je = cj.tip_jacobian().topRows(rows);
     Jr << Je.leftCols(b) * Z_svd * Qr, Je.rightCols(n - b);
-    const Eigen::MatrixXd G = rows <= n - m ? Eigen::MatrixXd(Jr * Jr.transpose()) : Eigen::MatrixXd(Jr.transpose() * Jr);
+    const Eigen::MatrixXd G =
+        rows <= n - m ? Eigen::MatrixXd(Jr * Jr.transpose()) : Eigen::MatrixXd(Jr.transpose() * Jr);
     const double w_expected = std::sqrt(std::max(0.0, G.determinant()));
     // Near a singularity both are roundoff: the determinant of a 6 x 6 Gram matrix with entries ~1 carries
     // an absolute error ~6! eps ~ 1e-13, i.e. ~3e-7 on its square root, hence the absolute floor.
-    EXPECT_LE(std::abs(cj.w_r() - w_expected), 1e-9 * std::max(cj.w_r(), w_expected) + 5e-7) << "trial " << trial << " w_r " << cj.w_r() << " expected " << w_expected << " rows " << rows << " n-m " << n - m;
+    EXPECT_LE(std::abs(cj.w_r() - w_expected), 1e-9 * std::max(cj.w_r(), w_expected) + 5e-7)
+        << "trial " << trial << " w_r " << cj.w_r() << " expected " << w_expected << " rows " << rows << " n-m "
+        << n - m;
   }
 }
 
@@ -191,14 +197,16 @@ bool expect_gradients_match(const Case& k, const Eigen::VectorXd& q) {
   // below 1e-6 (link lengths ~0.3 m) w is within a few orders of magnitude of its own roundoff.
   if (wb <= 20e-3 * gb.lpNorm<1>() || wr <= 20e-3 * gr.lpNorm<1>() || wb < 1e-6 || wr < 1e-6) return false;
   // Near a stationary point (|grad| < 1e-3 w) the FD roundoff ~eps cond(G) w / h sets the scale instead.
-  const double scale_b = std::max(gb.cwiseAbs().maxCoeff(), 1e-3 * wb), scale_r = std::max(gr.cwiseAbs().maxCoeff(), 1e-3 * wr);
+  const double scale_b = std::max(gb.cwiseAbs().maxCoeff(), 1e-3 * wb),
+               scale_r = std::max(gr.cwiseAbs().maxCoeff(), 1e-3 * wr);
   for (int j = 0; j < n; ++j) {
     double err_b = INFINITY, err_r = INFINITY, lo_b = INFINITY, hi_b = -INFINITY, lo_r = INFINITY, hi_r = -INFINITY;
     for (double h : {1e-3, 1e-4, 2e-5}) {
       const Indexes fd = fd_derivative(k, cj, ws, q, j, h);
       err_b = std::min(err_b, relative_error(gb[j], fd.w_b, scale_b));
       err_r = std::min(err_r, relative_error(gr[j], fd.w_r, scale_r));
-      lo_b = std::min(lo_b, fd.w_b), hi_b = std::max(hi_b, fd.w_b), lo_r = std::min(lo_r, fd.w_r), hi_r = std::max(hi_r, fd.w_r);
+      lo_b = std::min(lo_b, fd.w_b), hi_b = std::max(hi_b, fd.w_b), lo_r = std::min(lo_r, fd.w_r),
+      hi_r = std::max(hi_r, fd.w_r);
     }
     // The spread of the three estimates measures the FD's own error; it widens the bound only where the
     // stencils themselves disagree (ill-conditioned Gram matrices), and never beyond 1e-4 of the scale.
@@ -213,7 +221,8 @@ TEST(ConstrainedJacobian, GradientsMatchFiniteDifferencesOnBaxterThesisConstrain
   const Case k{robot, test::tip_point(robot), thesis_constraint(robot), true};
   std::mt19937 rng(14);
   int checked = 0;
-  for (int trial = 0; trial < test::scaled_count(1000); ++trial) checked += expect_gradients_match(k, test::random_configuration(rng, robot));
+  for (int trial = 0; trial < test::scaled_count(1000); ++trial)
+    checked += expect_gradients_match(k, test::random_configuration(rng, robot));
   EXPECT_GT(checked, test::scaled_count(900));  // only stencils across w = 0 are skipped
 }
 

@@ -38,7 +38,8 @@ TEST(ManipulabilityExtended, GradientIsTheDerivativeOfThePotential) {
   }
   // The printed numerator is not the derivative: at q- = -1, q+ = 1, q = -0.9 the derivative of P is
   // -49.86 / rad, the printed formula gives -0.1247 / rad (no blow-up at the lower limit).
-  const double fd = (joint_limit_potential(-0.9 + 1e-7, -1.0, 1.0) - joint_limit_potential(-0.9 - 1e-7, -1.0, 1.0)) / 2e-7;
+  const double fd =
+      (joint_limit_potential(-0.9 + 1e-7, -1.0, 1.0) - joint_limit_potential(-0.9 - 1e-7, -1.0, 1.0)) / 2e-7;
   EXPECT_NEAR(joint_limit_potential_gradient(-0.9, -1.0, 1.0), -49.8615, 1e-4);
   EXPECT_NEAR(fd, -49.8615, 1e-4);
   EXPECT_NEAR(h_as_printed(-0.9, -1.0, 1.0), -0.124654, 1e-6);

@@ -92,8 +92,8 @@ void check_at(const model::Robot& robot, const model::PointOnLink& point, Jacobi
     const double rel = std::abs(fd[j] - grad[j]) / std::max({std::abs(fd[j]), std::abs(grad[j]), floor});
     stats.worst = std::max(stats.worst, rel);
     ASSERT_LE(rel, kRelTol) << robot.name() << " " << manipulability::to_string(rows) << (squared ? " w^2" : " w")
-                            << " joint " << j << ": analytic " << grad[j] << ", fd " << fd[j] << "\nq = "
-                            << q.transpose();
+                            << " joint " << j << ": analytic " << grad[j] << ", fd " << fd[j]
+                            << "\nq = " << q.transpose();
   }
 }
 
@@ -119,8 +119,8 @@ TEST(ManipulabilityGradient, BaxterTipPositionAndPoseMatchFiniteDifferences) {
   }
   report(position);
   report(pose);
-  std::printf("baxter fd: position worst %.2e (%d near-singular), pose worst %.2e (%d near-singular)\n",
-              position.worst, position.near_singular, pose.worst, pose.near_singular);
+  std::printf("baxter fd: position worst %.2e (%d near-singular), pose worst %.2e (%d near-singular)\n", position.worst,
+              position.near_singular, pose.worst, pose.near_singular);
 }
 
 TEST(ManipulabilityGradient, RandomChains3To50JointsMatchFiniteDifferences) {
@@ -229,8 +229,8 @@ TEST(ManipulabilityGradient, SingularRobotConfigurationsGiveFiniteGradients) {
   manipulability::ManipulabilityWorkspace ws(6, robot.dof());
   Eigen::VectorXd grad(robot.dof());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.dof());
-  const double w = manipulability::point_manipulability(robot, q, kin, test::tip_point(robot), JacobianRows::Pose,
-                                                        grad, ws);
+  const double w =
+      manipulability::point_manipulability(robot, q, kin, test::tip_point(robot), JacobianRows::Pose, grad, ws);
   EXPECT_TRUE(std::isfinite(w));
   EXPECT_TRUE(grad.allFinite());
 
@@ -249,9 +249,9 @@ TEST(ManipulabilityGradient, SingularRobotConfigurationsGiveFiniteGradients) {
   manipulability::ManipulabilityWorkspace pws(3, 4);
   Eigen::VectorXd pg(4);
   Eigen::Vector4d pq(0.3, -0.7, 1.1, 0.4);
-  EXPECT_EQ(manipulability::point_manipulability(planar, pq, pk, test::tip_point(planar), JacobianRows::Position, pg,
-                                                 pws),
-            0.0);
+  EXPECT_EQ(
+      manipulability::point_manipulability(planar, pq, pk, test::tip_point(planar), JacobianRows::Position, pg, pws),
+      0.0);
   EXPECT_TRUE(pg.allFinite());
   kinematics::point_jacobian_derivatives(planar, pk, test::tip_point(planar), pws.jacobian_derivatives);
   const kinematics::Matrix6X J = pws.jacobian, dJ = pws.jacobian_derivatives;

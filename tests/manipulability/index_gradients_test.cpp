@@ -64,7 +64,8 @@ void compare(const Index& f, const Eigen::VectorXd& q, Stats& stats) {
   if (scale == 0.0) return;
   const double error = (grad - fd).lpNorm<Eigen::Infinity>() / scale;
   stats.worst = std::max(stats.worst, error);
-  EXPECT_LT(error, kRelTol) << "q = " << q.transpose() << "\n grad " << grad.transpose() << "\n fd   " << fd.transpose();
+  EXPECT_LT(error, kRelTol) << "q = " << q.transpose() << "\n grad " << grad.transpose() << "\n fd   "
+                            << fd.transpose();
 }
 
 double condition(const Eigen::MatrixXd& J) {
@@ -170,8 +171,8 @@ TEST(EllipsoidAxisGradient, GradientsMatchCentralDifferences) {
       return s[0] > kMaxCondition * s[2] || s[1] - s[2] < 1e-3 * s[0] || s[0] - s[1] < 1e-3 * s[0];
     };
     const Stats s = run(test::scaled_count(300), 30, 3, inverse ? 12 : 11, make, skip);
-    std::printf("ellipsoid %s: %d draws, %d skipped, worst %.2e\n", inverse ? "1/cond" : "sigma_min", s.draws, s.skipped,
-                s.worst);
+    std::printf("ellipsoid %s: %d draws, %d skipped, worst %.2e\n", inverse ? "1/cond" : "sigma_min", s.draws,
+                s.skipped, s.worst);
   }
 }
 
@@ -267,7 +268,8 @@ TEST(ZonotopeVolumeGradient, GradientMatchesCentralDifferences) {
         qq[j] += step;
         dets(qq, other);
         for (std::size_t i = 0; i < centre.size(); ++i)
-          if (std::max(std::abs(centre[i]), std::abs(other[i])) > 1e-12 * volume && centre[i] * other[i] <= 0.0) return true;
+          if (std::max(std::abs(centre[i]), std::abs(other[i])) > 1e-12 * volume && centre[i] * other[i] <= 0.0)
+            return true;
       }
     return false;
   };
@@ -287,15 +289,18 @@ TEST(ExtendedManipulabilityGradient, ValueIsTheConservativeExtendedManipulabilit
       TipKinematics k(c.robot);
       k.at(q, test::tip_point(c.robot));
       Eigen::VectorXd grad(n);
-      const double mine = e.compute(k.J.topRows<3>(), k.dJ.topRows<3>(), q, limits.position_lower, limits.position_upper, grad);
+      const double mine =
+          e.compute(k.J.topRows<3>(), k.dJ.topRows<3>(), q, limits.position_lower, limits.position_upper, grad);
       // qd = 0: extended_jacobian takes min(p-, p+), the conservative side.
       const double reference = manipulability::extended_manipulability(k.J.topRows<3>(), q, Eigen::VectorXd::Zero(n),
-                                                                        limits.position_lower, limits.position_upper);
+                                                                       limits.position_lower, limits.position_upper);
       EXPECT_NEAR(mine, reference, 1e-12 * std::max(reference, manipulability::yoshikawa(k.J.topRows<3>())));
       for (int i = 0; i < n; ++i) {  // the penalty and its derivative against joint_limit_penalties
         double p = 0.0, dp = 0.0;
-        manipulability::ExtendedManipulabilityGradient::penalty(q[i], limits.position_lower[i], limits.position_upper[i], p, dp);
-        const auto ref = manipulability::joint_limit_penalties(q[i], limits.position_lower[i], limits.position_upper[i]);
+        manipulability::ExtendedManipulabilityGradient::penalty(q[i], limits.position_lower[i],
+                                                                limits.position_upper[i], p, dp);
+        const auto ref =
+            manipulability::joint_limit_penalties(q[i], limits.position_lower[i], limits.position_upper[i]);
         EXPECT_NEAR(p, std::min(ref.negative, ref.positive), 1e-15);
       }
     }
@@ -360,8 +365,8 @@ TEST(NullSpaceManipulabilityGradient, ValueIsTheNullSpaceManipulability) {
 TEST(NullSpaceManipulabilityGradient, GradientMatchesCentralDifferences) {
   const auto make = [](const model::Robot& robot) -> Index {
     auto k = std::make_shared<TipKinematics>(robot);
-    auto g = std::make_shared<manipulability::NullSpaceManipulabilityGradient>(3, robot.dof(),
-                                                                                failed_of(robot, static_cast<unsigned>(robot.dof())));
+    auto g = std::make_shared<manipulability::NullSpaceManipulabilityGradient>(
+        3, robot.dof(), failed_of(robot, static_cast<unsigned>(robot.dof())));
     return [=](const Eigen::VectorXd& q, Eigen::VectorXd& grad) {
       k->at(q, test::tip_point(robot));
       Eigen::VectorXd gg(robot.dof());
@@ -372,7 +377,8 @@ TEST(NullSpaceManipulabilityGradient, GradientMatchesCentralDifferences) {
   };
   const auto skip = [](const model::Robot& robot, const Eigen::VectorXd& q) {
     const Eigen::MatrixXd J = tip_position_jacobian(robot, q);
-    const Eigen::MatrixXd J_wrm = manipulability::remove_joint_columns(J, failed_of(robot, static_cast<unsigned>(robot.dof())));
+    const Eigen::MatrixXd J_wrm =
+        manipulability::remove_joint_columns(J, failed_of(robot, static_cast<unsigned>(robot.dof())));
     return condition(J) > kMaxCondition || condition(J_wrm) > kMaxCondition;
   };
   const Stats s = run(test::scaled_count(300), 30, 4, 42, make, skip);
@@ -397,7 +403,8 @@ TEST(AvoidanceGradient, ValueIsTheSquaredNormOfTheAvoidanceMatrix) {
       tip.at(q, test::tip_point(c.robot));
       link.at(q, middle_point(c.robot));
       Eigen::VectorXd grad(n);
-      const double mine = a.compute(link.J.topRows<3>(), link.dJ.topRows<3>(), tip.J.topRows<3>(), tip.dJ.topRows<3>(), grad);
+      const double mine =
+          a.compute(link.J.topRows<3>(), link.dJ.topRows<3>(), tip.J.topRows<3>(), tip.dJ.topRows<3>(), grad);
       // avoidance_matrix builds M from the SVD null basis of J_e; the singular values of avoidance_manipulability too.
       const Eigen::MatrixXd M = manipulability::avoidance_matrix(link.J.topRows<3>(), tip.J.topRows<3>());
       const double scale = link.J.topRows<3>().squaredNorm();
@@ -417,7 +424,8 @@ TEST(AvoidanceGradient, GradientMatchesCentralDifferences) {
       tip->at(q, test::tip_point(robot));
       link->at(q, middle_point(robot));
       Eigen::VectorXd g(robot.dof());
-      const double v = a->compute(link->J.topRows<3>(), link->dJ.topRows<3>(), tip->J.topRows<3>(), tip->dJ.topRows<3>(), g);
+      const double v =
+          a->compute(link->J.topRows<3>(), link->dJ.topRows<3>(), tip->J.topRows<3>(), tip->dJ.topRows<3>(), g);
       if (grad.size() == g.size()) grad = g;
       return v;
     };
@@ -435,7 +443,8 @@ TEST(IndexGradients, SizeMismatchGivesNaNNotACrash) {
   EXPECT_TRUE(std::isnan(grad[0]));
   manipulability::ZonotopeVolumeGradient z(4, 5);  // k = 4 is not supported
   Eigen::VectorXd grad5(5);
-  EXPECT_TRUE(std::isnan(z.compute(Eigen::MatrixXd::Ones(4, 5), Eigen::VectorXd::Ones(5), Eigen::MatrixXd::Zero(4, 25), grad5)));
+  EXPECT_TRUE(std::isnan(
+      z.compute(Eigen::MatrixXd::Ones(4, 5), Eigen::VectorXd::Ones(5), Eigen::MatrixXd::Zero(4, 25), grad5)));
   const int bad[] = {1, 1};
   EXPECT_THROW(manipulability::NullSpaceManipulabilityGradient(3, 5, bad), Error);
 }

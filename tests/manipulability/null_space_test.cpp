@@ -37,8 +37,8 @@ std::vector<Eigen::MatrixXd> baxter_jacobians(int count) {
 // null(J) from an LU kernel, orthonormalized by QR, then the SVD of its rows F.
 double principal_cosine_product(const Eigen::MatrixXd& J, const std::vector<int>& failed) {
   const Eigen::MatrixXd K = Eigen::FullPivLU<Eigen::MatrixXd>(J).kernel();
-  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(K).householderQ() *
-                            Eigen::MatrixXd::Identity(K.rows(), K.cols());
+  const Eigen::MatrixXd Q =
+      Eigen::HouseholderQR<Eigen::MatrixXd>(K).householderQ() * Eigen::MatrixXd::Identity(K.rows(), K.cols());
   Eigen::MatrixXd rows(failed.size(), Q.cols());
   for (std::size_t r = 0; r < failed.size(); ++r) rows.row(static_cast<Eigen::Index>(r)) = Q.row(failed[r]);
   return Eigen::JacobiSVD<Eigen::MatrixXd>(rows).singularValues().prod();

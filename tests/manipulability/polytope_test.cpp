@@ -45,7 +45,8 @@ TEST(ManipulabilityPolytope, IdentityIsTheBox) {
   std::mt19937 rng(61);
   for (int k = 2; k <= 6; ++k) {
     const Eigen::VectorXd v = random_limits(rng, k);
-    EXPECT_NEAR(velocity_polytope_volume(Eigen::MatrixXd::Identity(k, k), v), (2.0 * v).prod(), 1e-12 * (2.0 * v).prod())
+    EXPECT_NEAR(velocity_polytope_volume(Eigen::MatrixXd::Identity(k, k), v), (2.0 * v).prod(),
+                1e-12 * (2.0 * v).prod())
         << "k = " << k;
     // Identity-like k x n: the extra joints map to 0 and add nothing.
     Eigen::MatrixXd I = Eigen::MatrixXd::Zero(k, k + 2);
@@ -130,9 +131,9 @@ TEST(ManipulabilityPolytope, RejectsBadInputs) {
   EXPECT_THROW(velocity_polytope_volume(Eigen::MatrixXd::Random(7, 8), Eigen::VectorXd::Ones(8)), Error);
   EXPECT_THROW(velocity_polytope_volume(Eigen::MatrixXd::Random(3, 21), Eigen::VectorXd::Ones(21)), Error);
   EXPECT_THROW(velocity_polytope_volume(Eigen::MatrixXd::Random(3, 4), Eigen::VectorXd::Ones(3)), Error);
-  EXPECT_THROW(velocity_polytope_volume(Eigen::MatrixXd::Random(3, 4), Eigen::VectorXd::Ones(4),
-                                        -Eigen::VectorXd::Ones(4)),
-               Error);
+  EXPECT_THROW(
+      velocity_polytope_volume(Eigen::MatrixXd::Random(3, 4), Eigen::VectorXd::Ones(4), -Eigen::VectorXd::Ones(4)),
+      Error);
 }
 
 }  // namespace

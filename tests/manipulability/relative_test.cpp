@@ -53,8 +53,8 @@ TEST(ManipulabilityRelative, PlanarTwoLinkClosedForm) {
   }
   // Best posture, equal links: l^2 / (2l)^2 = 1/4.
   const auto equal = planar_arm({0.5, 0.5});
-  EXPECT_NEAR(manipulability::relative_manipulability(tip_jacobian(equal, Eigen::Vector2d(0.0, std::numbers::pi / 2)).topRows(2),
-                                                      1.0),
+  EXPECT_NEAR(manipulability::relative_manipulability(
+                  tip_jacobian(equal, Eigen::Vector2d(0.0, std::numbers::pi / 2)).topRows(2), 1.0),
               0.25, 1e-15);
 }
 
@@ -71,8 +71,8 @@ TEST(ManipulabilityRelative, DimensionlessUnderScalingOfTheArm) {
     links.back().frame_T_link.translation() *= 3.0;
     const model::Robot scaled("scaled", joints, links, base.limits());
     const Eigen::VectorXd q = test::random_configuration(rng, base);
-    const double a = manipulability::relative_manipulability(tip_jacobian(base, q).topRows(3),
-                                                             manipulability::chain_length_m(base, test::tip_point(base)));
+    const double a = manipulability::relative_manipulability(
+        tip_jacobian(base, q).topRows(3), manipulability::chain_length_m(base, test::tip_point(base)));
     const double b = manipulability::relative_manipulability(
         tip_jacobian(scaled, q).topRows(3), manipulability::chain_length_m(scaled, test::tip_point(scaled)));
     EXPECT_NEAR(a, b, 1e-12 * a);

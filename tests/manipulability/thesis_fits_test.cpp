@@ -45,8 +45,10 @@ TEST_F(ThesisFits, DerivativesMatchCentralDifferences) {
           manipulability::thesis_fit_w_r_region(th5, th6 + h) != region ||
           manipulability::thesis_fit_w_r_region(th5, th6 - h) != region)
         continue;
-      const double d5 = (manipulability::thesis_fit_w_r(th5 + h, th6) - manipulability::thesis_fit_w_r(th5 - h, th6)) / (2 * h);
-      const double d6 = (manipulability::thesis_fit_w_r(th5, th6 + h) - manipulability::thesis_fit_w_r(th5, th6 - h)) / (2 * h);
+      const double d5 =
+          (manipulability::thesis_fit_w_r(th5 + h, th6) - manipulability::thesis_fit_w_r(th5 - h, th6)) / (2 * h);
+      const double d6 =
+          (manipulability::thesis_fit_w_r(th5, th6 + h) - manipulability::thesis_fit_w_r(th5, th6 - h)) / (2 * h);
       EXPECT_NEAR(g[0], d5, 1e-8) << th5 << " " << th6;
       EXPECT_NEAR(g[1], d6, 1e-8) << th5 << " " << th6;
     }

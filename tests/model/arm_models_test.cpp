@@ -175,8 +175,8 @@ TEST_P(ArmModels, TipJacobianIsTheDerivativeOfThePublishedKinematics) {
       // omega^ = R' R^T, R' by the same central difference.
       const Eigen::Matrix3d W = (Tp - Tm).topLeftCorner<3, 3>() / (2 * h) * R.transpose();
       const Eigen::Vector3d w(W(2, 1), W(0, 2), W(1, 0));
-      const double err = std::max((J.col(i).head<3>() - v).cwiseAbs().maxCoeff(),
-                                  (J.col(i).tail<3>() - w).cwiseAbs().maxCoeff());
+      const double err =
+          std::max((J.col(i).head<3>() - v).cwiseAbs().maxCoeff(), (J.col(i).tail<3>() - w).cwiseAbs().maxCoeff());
       EXPECT_LE(err, 1e-8) << arm.urdf << " column " << i << " at q = " << q.transpose();
       worst = std::max(worst, err);
     }

@@ -70,14 +70,20 @@ TEST(Robot, JointIndexByName) {
 
 TEST(Robot, ConstructorRejectsEmptyChainsAndZeroAxes) {
   model::JointLimits none{Eigen::VectorXd(0), Eigen::VectorXd(0), Eigen::VectorXd(0)};
-  expect_error([&] { model::Robot("r", {}, {{"base", 0, Eigen::Isometry3d::Identity()}}, none, "src"); },
-               "at least one moving joint");
+  expect_error(
+      [&] {
+        model::Robot("r", {}, {{"base", 0, Eigen::Isometry3d::Identity()}}, none, "src");
+      },
+      "at least one moving joint");
   model::Joint j;
   j.name = "j";
   j.axis_in_joint.setZero();
   model::JointLimits one{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1), Eigen::VectorXd::Ones(1)};
-  expect_error([&] { model::Robot("r", {j}, {{"base", 0, Eigen::Isometry3d::Identity()}}, one, "src"); },
-               "non-zero finite joint axis");
+  expect_error(
+      [&] {
+        model::Robot("r", {j}, {{"base", 0, Eigen::Isometry3d::Identity()}}, one, "src");
+      },
+      "non-zero finite joint axis");
 }
 
 }  // namespace

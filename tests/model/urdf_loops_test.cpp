@@ -14,13 +14,15 @@ namespace holotrack {
 namespace {
 
 std::string joint(const std::string& name, const std::string& parent, const std::string& child) {
-  return "  <joint name=\"" + name + "\" type=\"revolute\">\n    <parent link=\"" + parent + "\"/><child link=\"" + child +
+  return "  <joint name=\"" + name + "\" type=\"revolute\">\n    <parent link=\"" + parent + "\"/><child link=\"" +
+         child +
          "\"/>\n    <axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/>\n  </joint>\n";
 }
 
 std::string robot(const std::string& joints) {
   return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"base\"/>\n  <link name=\"a\"/>\n"
-         "  <link name=\"b\"/>\n" + joints + "</robot>\n";
+         "  <link name=\"b\"/>\n" +
+         joints + "</robot>\n";
 }
 
 Error error_of(const std::string& xml) {

@@ -116,8 +116,8 @@ TEST(UrdfErrors, UnknownJointTypeRejectedByUrdfdom) {
 // urdfdom itself rejects "nan" (and "inf") in an origin and returns no model, explaining why only on its log.
 // The loader captures that log, so the message still names the file, the joint, its line and the bad text.
 TEST(UrdfErrors, NanInOrigin) {
-  for (const std::string origin : {"<origin xyz=\"0 nan 0\"/>", "<origin xyz=\"0 0 0\" rpy=\"nan 0 0\"/>",
-                                   "<origin xyz=\"inf 0 0\"/>"}) {
+  for (const std::string origin :
+       {"<origin xyz=\"0 nan 0\"/>", "<origin xyz=\"0 0 0\" rpy=\"nan 0 0\"/>", "<origin xyz=\"inf 0 0\"/>"}) {
     const std::string xml = document(revolute("j1", "a", "b") + revolute("j2", "b", "c", "    " + origin + "\n"));
     const Error e = load_error(xml, {"a", "c"});
     expect_mentions(e, {"joint 'j2'", "origin", origin.find("nan") != std::string::npos ? "[nan]" : "[inf]"});
@@ -126,8 +126,8 @@ TEST(UrdfErrors, NanInOrigin) {
 }
 
 TEST(UrdfErrors, NanLimitRejectedByUrdfdom) {
-  const std::string xml =
-      document(joint("j1", "revolute", "a", "b", "    <limit lower=\"nan\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"));
+  const std::string xml = document(
+      joint("j1", "revolute", "a", "b", "    <limit lower=\"nan\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"));
   const Error e = load_error(xml, {"a", "b"});
   expect_mentions(e, {"joint 'j1'", "limit", "nan"});
   EXPECT_EQ(e.where().line, line_of(xml, "<joint name=\"j1\""));
@@ -147,8 +147,8 @@ TEST(UrdfErrors, ZeroAxis) {
 }
 
 TEST(UrdfErrors, LowerAboveUpper) {
-  const std::string xml =
-      document(joint("j1", "prismatic", "a", "b", "    <limit lower=\"0.5\" upper=\"0.1\" effort=\"1\" velocity=\"1\"/>\n"));
+  const std::string xml = document(
+      joint("j1", "prismatic", "a", "b", "    <limit lower=\"0.5\" upper=\"0.1\" effort=\"1\" velocity=\"1\"/>\n"));
   const Error e = load_error(xml, {"a", "b"});
   expect_mentions(e, {"joint 'j1'", "lower <= upper", "0.5", "0.1"});
   EXPECT_EQ(e.where().line, line_of(xml, "<joint name=\"j1\""));
@@ -162,8 +162,9 @@ TEST(UrdfErrors, OnlyFixedJoints) {
 }
 
 TEST(UrdfErrors, MalformedXml) {
-  const std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"t\">\n  <link name=\"a\">\n  <link name=\"b\"/>\n"
-                          "  <joint name=\"j\" type=\"revolute\">\n</robot>\n";
+  const std::string xml =
+      "<?xml version=\"1.0\"?>\n<robot name=\"t\">\n  <link name=\"a\">\n  <link name=\"b\"/>\n"
+      "  <joint name=\"j\" type=\"revolute\">\n</robot>\n";
   const Error e = load_error(xml, {});
   expect_mentions(e, {"malformed XML"});
   EXPECT_GT(e.where().line, 0);
@@ -226,12 +227,12 @@ TEST(UrdfChains, FixedJointsAreFoldedIntoTheNextMovingJoint) {
   const Eigen::Vector3d p1(0.1, 0.2, 0.3), r1(0.1, -0.2, 0.3), pf1(0.0, 0.05, 0.4), rf1(0.5, 0.0, -0.3),
       pf2(0.2, 0.0, 0.0), rf2(0.0, 1.2, 0.0), p2(0.0, 0.0, 0.1), r2(-0.4, 0.2, 0.1), p3(0.3, 0.0, 0.0),
       r3(0.0, 0.0, 0.7), pf3(0.01, 0.02, 0.15), rf3(0.3, 0.3, 0.3);
-  const std::string xml = document(
-      joint("j1", "revolute", "a", "b", origin(p1, r1) + "    <axis xyz=\"0 0 1\"/>\n" + kLimit) +
-          joint("f1", "fixed", "b", "c", origin(pf1, rf1)) + joint("f2", "fixed", "c", "d", origin(pf2, rf2)) +
-          joint("j2", "revolute", "d", "e", origin(p2, r2) + "    <axis xyz=\"0 -1 0\"/>\n" + kLimit) +
-          joint("j3", "prismatic", "e", "f", origin(p3, r3) + "    <axis xyz=\"1 1 0\"/>\n" + kLimit) +
-          joint("f3", "fixed", "f", "g", origin(pf3, rf3)));
+  const std::string xml =
+      document(joint("j1", "revolute", "a", "b", origin(p1, r1) + "    <axis xyz=\"0 0 1\"/>\n" + kLimit) +
+               joint("f1", "fixed", "b", "c", origin(pf1, rf1)) + joint("f2", "fixed", "c", "d", origin(pf2, rf2)) +
+               joint("j2", "revolute", "d", "e", origin(p2, r2) + "    <axis xyz=\"0 -1 0\"/>\n" + kLimit) +
+               joint("j3", "prismatic", "e", "f", origin(p3, r3) + "    <axis xyz=\"1 1 0\"/>\n" + kLimit) +
+               joint("f3", "fixed", "f", "g", origin(pf3, rf3)));
   const model::Robot loaded = model::parse_urdf(xml, {"a", "g"}, kSource);
   ASSERT_EQ(loaded.dof(), 3);
   EXPECT_EQ(loaded.joint(1).name, "j2");
@@ -239,10 +240,10 @@ TEST(UrdfChains, FixedJointsAreFoldedIntoTheNextMovingJoint) {
 
   std::vector<model::Joint> joints(3);
   joints[0] = {"j1", model::JointType::Revolute, pose(p1, r1), Eigen::Vector3d::UnitZ()};
-  joints[1] = {"j2", model::JointType::Revolute, pose(pf1, rf1) * pose(pf2, rf2) * pose(p2, r2), -Eigen::Vector3d::UnitY()};
+  joints[1] = {"j2", model::JointType::Revolute, pose(pf1, rf1) * pose(pf2, rf2) * pose(p2, r2),
+               -Eigen::Vector3d::UnitY()};
   joints[2] = {"j3", model::JointType::Prismatic, pose(p3, r3), Eigen::Vector3d(1, 1, 0).normalized()};
-  std::vector<model::LinkPlacement> links{{"a", 0, Eigen::Isometry3d::Identity()},
-                                          {"g", 3, pose(pf3, rf3)}};
+  std::vector<model::LinkPlacement> links{{"a", 0, Eigen::Isometry3d::Identity()}, {"g", 3, pose(pf3, rf3)}};
   const model::Robot built("built", joints, links, loaded.limits());
 
   kinematics::Workspace ws_loaded(loaded), ws_built(built);
@@ -253,11 +254,15 @@ TEST(UrdfChains, FixedJointsAreFoldedIntoTheNextMovingJoint) {
     kinematics::compute_forward(built, q, ws_built);
     for (int f = 0; f <= 3; ++f) {
       EXPECT_TRUE(ws_loaded.base_p_frame_m.col(f).isApprox(ws_built.base_p_frame_m.col(f), 1e-14) || f == 0);
-      EXPECT_LT((ws_loaded.base_R_frame[static_cast<std::size_t>(f)] - ws_built.base_R_frame[static_cast<std::size_t>(f)])
-                    .cwiseAbs().maxCoeff(), 1e-14);
+      EXPECT_LT(
+          (ws_loaded.base_R_frame[static_cast<std::size_t>(f)] - ws_built.base_R_frame[static_cast<std::size_t>(f)])
+              .cwiseAbs()
+              .maxCoeff(),
+          1e-14);
     }
     const Eigen::Isometry3d tip_loaded = kinematics::point_pose(ws_loaded, test::tip_point(loaded));
-    const Eigen::Isometry3d tip_built = kinematics::point_pose(ws_built, built.point_on_link("g", "g", Eigen::Vector3d::Zero()));
+    const Eigen::Isometry3d tip_built =
+        kinematics::point_pose(ws_built, built.point_on_link("g", "g", Eigen::Vector3d::Zero()));
     EXPECT_LT((tip_loaded.matrix() - tip_built.matrix()).cwiseAbs().maxCoeff(), 1e-14);
   }
   // The folded links are on the chain, at the frame of the preceding moving joint.

@@ -46,13 +46,15 @@ std::vector<control::MethodSpec> methods_for(std::uint64_t seed, std::mt19937& r
   methods[0].kc.k_b = unit(rng) < 0.5 ? 0.0 : 500.0 * unit(rng);
   methods[0].kc.k_r = unit(rng) < 0.5 ? 0.0 : 20.0 * unit(rng);
   methods[0].kc.k_joint_limits = unit(rng) < 0.5 ? 0.0 : 5.0 * unit(rng);
-  methods[0].kc.velocity_limits = unit(rng) < 0.5 ? control::VelocityLimitMode::Clamp : control::VelocityLimitMode::Scale;
+  methods[0].kc.velocity_limits =
+      unit(rng) < 0.5 ? control::VelocityLimitMode::Clamp : control::VelocityLimitMode::Scale;
   methods[0].kc.wb_push = unit(rng) < 0.5 ? control::WbPushMode::JointSpace : control::WbPushMode::TaskNullSpace;
   methods[1].label = "qp";
   methods[1].kind = control::MethodKind::Qp;
   methods[1].qp.alpha_b = unit(rng) < 0.5 ? 0.0 : unit(rng);
   methods[1].qp.alpha_r = unit(rng) < 0.5 ? 0.0 : unit(rng);
-  methods[1].qp.derivatives = unit(rng) < 0.5 ? control::QpDerivatives::FiniteDifference : control::QpDerivatives::Exact;
+  methods[1].qp.derivatives =
+      unit(rng) < 0.5 ? control::QpDerivatives::FiniteDifference : control::QpDerivatives::Exact;
   methods[2].label = "sqp";
   methods[2].kind = control::MethodKind::Sqp;
   methods[2].sqp.alpha = unit(rng);
@@ -88,8 +90,10 @@ double tip_equality_residual(const control::MethodSpec& method, const task::Trac
   kinematics::point_jacobian(*p.robot, ws, p.tip, J);
   const Eigen::Vector3d e = pd - kinematics::point_position_m(ws, p.tip);
   Eigen::Vector3d up;
-  if (method.kind == control::MethodKind::Kc) up = method.kc.kp_per_s.head<3>().cwiseProduct(e) + pd_dot;  // eq 2.33
-  else up = method.qp.k1_per_s * e + pd_dot;                                                                  // eq 3.28a
+  if (method.kind == control::MethodKind::Kc)
+    up = method.kc.kp_per_s.head<3>().cwiseProduct(e) + pd_dot;  // eq 2.33
+  else
+    up = method.qp.k1_per_s * e + pd_dot;  // eq 3.28a
   scale = 1.0 + up.norm();
   return (J.topRows<3>() * u - up).norm();
 }
@@ -124,9 +128,8 @@ void check_run(std::uint64_t seed, const test::RandomScenario& rs, const control
                           theta[i] + u[i] * T <= limits.position_upper[i] + kBoxTolerance &&
                           theta[i] + u[i] * T >= limits.position_lower[i] - kBoxTolerance;
       if (!inside) ++tally.violations;
-      ASSERT_TRUE(inside) << row << " joint " << i << ": u " << u[i] << " v_max " << limits.velocity_max[i]
-                          << " theta " << theta[i] << " in [" << limits.position_lower[i] << ", "
-                          << limits.position_upper[i] << "]";
+      ASSERT_TRUE(inside) << row << " joint " << i << ": u " << u[i] << " v_max " << limits.velocity_max[i] << " theta "
+                          << theta[i] << " in [" << limits.position_lower[i] << ", " << limits.position_upper[i] << "]";
     }
     ASSERT_GE(log.min_joint_margin_rad[k], -kBoxTolerance) << row << ": the plant left its joint limits";
 

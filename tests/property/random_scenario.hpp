@@ -41,9 +41,12 @@ inline RandomScenario random_scenario(std::uint64_t seed) {
     const double q0 = scale * 2.0 * sym(rng);
     double below = scale * (0.02 + 2.0 * unit(rng)), above = scale * (0.02 + 2.0 * unit(rng));
     const double kind = unit(rng);
-    if (kind < 0.05) below = above = 0.0;  // zero width
-    else if (kind < 0.075) below = 0.0;    // on the lower bound
-    else if (kind < 0.10) above = 0.0;     // on the upper bound
+    if (kind < 0.05)
+      below = above = 0.0;  // zero width
+    else if (kind < 0.075)
+      below = 0.0;  // on the lower bound
+    else if (kind < 0.10)
+      above = 0.0;  // on the upper bound
     limits.position_lower[i] = q0 - below;
     limits.position_upper[i] = q0 + above;
     limits.velocity_max[i] = (revolute ? 1.0 : 0.25) * (0.05 + 2.95 * unit(rng));
@@ -64,11 +67,13 @@ inline RandomScenario random_scenario(std::uint64_t seed) {
     task::HolonomicConstraint c;
     c.name = "random";
     c.point = robot.point_on_frame("c", b, 0.2 * Eigen::Vector3d(sym(rng), sym(rng), sym(rng)));
-    const Eigen::Matrix3d R = Eigen::Quaterniond(sym(rng), sym(rng), sym(rng), sym(rng)).normalized().toRotationMatrix();
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(sym(rng), sym(rng), sym(rng), sym(rng)).normalized().toRotationMatrix();
     c.D = Eigen::MatrixXd::Zero(m, 6);
     for (int r = 0; r < m; ++r) {
       Eigen::Vector3d row = R.row(r).transpose();
-      if (r > 0 && unit(rng) < 0.5) row = (row + 0.5 * c.D.row(0).head<3>().transpose()).normalized();  // not orthogonal
+      if (r > 0 && unit(rng) < 0.5)
+        row = (row + 0.5 * c.D.row(0).head<3>().transpose()).normalized();  // not orthogonal
       c.D.row(r).head<3>() = row.transpose();
     }
     c.vd = task::ConstraintVelocity::zero(m);
@@ -100,8 +105,10 @@ inline RandomScenario random_scenario(std::uint64_t seed) {
   const double kind = unit(rng);
   const double amplitude = kind < 0.8 ? 0.02 * unit(rng) : 1.0 + unit(rng);  // fast: metres at up to 10 rad/s
   const double omega = kind < 0.8 ? 0.2 + 2.0 * unit(rng) : 10.0 * unit(rng);
-  for (int axis = 0; axis < 3; ++axis) terms[static_cast<std::size_t>(axis)].push_back({amplitude * sym(rng), omega, 0.0});
-  if (kind >= 0.6 && kind < 0.8) offset = (2.0 + 3.0 * unit(rng)) * Eigen::Vector3d(sym(rng), sym(rng), sym(rng)).normalized();
+  for (int axis = 0; axis < 3; ++axis)
+    terms[static_cast<std::size_t>(axis)].push_back({amplitude * sym(rng), omega, 0.0});
+  if (kind >= 0.6 && kind < 0.8)
+    offset = (2.0 + 3.0 * unit(rng)) * Eigen::Vector3d(sym(rng), sym(rng), sym(rng)).normalized();
   out.reachable = kind < 0.6;
   d << (kind < 0.6 ? " reachable" : kind < 0.8 ? " far target" : " fast target");
   out.problem.trajectory = std::make_shared<task::SinusoidTrajectory>(p0, offset, terms);

@@ -21,8 +21,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 namespace test = holotrack::test;
 
-const char* const kThesisScenarios[] = {"preliminary", "rheonomic", "scleronomic_experiment",
-                                        "scleronomic_simulation"};
+const char* const kThesisScenarios[] = {"preliminary", "rheonomic", "scleronomic_experiment", "scleronomic_simulation"};
 
 // The tip of the last logged row as log.csv has it without the plant's offset: p_e - d = FK(true theta).
 Eigen::Vector3d logged_tip(const fs::path& log) {
@@ -93,14 +92,19 @@ void expect_headline_is_summary(const json& pages, const fs::path& root) {
         EXPECT_EQ(rows[row][i]["best"].get<bool>(), value(methods[i]) == best) << row << " " << i;
       }
     };
-    expect_row("max_abs_error", [](const json& m) { return 1e3 * m["max_abs_error_m"].get<double>(); }, false);
-    expect_row("ise_y", [](const json& m) { return 1e6 * m["ise"][1].get<double>(); }, false);
-    expect_row("W_r", [](const json& m) { return m["W_r"].get<double>(); }, true);
-    expect_row("max_velocity_ratio", [](const json& m) { return m["max_velocity_ratio"].get<double>(); }, false);
-    expect_row("steps_not_solved", [](const json& m) {
-      return m["rows"].get<double>() - m["status_counts"]["solved"].get<double>();
-    }, false);
-    expect_row("solve_p99", [](const json& m) { return m["solve_us"]["p99"].get<double>(); }, false);
+    expect_row(
+        "max_abs_error", [](const json& m) { return 1e3 * m["max_abs_error_m"].get<double>(); }, false);
+    expect_row(
+        "ise_y", [](const json& m) { return 1e6 * m["ise"][1].get<double>(); }, false);
+    expect_row(
+        "W_r", [](const json& m) { return m["W_r"].get<double>(); }, true);
+    expect_row(
+        "max_velocity_ratio", [](const json& m) { return m["max_velocity_ratio"].get<double>(); }, false);
+    expect_row(
+        "steps_not_solved",
+        [](const json& m) { return m["rows"].get<double>() - m["status_counts"]["solved"].get<double>(); }, false);
+    expect_row(
+        "solve_p99", [](const json& m) { return m["solve_us"]["p99"].get<double>(); }, false);
   }
 }
 
@@ -229,7 +233,7 @@ TEST(ReportScreenshot, TheReadmesViewOfTheDefaultRun) {
   const json shot = json::parse(b.out);
   EXPECT_TRUE(shot["console"].empty()) << shot["console"];
   EXPECT_GT(shot["width"].get<int>(), 600);
-  EXPECT_GT(shot["tip_pixels"].get<int>(), 30) << shot;  // the 18 mm ball, ~15 px across, partly covered
+  EXPECT_GT(shot["tip_pixels"].get<int>(), 30) << shot;       // the 18 mm ball, ~15 px across, partly covered
   EXPECT_GT(shot["method_pixels"].get<int>(), 2000) << shot;  // the links of the arm
   EXPECT_EQ(test::read_file(png).rfind("\x89PNG", 0), 0u);
 }

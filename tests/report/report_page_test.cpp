@@ -48,7 +48,7 @@ TEST_F(ReportPage, RunWritesThePageAndFramesWithoutFigures) {
   const std::size_t data = page.find("id=\"holotrack-data\"");
   ASSERT_NE(data, std::string::npos);
   EXPECT_EQ(page.find("id=\"holotrack-data\"", data + 1), std::string::npos);  // embedded once
-  EXPECT_LT(page.find("id=\"headline\""), page.find("id=\"summary-json\""));  // the table first
+  EXPECT_LT(page.find("id=\"headline\""), page.find("id=\"summary-json\""));   // the table first
 
   const json summary = json::parse(test::read_file(dir / "summary.json"));
   for (const auto& m : summary["methods"]) {
@@ -82,9 +82,10 @@ TEST_F(ReportPage, RunWritesThePageAndFramesWithoutFigures) {
 // rounding of the two points (5 um per coordinate: at most 1.7e-5 m on the step). A direction in the wrong frame
 // (the base's x) gives a median of 28 %.
 TEST_F(ReportPage, ConstraintDirectionsAreWhatThePointMovesAcross) {
-  const test::ProcessResult r = test::run_cli(
-      root(), "run '" HOLOTRACK_SOURCE_DIR "/examples/thesis/scleronomic_simulation.yaml' --method kc_kb5_kr10 "
-              "--set plant.type=ideal --set task.duration_s=10 --out out --no-report");
+  const test::ProcessResult r =
+      test::run_cli(root(), "run '" HOLOTRACK_SOURCE_DIR
+                            "/examples/thesis/scleronomic_simulation.yaml' --method kc_kb5_kr10 "
+                            "--set plant.type=ideal --set task.duration_s=10 --out out --no-report");
   ASSERT_EQ(r.code, 0) << r.err;
   const json frames = json::parse(test::read_file(root() / "out" / "kc_kb5_kr10" / "frames.json"));
   const json& c = frames["constraints"][0];
@@ -110,8 +111,9 @@ json kin_at(const fs::path& cwd, const std::string& scenario, const std::string&
 
 TEST_F(ReportPage, EllipsoidVolumeIsTheTipManipulability) {
   const std::string scenario = HOLOTRACK_SOURCE_DIR "/examples/thesis/scleronomic_experiment.yaml";
-  const test::ProcessResult r = test::run_cli(root(), "view '" + scenario + "' --q=0.3,-0.7,0.5,1.1,-0.4,0.9,0.2 "
-                                                                            "--out v");
+  const test::ProcessResult r = test::run_cli(root(), "view '" + scenario +
+                                                          "' --q=0.3,-0.7,0.5,1.1,-0.4,0.9,0.2 "
+                                                          "--out v");
   ASSERT_EQ(r.code, 0) << r.err;
   const json view = json::parse(test::read_file(root() / "v" / "view_frames.json"));
   const json kin = kin_at(root(), scenario, "0.3,-0.7,0.5,1.1,-0.4,0.9,0.2");

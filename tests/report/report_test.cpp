@@ -77,9 +77,8 @@ bool is_number(const std::string& text, double& value) {
 
 constexpr int kMethods = 3, kJoints = 7;
 
-const std::vector<std::string> kRunFigures = {"path_3d",        "tracking_error", "constraint_velocity",
-                                              "manipulability", "joint_angles",   "joint_commands",
-                                              "solve_time"};
+const std::vector<std::string> kRunFigures = {"path_3d",      "tracking_error", "constraint_velocity", "manipulability",
+                                              "joint_angles", "joint_commands", "solve_time"};
 
 class Report : public ::testing::Test {
  protected:
@@ -193,9 +192,11 @@ TEST_F(Report, EveryFigureRendersWithDataInChromium) {
 
   // One series per method (and per axis, joint or constraint row), plus the references: p_d, v_d.
   const std::map<std::string, int> expected = {
-      {"path_3d", 1 + kMethods},          {"tracking_error", 3 * kMethods},
+      {"path_3d", 1 + kMethods},
+      {"tracking_error", 3 * kMethods},
       {"constraint_velocity", 2 * kMethods + 1},  // commanded and achieved v_c per method, and v_d
-      {"manipulability", 2 * kMethods},   {"joint_angles", kJoints * kMethods},
+      {"manipulability", 2 * kMethods},
+      {"joint_angles", kJoints * kMethods},
       {"joint_commands", kJoints * kMethods}};
   for (const auto& [name, count] : expected) {
     const json* f = figure(page, name);
@@ -296,8 +297,8 @@ TEST_F(Report, ReportCommandReproducesThePageFromTheFiles) {
   const fs::path dir = root_ / "both";
   std::map<std::string, std::string> before;
   before["report.html"] = test::read_file(dir / "report.html");
-  for (const auto& e : fs::directory_iterator(dir / "figures")) before["figures/" + e.path().filename().string()] =
-      test::read_file(e.path());
+  for (const auto& e : fs::directory_iterator(dir / "figures"))
+    before["figures/" + e.path().filename().string()] = test::read_file(e.path());
   ASSERT_GE(before.size(), 1u + 2u * (kRunFigures.size() + 1));
   fs::remove(dir / "report.html");
   fs::remove_all(dir / "figures");

@@ -26,8 +26,12 @@ TEST(JointCommand, DefinitionIsTheSpecifiedLinesInOrder) {
   std::stringstream ss(read_file(HOLOTRACK_ROS_MSG_FILE));
   for (std::string line; std::getline(ss, line);)
     if (!line.empty()) lines.push_back(line);
-  const std::vector<std::string> expected = {"int32 mode",          "float64[] command",     "string[] names",
-                                             "int32 POSITION_MODE=1", "int32 VELOCITY_MODE=2", "int32 TORQUE_MODE=3",
+  const std::vector<std::string> expected = {"int32 mode",
+                                             "float64[] command",
+                                             "string[] names",
+                                             "int32 POSITION_MODE=1",
+                                             "int32 VELOCITY_MODE=2",
+                                             "int32 TORQUE_MODE=3",
                                              "int32 RAW_POSITION_MODE=4"};
   EXPECT_EQ(lines, expected);
   // What the publisher sends to subscribers in its connection header is the file's text.

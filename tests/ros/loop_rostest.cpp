@@ -170,11 +170,11 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
   const std::string log_path = g_dir + "/" + method + ".csv";
   ChildProcess plant({HOLOTRACK_ROS_PLANT_PATH, "__name:=plant_" + method, "_scenario:=" + scenario},
                      g_dir + "/plant_" + method + ".out");
-  ChildProcess node({HOLOTRACK_ROS_NODE_PATH, "__name:=holotrack_ros_" + method, "_scenario:=" + scenario,
-                     "_method:=" + method, "_duration_s:=5.0", "_log:=" + log_path,
-                     "_watchdog_periods:=" + std::to_string(GetParam().watchdog_periods),
-                     "_min_subscribers:=2"},  // the plant and this listener, so that the plant hears the first command
-                    g_dir + "/node_" + method + ".out");
+  ChildProcess node(
+      {HOLOTRACK_ROS_NODE_PATH, "__name:=holotrack_ros_" + method, "_scenario:=" + scenario, "_method:=" + method,
+       "_duration_s:=5.0", "_log:=" + log_path, "_watchdog_periods:=" + std::to_string(GetParam().watchdog_periods),
+       "_min_subscribers:=2"},  // the plant and this listener, so that the plant hears the first command
+      g_dir + "/node_" + method + ".out");
   ASSERT_TRUE(node.wait(duration_s + 60.0)) << node.output();
   EXPECT_EQ(node.exit_code(), 0) << node.output();
   ros::WallDuration(0.2).sleep();  // the last messages in flight
@@ -275,8 +275,8 @@ TEST_P(RosLoop, ThesisScenarioOverTheTopicsTracksAsOfflineAtTheScenarioRate) {
   EXPECT_GE(periods_heard, 0.5 * expected_rows) << "heard " << periods_heard << " of " << expected_rows;
   EXPECT_GE(static_cast<double>(array_row_of.size()), 0.5 * expected_rows);
   std::cout << method << ": " << rate_hz << " periods/s stamped by the node (1/T = " << 1.0 / T
-            << " Hz), periods late by " << min_late_s * 1e3 << " to " << max_late_s * 1e3 << " ms; "
-            << periods_heard << " of " << expected_rows << " commands heard" << std::endl;
+            << " Hz), periods late by " << min_late_s * 1e3 << " to " << max_late_s * 1e3 << " ms; " << periods_heard
+            << " of " << expected_rows << " commands heard" << std::endl;
   for (double v : heard.baxter.back().command) EXPECT_EQ(v, 0.0);  // the arm is left at rest
   for (double v : heard.array.back()) EXPECT_EQ(v, 0.0);
 }
@@ -393,9 +393,9 @@ TEST(RosPlant, PlaysVelocityCommandsByNameAndStopsWithoutThem) {
   ros::NodeHandle nh;
   StateListener states(nh);
   ros::Publisher command_pub = nh.advertise<baxter_core_msgs::JointCommand>("/robot/limb/right/joint_command", 10);
-  ChildProcess plant({HOLOTRACK_ROS_PLANT_PATH, "__name:=plant_ideal", "_scenario:=" + kScenario,
-                      "_set:=plant.type=ideal"},
-                     g_dir + "/plant_ideal.out");
+  ChildProcess plant(
+      {HOLOTRACK_ROS_PLANT_PATH, "__name:=plant_ideal", "_scenario:=" + kScenario, "_set:=plant.type=ideal"},
+      g_dir + "/plant_ideal.out");
   auto angles = [&](Eigen::VectorXd& q) {
     sensor_msgs::JointState msg;
     long count = 0;

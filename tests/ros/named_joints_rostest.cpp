@@ -13,8 +13,8 @@ const std::vector<std::string> kArm = {"right_s0", "right_s1", "right_e0", "righ
 TEST(NamedJoints, PicksTheArmOutOfBaxtersFullJointStateInAnyOrder) {
   NamedJoints joints(kArm);
   // Baxter's /robot/joint_states: head, both arms, torso, alphabetical (not the chain's order).
-  const std::vector<std::string> names = {"head_nod", "head_pan", "left_e0", "left_e1", "left_s0", "left_s1",
-                                          "left_w0", "left_w1", "left_w2", "right_e0", "right_e1", "right_s0",
+  const std::vector<std::string> names = {"head_nod", "head_pan", "left_e0",  "left_e1",  "left_s0",  "left_s1",
+                                          "left_w0",  "left_w1",  "left_w2",  "right_e0", "right_e1", "right_s0",
                                           "right_s1", "right_w0", "right_w1", "right_w2", "torso_t0"};
   std::vector<double> values(names.size());
   for (std::size_t j = 0; j < names.size(); ++j) values[j] = 10.0 * static_cast<double>(j);

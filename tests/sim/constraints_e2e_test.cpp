@@ -53,10 +53,11 @@ TEST(ConstraintFeedback, HalvesTheDriftOnTheNoisyPlant) {
     const sim::Log log_off = run_log(s_off, label), log_on = run_log(s_on, label);
     const auto m_off = analysis::compute_metrics(log_off), m_on = analysis::compute_metrics(log_on);
     const double late_off = max_abs_drift_from(log_off, 1.0), late_on = max_abs_drift_from(log_on, 1.0);
-    std::printf("[ measured ] %s: rms drift %.3g -> %.3g m, final %.3g -> %.3g m, max %.3g -> %.3g m, "
-                "max after 1 s %.3g -> %.3g m\n",
-                label.c_str(), m_off.rms_drift, m_on.rms_drift, m_off.final_abs_drift, m_on.final_abs_drift,
-                m_off.max_abs_drift, m_on.max_abs_drift, late_off, late_on);
+    std::printf(
+        "[ measured ] %s: rms drift %.3g -> %.3g m, final %.3g -> %.3g m, max %.3g -> %.3g m, "
+        "max after 1 s %.3g -> %.3g m\n",
+        label.c_str(), m_off.rms_drift, m_on.rms_drift, m_off.final_abs_drift, m_on.final_abs_drift,
+        m_off.max_abs_drift, m_on.max_abs_drift, late_off, late_on);
     ASSERT_GT(m_off.rms_drift, 1e-4) << "the plant must make the constraint drift for the test to mean anything";
     EXPECT_LE(m_on.rms_drift, 0.5 * m_off.rms_drift);
     EXPECT_LE(m_on.final_abs_drift, 0.5 * m_off.final_abs_drift);

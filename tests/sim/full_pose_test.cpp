@@ -50,7 +50,8 @@ TEST(FullPoseExample, EveryMethodTracksPositionAndOrientation) {
     EXPECT_EQ(metrics.count(control::StepStatus::Solved), log.rows()) << m.label;
     const double angle = metrics.orientation.max_angle_error_rad;
     RecordProperty(m.label + "_max_angle_error_rad", std::to_string(angle));
-    std::printf("[ measured ] %s: max angle error %.3g rad, max |e_p| %.3g m\n", m.label.c_str(), angle, metrics.max_abs_error_m);
+    std::printf("[ measured ] %s: max angle error %.3g rad, max |e_p| %.3g m\n", m.label.c_str(), angle,
+                metrics.max_abs_error_m);
     if (m.kind == control::MethodKind::Sqp) {
       // SQP meets the pose equalities at the end of each period, where the next sample is taken: the error is
       // the solver's tolerance (1e-10) plus rounding.
@@ -72,7 +73,9 @@ TEST(FullPoseExample, EveryMethodTracksPositionAndOrientation) {
 
 TEST(FullPoseExample, PositionOnlyTrackingLetsTheOrientationWander) {
   const io::Scenario s = io::load_scenario(kExample);
-  io::Scenario position_only = io::load_scenario(kExample, {{"task.position_only", "true"}, {"task.orientation", "~"}, {"methods.kc.kp_per_s", "[2.5, 3.0, 3.75]"}});
+  io::Scenario position_only = io::load_scenario(
+      kExample,
+      {{"task.position_only", "true"}, {"task.orientation", "~"}, {"methods.kc.kp_per_s", "[2.5, 3.0, 3.75]"}});
   ASSERT_TRUE(position_only.problem.position_only);
   const sim::Log log = sim::run(position_only, method(position_only, "qp"), sim::default_controller_factory());
   EXPECT_FALSE(log.has_orientation());
@@ -82,7 +85,8 @@ TEST(FullPoseExample, PositionOnlyTrackingLetsTheOrientationWander) {
   for (int k = 0; k < log.rows(); ++k) {
     kinematics::compute_forward(*s.problem.robot, log.theta_rad.col(k), ws);
     s.problem.orientation_rpy->evaluate(log.t_s[k], rpy_d, rate);
-    worst = std::max(worst, control::rotation_angle_between(rpy_d, kinematics::rpy_from_rotation(kinematics::point_rotation(ws, s.problem.tip))));
+    worst = std::max(worst, control::rotation_angle_between(
+                                rpy_d, kinematics::rpy_from_rotation(kinematics::point_rotation(ws, s.problem.tip))));
   }
   std::printf("[ measured ] position-only QP: max angle from the desired orientation %.3g rad\n", worst);
   EXPECT_GT(worst, 0.05);  // 100 times the full-pose bound above

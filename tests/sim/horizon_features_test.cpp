@@ -15,7 +15,9 @@
 namespace holotrack {
 namespace {
 
-std::string example_path(const std::string& name) { return std::string(HOLOTRACK_SOURCE_DIR) + "/examples/" + name + ".yaml"; }
+std::string example_path(const std::string& name) {
+  return std::string(HOLOTRACK_SOURCE_DIR) + "/examples/" + name + ".yaml";
+}
 
 // The scenario's method `label` with a horizon of N periods.
 control::MethodSpec with_horizon(const io::Scenario& s, const std::string& label, int N) {
@@ -57,8 +59,8 @@ TEST(HorizonSqpFeatures, FullPoseMeetsPositionAndOrientationEveryPeriod) {
     const auto m = analysis::compute_metrics(log);
     EXPECT_TRUE(m.orientation.present);
     std::printf("[ measured ] %s: max angle error %.3g rad, max |e_p| %.3g m, %d of %d solved, %d infeasible\n",
-                method.label.c_str(), m.orientation.max_angle_error_rad, m.max_abs_error_m, m.count(control::StepStatus::Solved),
-                log.rows(), m.count(control::StepStatus::Infeasible));
+                method.label.c_str(), m.orientation.max_angle_error_rad, m.max_abs_error_m,
+                m.count(control::StepStatus::Solved), log.rows(), m.count(control::StepStatus::Infeasible));
     return m;
   };
   // The example's sqp (smoothing weight 0.1) with N = 5 and 10. As the one-step SQP (tests/sim/full_pose_test.cpp),
@@ -77,8 +79,9 @@ TEST(HorizonSqpFeatures, FullPoseMeetsPositionAndOrientationEveryPeriod) {
     EXPECT_LT(m.max_abs_error_m, 1e-6);
   }
   // Without the smoothing weight the one-step SQP's bang-bang optimum drives joint 3 into its upper limit faster than
-  // the trust box lets it brake (infeasible steps, mm and tens of mrad of error; examples/full_pose.yaml); the horizon's
-  // braking rows keep every step feasible and solved, with the pose met to the solver's tolerance (1e-10) plus rounding.
+  // the trust box lets it brake (infeasible steps, mm and tens of mrad of error; examples/full_pose.yaml); the
+  // horizon's braking rows keep every step feasible and solved, with the pose met to the solver's tolerance (1e-10)
+  // plus rounding.
   auto one_step = with_horizon(s, "sqp", 1);
   one_step.sqp.smoothing_weight = 0.0;
   one_step.label += "_unsmoothed";
@@ -97,7 +100,8 @@ TEST(HorizonSqpFeatures, FullPoseMeetsPositionAndOrientationEveryPeriod) {
 TEST(HorizonSqpFeatures, ConstraintFeedbackHalvesTheDriftOnTheNoisyPlant) {
   // As tests/sim/constraints_e2e_test.cpp for the one-step methods: 20 s of the thesis 4.5 study on its kinematic
   // plant with 1 mrad of white noise on the measured angles; off: k_c = 0, on: 4 1/s.
-  const std::vector<std::pair<std::string, std::string>> common{{"task.duration_s", "20"}, {"plant.angle_noise_rad", "0.001"}};
+  const std::vector<std::pair<std::string, std::string>> common{{"task.duration_s", "20"},
+                                                                {"plant.angle_noise_rad", "0.001"}};
   auto off = common, on = common;
   off.emplace_back("task.constraint_feedback_per_s", "0");
   on.emplace_back("task.constraint_feedback_per_s", "4");
@@ -123,8 +127,9 @@ TEST(HorizonSqpFeatures, ConstraintFeedbackHalvesTheDriftOnTheNoisyPlant) {
 TEST(HorizonSqpFeatures, ConstraintFeedbackRemovesTheRheonomicDriftAndItsMaximum) {
   // 12 s of the thesis 4.6 study on its kinematic plant (lag, latency, encoders, tip offset), sqp_a036 with N = 5,
   // smoothing 0.01 and tolerance 1e-6 (as examples/horizon_scleronomic.yaml); off: k_c = 0, on: 4 1/s. The one-step
-  // SQP runs theta_3 into its limit at t = 7.2 s, where the feedback's demands raise its maximum drift (docs/methods.md);
-  // the horizon brakes ahead of the limit and solves every step, so the feedback lowers the maximum as well.
+  // SQP runs theta_3 into its limit at t = 7.2 s, where the feedback's demands raise its maximum drift
+  // (docs/methods.md); the horizon brakes ahead of the limit and solves every step, so the feedback lowers the maximum
+  // as well.
   const auto load = [](const std::string& k_c) {
     return io::load_scenario(example_path("thesis/rheonomic"), {{"task.constraint_feedback_per_s", k_c},
                                                                 {"methods.sqp_a036.horizon", "5"},
@@ -138,10 +143,11 @@ TEST(HorizonSqpFeatures, ConstraintFeedbackRemovesTheRheonomicDriftAndItsMaximum
     throw std::runtime_error("no method sqp_a036");
   };
   const auto m_off = run_metrics(s_off, method(s_off)), m_on = run_metrics(s_on, method(s_on));
-  std::printf("[ measured ] 4.6 horizon 5: rms drift %.3g -> %.3g m, final |drift| %.3g -> %.3g m, max |drift| %.3g -> %.3g m, "
-              "max |e| %.3g -> %.3g m\n",
-              m_off.rms_drift, m_on.rms_drift, m_off.final_abs_drift, m_on.final_abs_drift, m_off.max_abs_drift,
-              m_on.max_abs_drift, m_off.max_abs_error_m, m_on.max_abs_error_m);
+  std::printf(
+      "[ measured ] 4.6 horizon 5: rms drift %.3g -> %.3g m, final |drift| %.3g -> %.3g m, max |drift| %.3g -> %.3g m, "
+      "max |e| %.3g -> %.3g m\n",
+      m_off.rms_drift, m_on.rms_drift, m_off.final_abs_drift, m_on.final_abs_drift, m_off.max_abs_drift,
+      m_on.max_abs_drift, m_off.max_abs_error_m, m_on.max_abs_error_m);
   ASSERT_GT(m_off.rms_drift, 5e-5) << "the plant must make the constraint drift for the test to mean anything";
   // Measured (off -> on): rms 0.126 -> 0.045 mm, final 0.070 -> 0.014 mm, max 0.41 -> 0.28 mm, max |e| 5.0 -> 4.9 mm.
   EXPECT_LE(m_on.rms_drift, 0.5 * m_off.rms_drift);

@@ -130,8 +130,9 @@ TEST(CsvLogStream, AStoppedRunKeepsItsCompleteRowsAndItsMetricsCoverOnlyThose) {
   io::CsvLogStream csv(dir.path("log.csv"), 1000);
   analysis::MetricsSink metrics;
   sim::LogSinks sinks({&recorder, &csv, &metrics});
-  const int rows = sim::run(s, s.methods.front(), sim::default_controller_factory(), sinks,
-                            [&](int done, int) { stop = done >= stop_after; }, &stop);
+  const int rows = sim::run(
+      s, s.methods.front(), sim::default_controller_factory(), sinks, [&](int done, int) { stop = done >= stop_after; },
+      &stop);
   ASSERT_EQ(rows, stop_after);
   const sim::Log& log = recorder.log();
   EXPECT_TRUE(log.partial);
@@ -196,8 +197,8 @@ TEST(MaxLogCsvRowBytes, BoundsEveryRowWritten) {
   for (double* x : {&row.w_b, &row.w_r, &row.solve_us, &row.tracking_residual_m, &row.constraint_residual,
                     &row.min_joint_margin_rad, &row.angle_error_rad, &row.rcm_error_m})
     *x = row.t_s;
-  for (Eigen::Vector3d* v : {&row.pd_m, &row.pe_m, &row.pm_m, &row.e_m, &row.d_m, &row.rpy_d_rad, &row.rpy_e_rad,
-                             &row.e_rpy_rad})
+  for (Eigen::Vector3d* v :
+       {&row.pd_m, &row.pe_m, &row.pm_m, &row.e_m, &row.d_m, &row.rpy_d_rad, &row.rpy_e_rad, &row.e_rpy_rad})
     v->setConstant(row.t_s);
   for (Eigen::VectorXd* v : {&row.vc, &row.vc_end, &row.vc_plant, &row.vd, &row.drift, &row.theta_rad,
                              &row.theta_meas_rad, &row.u_radps, &row.distance_m})

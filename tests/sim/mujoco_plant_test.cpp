@@ -53,10 +53,10 @@ TEST(MujocoPlant, MujocoKinematicsEqualHolotrackForwardKinematicsOnEveryLink) {
   // holotrack the URDF's origins folded into joint frames. Every URDF link is a body of the same name.
   for (const bool thesis : {true, false}) {
     const model::Robot robot = thesis ? test::baxter_thesis() : test::baxter_official();
-    sim::MujocoPlant plant(robot,
-                           servo_only(test::model_path(thesis ? "baxter/baxter_right_arm_thesis.xml"
-                                                              : "baxter/baxter_right_arm.xml")),
-                           0.05);
+    sim::MujocoPlant plant(
+        robot,
+        servo_only(test::model_path(thesis ? "baxter/baxter_right_arm_thesis.xml" : "baxter/baxter_right_arm.xml")),
+        0.05);
     const mjModel* m = plant.mujoco_model();
     mjData* d = plant.mujoco_data();
     kinematics::Workspace ws(robot);
@@ -247,8 +247,8 @@ TEST(MujocoPlant, GravityIsTheUrdfsAndIsHeldWithCompensation) {
     const Eigen::MatrixXd M = mass_matrix(plant);
     const double h = 0.001;
     plant.apply(zero, h);
-    const Eigen::VectorXd expected = (M + h * Eigen::MatrixXd(plant.damping().asDiagonal())).lu().solve(
-        -h * urdf_gravity_torque(robot, theta0));
+    const Eigen::VectorXd expected =
+        (M + h * Eigen::MatrixXd(plant.damping().asDiagonal())).lu().solve(-h * urdf_gravity_torque(robot, theta0));
     EXPECT_GT(expected.cwiseAbs().maxCoeff(), 1e-3);
     EXPECT_LT((plant.true_velocity() - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff() + 1e-12);
     for (int k = 0; k < 20; ++k) plant.apply(zero, T);

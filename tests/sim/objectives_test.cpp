@@ -27,21 +27,21 @@ struct Measures {
   int not_solved = 0;
   int fallback = 0;  // steps with status Fallback (the method failed; a safe command)
   double max_error_m = 0.0;
-  double rms_u_radps = 0.0;  // RMS of |u| over the run
-  double mean_beta = 0.0;    // joint-limit potential, <= 0, 0 at mid-range
-  double mean_tip_w = 0.0;   // Yoshikawa index of the tip's position Jacobian
+  double rms_u_radps = 0.0;    // RMS of |u| over the run
+  double mean_beta = 0.0;      // joint-limit potential, <= 0, 0 at mid-range
+  double mean_tip_w = 0.0;     // Yoshikawa index of the tip's position Jacobian
   double mean_relative = 0.0;  // relative manipulability of the same
   double mean_min_axis = 0.0;  // sigma_min of the same (m/rad)
   double mean_inverse_condition = 0.0;
-  double mean_polytope = 0.0;  // velocity polytope volume (m/s)^3, Qhull
-  double mean_extended = 0.0;  // w_em at qd = 0 (the conservative penalties)
+  double mean_polytope = 0.0;    // velocity polytope volume (m/s)^3, Qhull
+  double mean_extended = 0.0;    // w_em at qd = 0 (the conservative penalties)
   double mean_null_space = 0.0;  // w_rm with the null_space block's failed joints
   double mean_avoidance = 0.0;   // ||M||_F^2 of the avoidance block's point
 };
 
 std::map<std::string, Measures> run_objectives() {
-  const io::Scenario s = io::load_scenario(std::string(HOLOTRACK_SOURCE_DIR) + "/examples/objectives.yaml",
-                                           {{"task.duration_s", "10"}});
+  const io::Scenario s =
+      io::load_scenario(std::string(HOLOTRACK_SOURCE_DIR) + "/examples/objectives.yaml", {{"task.duration_s", "10"}});
   const model::Robot& robot = *s.problem.robot;
   kinematics::Workspace kin(robot);
   manipulability::ManipulabilityWorkspace mws(3, robot.dof());
@@ -53,7 +53,8 @@ std::map<std::string, Measures> run_objectives() {
     if (method.label == "avoidance") avoidance = method.sqp.objective;
     if (method.label == "null_space") null_space = method.sqp.objective;
   }
-  const model::PointOnLink forearm = robot.point_on_link("avoidance", avoidance.avoidance_link, avoidance.avoidance_offset_m);
+  const model::PointOnLink forearm =
+      robot.point_on_link("avoidance", avoidance.avoidance_link, avoidance.avoidance_offset_m);
   const std::vector<int> failed = null_space.failed_joints;
   const auto& limits = robot.limits();
   const double l_w = manipulability::chain_length_m(robot, s.problem.tip);
@@ -76,8 +77,8 @@ std::map<std::string, Measures> run_objectives() {
       r.mean_min_axis += axes[2];
       r.mean_inverse_condition += axes[2] / axes[0];
       r.mean_polytope += manipulability::velocity_polytope_volume(Jp, limits.velocity_max);
-      r.mean_extended += manipulability::extended_manipulability(Jp, log.theta_rad.col(k), Eigen::VectorXd::Zero(robot.dof()),
-                                                                 limits.position_lower, limits.position_upper);
+      r.mean_extended += manipulability::extended_manipulability(
+          Jp, log.theta_rad.col(k), Eigen::VectorXd::Zero(robot.dof()), limits.position_lower, limits.position_upper);
       r.mean_null_space += manipulability::null_space_manipulability(Jp, failed);
       kinematics::point_jacobian(robot, kin, forearm, JA);
       r.mean_avoidance += manipulability::avoidance_matrix(JA.topRows<3>(), Jp).squaredNorm();
@@ -88,13 +89,15 @@ std::map<std::string, Measures> run_objectives() {
     r.mean_beta /= log.rows();
     r.mean_tip_w /= log.rows();
     r.mean_relative /= log.rows();
-    for (double* mean : {&r.mean_min_axis, &r.mean_inverse_condition, &r.mean_polytope, &r.mean_extended, &r.mean_null_space,
-                      &r.mean_avoidance})
+    for (double* mean : {&r.mean_min_axis, &r.mean_inverse_condition, &r.mean_polytope, &r.mean_extended,
+                         &r.mean_null_space, &r.mean_avoidance})
       *mean /= log.rows();
-    std::printf("%-20s sigma_min %.5f  1/cond %.4f  polytope %.3f  w_em %.6f  w_rm %.4f  avoidance %.5f\n", method.label.c_str(),
-                r.mean_min_axis, r.mean_inverse_condition, r.mean_polytope, r.mean_extended, r.mean_null_space, r.mean_avoidance);
+    std::printf("%-20s sigma_min %.5f  1/cond %.4f  polytope %.3f  w_em %.6f  w_rm %.4f  avoidance %.5f\n",
+                method.label.c_str(), r.mean_min_axis, r.mean_inverse_condition, r.mean_polytope, r.mean_extended,
+                r.mean_null_space, r.mean_avoidance);
     std::printf("%-20s not solved %3d  max|e| %.2e m  rms|u| %.4f rad/s  mean beta %.5f  mean w %.5f  mean w_n %.5f\n",
-                method.label.c_str(), r.not_solved, r.max_error_m, r.rms_u_radps, r.mean_beta, r.mean_tip_w, r.mean_relative);
+                method.label.c_str(), r.not_solved, r.max_error_m, r.rms_u_radps, r.mean_beta, r.mean_tip_w,
+                r.mean_relative);
     out[method.label] = r;
   }
   return out;
@@ -127,11 +130,12 @@ TEST(SqpObjectives, EachObjectiveDoesWhatItSays) {
 // error stays bounded.
 TEST(SqpObjectives, EachIndexObjectiveRaisesItsIndex) {
   auto r = run_objectives();
-  for (const std::string label : {"min_semi_axis", "inverse_condition", "polytope_volume", "extended", "null_space", "avoidance"}) {
+  for (const std::string label :
+       {"min_semi_axis", "inverse_condition", "polytope_volume", "extended", "null_space", "avoidance"}) {
     SCOPED_TRACE(label);
     EXPECT_LT(r[label].max_error_m, 0.02);  // measured 0.3-17 mm over 10 s; 0 for the polytope volume
     EXPECT_EQ(r[label].fallback, 0);
-    EXPECT_LE(r[label].not_solved, 12);     // measured 0-10 of 201 (Infeasible, one MaxIterations)
+    EXPECT_LE(r[label].not_solved, 12);  // measured 0-10 of 201 (Infeasible, one MaxIterations)
   }
   const auto raises = [&](const std::string& label, double Measures::*m) {
     SCOPED_TRACE(label);

@@ -46,7 +46,8 @@ TEST(ObstacleExample, WithoutTheConstraintThePathCollides) {
   const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}});
   const sim::Log log = run_qp(s);
   const analysis::Metrics m = analysis::compute_metrics(log);
-  std::printf("[ measured ] without: min distance %.6g m, max |e_p| %.3g m\n", m.obstacles.min_over_pairs_m, m.max_abs_error_m);
+  std::printf("[ measured ] without: min distance %.6g m, max |e_p| %.3g m\n", m.obstacles.min_over_pairs_m,
+              m.max_abs_error_m);
   EXPECT_LT(m.obstacles.min_over_pairs_m, 0.0);  // penetration: -32 mm measured
   EXPECT_GT(m.obstacles.rows_below_required, 0);
   EXPECT_LT(m.max_abs_error_m, 1e-4);  // and the path itself is tracked
@@ -63,9 +64,11 @@ TEST(ObstacleExample, LoggedDistancesAgreeWithFcl) {
     for (int k = 0; k < set.pairs(); ++k) {
       const auto& body = set.bodies[static_cast<std::size_t>(k) / set.obstacles.size()];
       const auto& obstacle = set.obstacles[static_cast<std::size_t>(k) % set.obstacles.size()];
-      const double fcl = geometry::fcl_body_distance(kinematics::point_position_m(ws, body.from),
-                                                     kinematics::point_position_m(ws, body.to), body.radius_m, obstacle.shape);
-      EXPECT_NEAR(log.distance_m(k, r), fcl, 1e-6) << log.distance_names[static_cast<std::size_t>(k)] << " row " << r;  // as in tests/geometry
+      const double fcl =
+          geometry::fcl_body_distance(kinematics::point_position_m(ws, body.from),
+                                      kinematics::point_position_m(ws, body.to), body.radius_m, obstacle.shape);
+      EXPECT_NEAR(log.distance_m(k, r), fcl, 1e-6)
+          << log.distance_names[static_cast<std::size_t>(k)] << " row " << r;  // as in tests/geometry
       ++compared;
     }
   }
@@ -85,23 +88,29 @@ TEST(ObstacleExample, KcRefusesEnforcedDistancesWithItsReason) {
   }
   // sqp with one period is accepted with both backends, and so are the receding horizon and the other objectives.
   for (const std::string backend : {"own", "nlopt_slsqp"})
-    EXPECT_NO_THROW(io::load_scenario(kExample, {{"methods", "[{name: m, type: sqp, backend: " + backend + "}]"}})) << backend;
+    EXPECT_NO_THROW(io::load_scenario(kExample, {{"methods", "[{name: m, type: sqp, backend: " + backend + "}]"}}))
+        << backend;
   EXPECT_NO_THROW(io::load_scenario(kExample, {{"methods", "[{name: m, type: sqp, horizon: 5}]"}}));
   // Monitoring only: every method runs and logs the distances.
-  const io::Scenario s = io::load_scenario(kExample, {{"obstacles.enforce", "false"}, {"methods", "[{name: m, type: kc}]"}});
+  const io::Scenario s =
+      io::load_scenario(kExample, {{"obstacles.enforce", "false"}, {"methods", "[{name: m, type: kc}]"}});
   EXPECT_EQ(run_qp(s).distance_m.rows(), 4);
 }
 
 // SQP with the nonlinear inequalities d_k(theta + uT) >= d_s (NLopt SLSQP backend): met at the end of each period,
 // which in the ideal plant is the next sample, to the solver's tolerance.
 TEST(ObstacleExample, SqpKeepsTheDistanceAtTheEndOfEachPeriod) {
-  const io::Scenario s = io::load_scenario(
-      kExample, {{"methods", "[{name: sqp, type: sqp, backend: nlopt_slsqp, alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8}]"}});
+  const io::Scenario s =
+      io::load_scenario(kExample, {{"methods",
+                                    "[{name: sqp, type: sqp, backend: nlopt_slsqp, alpha: 0.5, epsilon_radps: 0.5, "
+                                    "smoothing_weight: 0.1, tolerance: 1e-8}]"}});
   const sim::Log log = run_qp(s);
   const analysis::Metrics m = analysis::compute_metrics(log);
-  std::printf("[ measured ] sqp (nlopt): min distance %.8g m, max |e_p| %.3g m, statuses solved %d infeasible %d other %d\n",
-              m.obstacles.min_over_pairs_m, m.max_abs_error_m, m.count(control::StepStatus::Solved),
-              m.count(control::StepStatus::Infeasible), log.rows() - m.count(control::StepStatus::Solved) - m.count(control::StepStatus::Infeasible));
+  std::printf(
+      "[ measured ] sqp (nlopt): min distance %.8g m, max |e_p| %.3g m, statuses solved %d infeasible %d other %d\n",
+      m.obstacles.min_over_pairs_m, m.max_abs_error_m, m.count(control::StepStatus::Solved),
+      m.count(control::StepStatus::Infeasible),
+      log.rows() - m.count(control::StepStatus::Solved) - m.count(control::StepStatus::Infeasible));
   // NLopt meets h >= 0 to its tolerance (1e-8 m here); 1e-6 m leaves room for steps that end Infeasible at a
   // point the solver reports as its best.
   EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
@@ -112,10 +121,12 @@ TEST(ObstacleExample, SqpKeepsTheDistanceAtTheEndOfEachPeriod) {
 // no Fallback, the obstacles in the way of the path, and the tracking error within 1 mm of a reference run's.
 void expect_keeps_the_distance(const char* label, const io::Scenario& s, const analysis::Metrics& m,
                                const analysis::Metrics& reference) {
-  std::printf("[ measured ] %s: min distance %.8g m, max |e_p| %.5g m (reference %.5g m), solved %d infeasible %d fallback %d\n",
-              label, m.obstacles.min_over_pairs_m, m.max_abs_error_m, reference.max_abs_error_m,
-              m.count(control::StepStatus::Solved), m.count(control::StepStatus::Infeasible),
-              m.count(control::StepStatus::Fallback));
+  std::printf(
+      "[ measured ] %s: min distance %.8g m, max |e_p| %.5g m (reference %.5g m), solved %d infeasible %d fallback "
+      "%d\n",
+      label, m.obstacles.min_over_pairs_m, m.max_abs_error_m, reference.max_abs_error_m,
+      m.count(control::StepStatus::Solved), m.count(control::StepStatus::Infeasible),
+      m.count(control::StepStatus::Fallback));
   EXPECT_GE(m.obstacles.min_over_pairs_m, s.problem.obstacles.min_distance_m - 1e-6);
   EXPECT_EQ(m.count(control::StepStatus::Fallback), 0);
   EXPECT_GT(m.max_abs_error_m, 0.01);  // the obstacles are in the way
@@ -132,8 +143,8 @@ TEST(ObstacleExample, OwnSqpKeepsTheDistanceAtTheEndOfEachPeriod) {
   const io::Scenario s = io::load_scenario(kExample, {{"methods", "[{name: sqp, type: sqp, " + settings + "}]"}});
   ASSERT_EQ(s.methods.front().sqp.backend, control::SqpBackend::Own);
   const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
-  const io::Scenario ref = io::load_scenario(
-      kExample, {{"methods", "[{name: sqp, type: sqp, backend: nlopt_slsqp, " + settings + "}]"}});
+  const io::Scenario ref =
+      io::load_scenario(kExample, {{"methods", "[{name: sqp, type: sqp, backend: nlopt_slsqp, " + settings + "}]"}});
   const analysis::Metrics m_ref = analysis::compute_metrics(run_qp(ref));
   expect_keeps_the_distance("sqp (own), reference nlopt", s, m, m_ref);
 }
@@ -151,11 +162,13 @@ TEST(ObstacleExample, HorizonSqpKeepsTheDistanceAtEveryStage) {
   for (const int N : {5, 10}) {
     SCOPED_TRACE(N);
     // horizon_metric 0.01 as in the example's block (examples/obstacle.yaml says why).
-    const io::Scenario s = io::load_scenario(
-        kExample, {{"methods", "[{name: h, type: sqp, horizon: " + std::to_string(N) + ", horizon_metric: 0.01, " + settings + "}]"}});
+    const io::Scenario s =
+        io::load_scenario(kExample, {{"methods", "[{name: h, type: sqp, horizon: " + std::to_string(N) +
+                                                     ", horizon_metric: 0.01, " + settings + "}]"}});
     ASSERT_EQ(s.methods.front().sqp.horizon, N);
     const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
-    expect_keeps_the_distance(N == 5 ? "sqp horizon 5, reference one step" : "sqp horizon 10, reference one step", s, m, m_one);
+    expect_keeps_the_distance(N == 5 ? "sqp horizon 5, reference one step" : "sqp horizon 10, reference one step", s, m,
+                              m_one);
   }
 }
 
@@ -164,7 +177,8 @@ TEST(ObstacleExample, HorizonSqpKeepsTheDistanceAtEveryStage) {
 TEST(ObstacleExample, OwnSqpWithoutTheConstraintPenetrates) {
   const io::Scenario s = io::load_scenario(
       kExample, {{"obstacles.enforce", "false"},
-                 {"methods", "[{name: sqp, type: sqp, alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8}]"}});
+                 {"methods",
+                  "[{name: sqp, type: sqp, alpha: 0.5, epsilon_radps: 0.5, smoothing_weight: 0.1, tolerance: 1e-8}]"}});
   const analysis::Metrics m = analysis::compute_metrics(run_qp(s));
   std::printf("[ measured ] sqp (own) without: min distance %.6g m, max |e_p| %.3g m\n", m.obstacles.min_over_pairs_m,
               m.max_abs_error_m);

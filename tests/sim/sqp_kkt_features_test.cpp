@@ -1,9 +1,10 @@
 // Eq 3.83-3.85 (the one-stage program) with each feature of the examples: every N = 1 SQP block without obstacles
 // (full pose, the remote centre, the constraint feedback on a rheonomic or noisy task, two constraints on two links,
-// every smooth objective term, the thesis' blocks), run on the ideal plant for 3 s; at its solved steps the returned command
-// meets the KKT conditions, solved for by least squares without the solver's multipliers (support/kkt_check.hpp), on
-// the program whose derivatives tests/control/horizon_test.cpp checks against central differences. (Obstacles add
-// inequalities: tests/control/horizon_test.cpp and tests/solvers/sqp_inequality_test.cpp check those.)
+// every smooth objective term, the thesis' blocks), run on the ideal plant for 3 s; at its solved steps the returned
+// command meets the KKT conditions, solved for by least squares without the solver's multipliers
+// (support/kkt_check.hpp), on the program whose derivatives tests/control/horizon_test.cpp checks against central
+// differences. (Obstacles add inequalities: tests/control/horizon_test.cpp and tests/solvers/sqp_inequality_test.cpp
+// check those.)
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -21,7 +21,8 @@ std::string thesis_file(const std::string& name) {
 
 analysis::Metrics kc_run(const std::string& gradients, const std::string& push, double k_b, double k_r) {
   const std::string block = "[{name: kc, type: kc, kp_per_s: [2.5, 3.0, 3.75], gradients: " + gradients +
-                            ", wb_push: " + push + ", k_b: " + std::to_string(k_b) + ", k_r: " + std::to_string(k_r) + "}]";
+                            ", wb_push: " + push + ", k_b: " + std::to_string(k_b) + ", k_r: " + std::to_string(k_r) +
+                            "}]";
   const io::Scenario s = io::load_scenario(thesis_file("scleronomic_experiment"), {{"methods", block}});
   return analysis::compute_metrics(sim::run(s, s.methods.front(), sim::default_controller_factory()));
 }
@@ -39,7 +40,8 @@ TEST(ThesisFitKc, Eq313AsPrintedDoesNotMoveWbWithKbWithEitherGradient) {
 TEST(ThesisFitKc, ThroughTheTaskNullSpaceWbRisesWithKbAsTheThesisReports) {
   for (const std::string gradients : {"exact", "thesis_fit"}) {
     SCOPED_TRACE(gradients);
-    const auto low = kc_run(gradients, "task_null_space", 0.0, 0.0), high = kc_run(gradients, "task_null_space", 1000.0, 0.0);
+    const auto low = kc_run(gradients, "task_null_space", 0.0, 0.0),
+               high = kc_run(gradients, "task_null_space", 1000.0, 0.0);
     EXPECT_GT(high.W_b, 1.1 * low.W_b);
     // The thesis' range, 5.6e-3 to 6.5e-3 (Figure 4.21), at both ends within 5 %.
     EXPECT_NEAR(low.W_b, 5.6e-3, 0.05 * 5.6e-3);

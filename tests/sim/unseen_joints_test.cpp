@@ -43,7 +43,8 @@ std::vector<int> unseen_joints(const task::TrackingProblem& problem, control::Sq
   Eigen::MatrixXd J(m, n), H(p, n);
   for (int sample = 0; sample < 12; ++sample) {
     for (int i = 0; i < n; ++i) {
-      theta[i] = limits.position_lower[i] + (0.1 + 0.8 * unit(rng)) * (limits.position_upper[i] - limits.position_lower[i]);
+      theta[i] =
+          limits.position_lower[i] + (0.1 + 0.8 * unit(rng)) * (limits.position_upper[i] - limits.position_lower[i]);
       u_prev[i] = 0.3 * limits.velocity_max[i] * (2.0 * unit(rng) - 1.0);
       u[i] = u_prev[i] + 0.1 * (2.0 * unit(rng) - 1.0);
     }
@@ -80,16 +81,17 @@ TEST(UnseenJoints, NoSqpBlockOfTheExamplesMovesAJointItsProgramDoesNotSee) {
       const std::vector<int> unseen = unseen_joints(scenario.problem_for(method), method.sqp, rng);
       if (unseen.empty()) continue;
       // Every backend on the same block: the own SQP, NLopt's SLSQP to the block's tolerance, and stopped as pyOpt's.
-      for (const auto& [backend, name] : {std::pair{control::SqpBackend::Own, "own"},
-                                          std::pair{control::SqpBackend::NloptSlsqp, "nlopt_slsqp"},
-                                          std::pair{control::SqpBackend::PyoptSlsqp, "pyopt_slsqp"}}) {
+      for (const auto& [backend, name] :
+           {std::pair{control::SqpBackend::Own, "own"}, std::pair{control::SqpBackend::NloptSlsqp, "nlopt_slsqp"},
+            std::pair{control::SqpBackend::PyoptSlsqp, "pyopt_slsqp"}}) {
         control::MethodSpec run = method;
         run.sqp.backend = backend;
         const sim::Log log = sim::run(scenario, run, sim::default_controller_factory());
         for (const int j : unseen) {
           ++unseen_pairs;
           double worst = 0.0;
-          for (int k = 1; k < log.rows(); ++k) worst = std::max(worst, std::abs(log.u_radps(j, k) - log.u_radps(j, k - 1)));
+          for (int k = 1; k < log.rows(); ++k)
+            worst = std::max(worst, std::abs(log.u_radps(j, k) - log.u_radps(j, k - 1)));
           std::printf("[ measured ] %s %s (%s): joint %d unseen, max |u(k) - u(k-1)| %.2e rad/s\n",
                       std::filesystem::path(file).filename().c_str(), method.label.c_str(), name, j + 1, worst);
           EXPECT_LE(worst, 1e-6) << name << ", joint " << j + 1;

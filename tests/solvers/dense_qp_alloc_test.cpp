@@ -66,7 +66,11 @@ TEST(DenseQpAllocation, CounterSeesEigenAllocations) {
   GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer (allocation_counter.hpp)";
 #endif
   // Proves the counter works: a dynamic Eigen vector must be seen.
-  EXPECT_GT(allocations_during([] { VectorXd v = VectorXd::Ones(100); EXPECT_EQ(v.sum(), 100.0); }), 0);
+  EXPECT_GT(allocations_during([] {
+              VectorXd v = VectorXd::Ones(100);
+              EXPECT_EQ(v.sum(), 100.0);
+            }),
+            0);
 }
 
 TEST(DenseQpAllocation, SolveDoesNotAllocate) {
@@ -108,10 +112,10 @@ TEST(DenseQpAllocation, SmallerProblemsAndFailuresDoNotAllocate) {
     return info.status;
   };
   EXPECT_EQ(solve(p.H, p.xl, p.xu), hs::QpStatus::Solved);
-  EXPECT_EQ(solve(p.H, empty, empty), hs::QpStatus::Solved);                       // no bounds
-  EXPECT_EQ(solve(-p.H, p.xl, p.xu), hs::QpStatus::NonConvex);                     // Cholesky fails
-  EXPECT_EQ(solve(p.H, p.xu, p.xl), hs::QpStatus::InvalidInput);                   // xl > xu
-  const VectorXd point = p.xl.array() + 10.0;  // a single point off the equalities' plane
+  EXPECT_EQ(solve(p.H, empty, empty), hs::QpStatus::Solved);      // no bounds
+  EXPECT_EQ(solve(-p.H, p.xl, p.xu), hs::QpStatus::NonConvex);    // Cholesky fails
+  EXPECT_EQ(solve(p.H, p.xu, p.xl), hs::QpStatus::InvalidInput);  // xl > xu
+  const VectorXd point = p.xl.array() + 10.0;                     // a single point off the equalities' plane
   EXPECT_EQ(solve(p.H, point, point), hs::QpStatus::Infeasible);
 }
 

@@ -24,7 +24,8 @@ TEST(DenseQpInverseFactor, AnyInverseFactorGivesTheSameSolution) {
   double worst = 0.0;
   for (int trial = 0; trial < test::scaled_count(300); ++trial) {
     const int n = std::uniform_int_distribution<int>(2, 12)(rng);
-    const int m_eq = std::uniform_int_distribution<int>(0, n / 2)(rng), m_in = std::uniform_int_distribution<int>(0, n)(rng);
+    const int m_eq = std::uniform_int_distribution<int>(0, n / 2)(rng),
+              m_in = std::uniform_int_distribution<int>(0, n)(rng);
     const Eigen::MatrixXd M = random(n, n);
     const Eigen::MatrixXd H = M * M.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
     const Eigen::VectorXd gvec = random(n, 1);
@@ -65,7 +66,8 @@ TEST(DenseQpInverseFactor, LowerTriangularFactorOnStaircaseRows) {
   double worst = 0.0;
   for (int trial = 0; trial < test::scaled_count(200); ++trial) {
     // N stages of n_stage variables, m_stage equalities and m_stage_in rows per stage, like HorizonProblem.
-    const int N = std::uniform_int_distribution<int>(1, 6)(rng), n_stage = std::uniform_int_distribution<int>(2, 7)(rng);
+    const int N = std::uniform_int_distribution<int>(1, 6)(rng),
+              n_stage = std::uniform_int_distribution<int>(2, 7)(rng);
     const int m_stage = std::uniform_int_distribution<int>(0, std::min(4, n_stage - 1))(rng);
     const int m_stage_in = std::uniform_int_distribution<int>(0, n_stage)(rng);
     const int n = N * n_stage, m_eq = N * m_stage, m_in = N * m_stage_in;
@@ -111,7 +113,8 @@ TEST(DenseQpInverseFactor, LowerTriangularFactorOnStaircaseRows) {
   }
   EXPECT_GT(solved, test::scaled_count(150));
   EXPECT_GT(active_rows, 0);  // the rows take part, not only the bounds
-  std::cout << "[ max err  ] lower-triangular factor, staircase rows vs solve: " << worst << " over " << solved << " QPs\n";
+  std::cout << "[ max err  ] lower-triangular factor, staircase rows vs solve: " << worst << " over " << solved
+            << " QPs\n";
 }
 
 TEST(DenseQpInverseFactor, RejectsAFactorOfTheWrongSizeOrNotFinite) {
@@ -119,13 +122,17 @@ TEST(DenseQpInverseFactor, RejectsAFactorOfTheWrongSizeOrNotFinite) {
   const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(3, 3), none(0, 3);
   const Eigen::VectorXd g = Eigen::VectorXd::Ones(3), empty(0);
   Eigen::VectorXd x(3);
-  EXPECT_EQ(qp.solve_with_inverse_factor(Eigen::MatrixXd::Identity(2, 2), H, g, none, empty, none, empty, empty, empty, empty, x).status,
+  EXPECT_EQ(qp.solve_with_inverse_factor(Eigen::MatrixXd::Identity(2, 2), H, g, none, empty, none, empty, empty, empty,
+                                         empty, x)
+                .status,
             solvers::QpStatus::InvalidInput);
   Eigen::MatrixXd F = Eigen::MatrixXd::Identity(3, 3);
   F(1, 2) = std::nan("");
   EXPECT_EQ(qp.solve_with_inverse_factor(F, H, g, none, empty, none, empty, empty, empty, empty, x).status,
             solvers::QpStatus::InvalidInput);
-  EXPECT_EQ(qp.solve_with_inverse_factor(Eigen::MatrixXd::Identity(3, 3), H, g, none, empty, none, empty, empty, empty, empty, x).status,
+  EXPECT_EQ(qp.solve_with_inverse_factor(Eigen::MatrixXd::Identity(3, 3), H, g, none, empty, none, empty, empty, empty,
+                                         empty, x)
+                .status,
             solvers::QpStatus::Solved);
   EXPECT_NEAR(x[0], -1.0, 1e-15);  // min 0.5 |x|^2 + 1'x: x = -1
 }

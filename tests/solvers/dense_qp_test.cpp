@@ -46,8 +46,8 @@ struct Qp {
 
 Qp unconstrained(const MatrixXd& H, const VectorXd& g) {
   const int n = int(H.rows());
-  return {H, g, MatrixXd(0, n), VectorXd(0), MatrixXd(0, n), VectorXd(0), VectorXd(0), VectorXd(0), VectorXd(0),
-          VectorXd::Zero(n)};
+  return {H,           g,           MatrixXd(0, n), VectorXd(0), MatrixXd(0, n),
+          VectorXd(0), VectorXd(0), VectorXd(0),    VectorXd(0), VectorXd::Zero(n)};
 }
 
 struct Result {
@@ -124,8 +124,8 @@ class Random {
       const int kind = integer(0, 9);
       qp.cl[i] = kind <= 5 ? ax0[i] - uniform(0.0, 0.5) : -kInf;  // 0-3 two-sided, 4-5 lower only
       qp.cu[i] = kind <= 3 || kind == 6 || kind == 7 ? ax0[i] + uniform(0.0, 0.5) : kInf;  // 6-7 upper only
-      if (kind == 8) qp.cl[i] = qp.cu[i] = ax0[i];                                       // 8 equal sides
-    }                                                                                     // 9 free
+      if (kind == 8) qp.cl[i] = qp.cu[i] = ax0[i];                                         // 8 equal sides
+    }                                                                                      // 9 free
     if (bounds) {
       qp.xl.resize(n);
       qp.xu.resize(n);
@@ -158,22 +158,29 @@ Kkt kkt(const Qp& qp, const Result& r) {
     // lambda > 0 belongs to the lower side, lambda < 0 to the upper side (header convention).
     const double at_lower = std::max(lambda, 0.0), at_upper = std::max(-lambda, 0.0);
     if (at_lower > 0.0) {
-      if (lo == -kInf) k.sign = std::max(k.sign, at_lower);
-      else k.complementarity = std::max(k.complementarity, at_lower * std::abs(value - lo));
+      if (lo == -kInf)
+        k.sign = std::max(k.sign, at_lower);
+      else
+        k.complementarity = std::max(k.complementarity, at_lower * std::abs(value - lo));
     }
     if (at_upper > 0.0) {
-      if (hi == kInf) k.sign = std::max(k.sign, at_upper);
-      else k.complementarity = std::max(k.complementarity, at_upper * std::abs(hi - value));
+      if (hi == kInf)
+        k.sign = std::max(k.sign, at_upper);
+      else
+        k.complementarity = std::max(k.complementarity, at_upper * std::abs(hi - value));
     }
   };
   const VectorXd ax = qp.Ai * x;
   for (int i = 0; i < qp.Ai.rows(); ++i) side(ax[i], qp.cl[i], qp.cu[i], r.lambda_in[i]);
   for (int j = 0; j < qp.n(); ++j)
-    if (qp.xl.size() > 0) side(x[j], qp.xl[j], qp.xu[j], r.lambda_b[j]);
-    else side(x[j], -kInf, kInf, r.lambda_b[j]);
+    if (qp.xl.size() > 0)
+      side(x[j], qp.xl[j], qp.xu[j], r.lambda_b[j]);
+    else
+      side(x[j], -kInf, kInf, r.lambda_b[j]);
   const VectorXd hx = qp.H * x;
   const VectorXd residual = hx + qp.g - qp.Ae.transpose() * r.lambda_eq - qp.Ai.transpose() * r.lambda_in - r.lambda_b;
-  k.stationarity = residual.lpNorm<Eigen::Infinity>() / (1.0 + qp.g.lpNorm<Eigen::Infinity>() + hx.lpNorm<Eigen::Infinity>());
+  k.stationarity =
+      residual.lpNorm<Eigen::Infinity>() / (1.0 + qp.g.lpNorm<Eigen::Infinity>() + hx.lpNorm<Eigen::Infinity>());
   return k;
 }
 
@@ -379,7 +386,8 @@ VectorXd solve_with_nlopt(const Qp& qp, nlopt_result& status) {
   nlopt_set_min_objective(opt, nlopt_objective, &rows);
   const std::vector<double> eq_tol(m_eq, 1e-12), in_tol(sides.size(), 1e-12);
   if (m_eq > 0) nlopt_add_equality_mconstraint(opt, m_eq, nlopt_equalities, &rows, eq_tol.data());
-  if (!sides.empty()) nlopt_add_inequality_mconstraint(opt, unsigned(sides.size()), nlopt_inequalities, &rows, in_tol.data());
+  if (!sides.empty())
+    nlopt_add_inequality_mconstraint(opt, unsigned(sides.size()), nlopt_inequalities, &rows, in_tol.data());
   if (qp.xl.size() > 0) {
     nlopt_set_lower_bounds(opt, qp.xl.data());
     nlopt_set_upper_bounds(opt, qp.xu.data());

@@ -20,8 +20,8 @@ class ClosedForm final : public solvers::SmoothProblem {
  public:
   int variables() const override { return 3; }
   int equalities() const override { return 2; }
-  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
-                  Eigen::Ref<Eigen::MatrixXd> jac) override {
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad,
+                  Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jac) override {
     grad << std::cos(x[0]) * x[1] * x[1], 2.0 * std::sin(x[0]) * x[1], std::exp(x[2]);
     c << x[0] * x[1] - 1.0, x[2] * x[2] * x[2] + x[0];
     jac << x[1], x[0], 0.0, 1.0, 0.0, 3.0 * x[2] * x[2];

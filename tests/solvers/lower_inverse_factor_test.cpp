@@ -55,15 +55,15 @@ TEST(LowerInverseFactor, FactoriseAndBfgsUpdatesKeepFtBFIdentity) {
     }
   }
   EXPECT_LT(worst_factorise, 1e-12);
-  std::cout << "[ max err  ] |F'BF - I|: factorise " << worst_factorise << ", after " << updates
-            << " BFGS updates " << worst_update << "\n";
+  std::cout << "[ max err  ] |F'BF - I|: factorise " << worst_factorise << ", after " << updates << " BFGS updates "
+            << worst_update << "\n";
 }
 
 TEST(LowerInverseFactor, RefusesWhatItCannotFactor) {
   solvers::LowerInverseFactor factor(3);
   Eigen::MatrixXd B = Eigen::MatrixXd::Identity(3, 3);
   B(2, 2) = -1.0;
-  EXPECT_FALSE(factor.factorise(B));                               // indefinite
+  EXPECT_FALSE(factor.factorise(B));                                // indefinite
   EXPECT_FALSE(factor.factorise(Eigen::MatrixXd::Identity(4, 4)));  // too large
   B(2, 2) = 1e-30;
   EXPECT_FALSE(factor.factorise(B));  // numerically singular
@@ -74,7 +74,9 @@ TEST(LowerInverseFactor, RefusesWhatItCannotFactor) {
   ASSERT_TRUE(factor.bfgs_update(s, 2.0 * s));
   const Eigen::MatrixXd F = factor.matrix();
   EXPECT_NEAR(std::abs(F(0, 0)), 1.0 / std::sqrt(2.0), 1e-15);
-  EXPECT_NEAR((F * F.transpose() - Eigen::Vector3d(0.5, 1.0, 1.0).asDiagonal().toDenseMatrix()).lpNorm<Eigen::Infinity>(), 0.0, 1e-15);
+  EXPECT_NEAR(
+      (F * F.transpose() - Eigen::Vector3d(0.5, 1.0, 1.0).asDiagonal().toDenseMatrix()).lpNorm<Eigen::Infinity>(), 0.0,
+      1e-15);
 }
 
 }  // namespace

@@ -23,12 +23,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // (outside it, a keep-out zone as around an obstacle: a nonconvex feasible set).
 class DiscProblem final : public solvers::SmoothProblem {
  public:
-  DiscProblem(Eigen::Vector3d a, double z, double r, bool keep_out) : a_(a), z_(z), r_(r), sign_(keep_out ? -1.0 : 1.0) {}
+  DiscProblem(Eigen::Vector3d a, double z, double r, bool keep_out)
+      : a_(a), z_(z), r_(r), sign_(keep_out ? -1.0 : 1.0) {}
   int variables() const override { return 3; }
   int equalities() const override { return 1; }
   int inequalities() const override { return 1; }
-  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
-                  Eigen::Ref<Eigen::MatrixXd> jac) override {
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad,
+                  Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jac) override {
     grad = x - a_;
     c[0] = x[2] - z_;
     jac << 0.0, 0.0, 1.0;
@@ -110,8 +111,8 @@ class RandomProblem final : public solvers::SmoothProblem {
   int variables() const override { return 6; }
   int equalities() const override { return 1; }
   int inequalities() const override { return 2; }
-  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
-                  Eigen::Ref<Eigen::MatrixXd> jac) override {
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad,
+                  Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jac) override {
     const Eigen::VectorXd dx = x - a_;
     grad = Q_ * dx + g_;
     c[0] = e_.dot(x) - b_;
@@ -141,7 +142,8 @@ class RandomProblem final : public solvers::SmoothProblem {
 
 // An independent KKT check at x: multipliers by least squares on the active rows (h < 1e-8) and bounds (within
 // 1e-9), then max(stationarity, violation, -min multiplier of the inequalities and bounds, with the bound's side).
-double kkt_residual(solvers::SmoothProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, const Eigen::VectorXd& x) {
+double kkt_residual(solvers::SmoothProblem& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                    const Eigen::VectorXd& x) {
   const int n = p.variables(), m = p.equalities(), q = p.inequalities();
   Eigen::VectorXd g(n), c(m), h(q);
   Eigen::MatrixXd J(m, n), H(q, n);
@@ -181,11 +183,13 @@ TEST(SqpInequalities, RandomInstancesReachNloptSlsqpsOptimum) {
       solvers::NloptSlsqp reference(6, 1, 1e-12, 5000, 2);
       const solvers::SqpResult r_own = own.solve(problem, lower, upper, x_own);
       const solvers::SqpResult r_ref = reference.solve(problem, lower, upper, x_ref);
-      // NLopt's own test is |c|, max(-h) <= its tolerance 1e-12, which it misses by a little now and then: 1e-10 counts.
+      // NLopt's own test is |c|, max(-h) <= its tolerance 1e-12, which it misses by a little now and then: 1e-10
+      // counts.
       const bool ref_ok = r_ref.status == solvers::SqpStatus::Converged ||
                           (r_ref.status == solvers::SqpStatus::Infeasible && r_ref.constraint_violation <= 1e-10);
       if (r_own.status != solvers::SqpStatus::Converged || !ref_ok) continue;
-      const double kkt_own = kkt_residual(problem, lower, upper, x_own), kkt_ref = kkt_residual(problem, lower, upper, x_ref);
+      const double kkt_own = kkt_residual(problem, lower, upper, x_own),
+                   kkt_ref = kkt_residual(problem, lower, upper, x_ref);
       worst_kkt = std::max(worst_kkt, kkt_own);
       worst_kkt_ref = std::max(worst_kkt_ref, kkt_ref);
       ++both;
@@ -197,9 +201,10 @@ TEST(SqpInequalities, RandomInstancesReachNloptSlsqpsOptimum) {
       // separates that from a different local optimum (those differ by O(0.1)).
       if (gap < 1e-6) ++agree, worst = std::max(worst, gap);
     }
-    std::printf("[ measured ] %s: both converged %d / %d, same optimum %d (max gap %.2g), an inequality active in %d, "
-                "max KKT residual own %.2g nlopt %.2g\n",
-                nonconvex ? "nonconvex" : "convex", both, instances, agree, worst, active, worst_kkt, worst_kkt_ref);
+    std::printf(
+        "[ measured ] %s: both converged %d / %d, same optimum %d (max gap %.2g), an inequality active in %d, "
+        "max KKT residual own %.2g nlopt %.2g\n",
+        nonconvex ? "nonconvex" : "convex", both, instances, agree, worst, active, worst_kkt, worst_kkt_ref);
     // The stopping test ends at a QP step |d|_inf <= 1e3 tolerance = 1e-7 (sqp.hpp), where the Lagrangian's gradient is
     // |B d| <= |B| 1e-7: below 1e-6 for these instances' curvatures (measured up to 7.6e-7).
     EXPECT_LT(worst_kkt, 1e-6);
@@ -220,8 +225,8 @@ TEST(SqpInequalities, InfeasibleInequalitiesReturnTheLeastViolatingPoint) {
     int variables() const override { return 2; }
     int equalities() const override { return 0; }
     int inequalities() const override { return 1; }
-    double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd>,
-                    Eigen::Ref<Eigen::MatrixXd>) override {
+    double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad,
+                    Eigen::Ref<Eigen::VectorXd>, Eigen::Ref<Eigen::MatrixXd>) override {
       grad = x;
       grad[1] -= 0.5;  // f = 0.5 |x|^2 - 0.5 x_1: pulls x_1 off the least-violating line
       return 0.5 * x.squaredNorm() - 0.5 * x[1];
@@ -254,8 +259,8 @@ TEST(SqpInequalities, EqualitiesInConflictWithTheInequalitiesAreRelaxedFirst) {
     int variables() const override { return 2; }
     int equalities() const override { return 1; }
     int inequalities() const override { return 1; }
-    double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
-                    Eigen::Ref<Eigen::MatrixXd> jac) override {
+    double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad,
+                    Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jac) override {
       grad = 0.1 * x;
       c[0] = x[0] - 3.0;
       jac << 1.0, 0.0;

@@ -27,8 +27,8 @@ class MovingProblem final : public solvers::SmoothProblem {
     a << std::sin(t), std::cos(0.7 * t), 0.8 + 0.2 * std::sin(1.3 * t), 0.6, -0.4 * std::cos(t);
     return a;
   }
-  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad, Eigen::Ref<Eigen::VectorXd> c,
-                  Eigen::Ref<Eigen::MatrixXd> jac) override {
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> grad,
+                  Eigen::Ref<Eigen::VectorXd> c, Eigen::Ref<Eigen::MatrixXd> jac) override {
     const Eigen::VectorXd a = target();
     grad = (x - a) - 0.2 * x.array().sin().matrix();
     c << x[0] + x[1] * x[1] - 0.5 * std::sin(t), x[2] * x[3] - 0.3;

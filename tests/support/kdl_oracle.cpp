@@ -32,7 +32,8 @@ std::string origin(const Eigen::Isometry3d& t) {
 void link(std::ostringstream& out, const std::string& name) { out << "  <link name=\"" << name << "\"/>\n"; }
 
 void joint(std::ostringstream& out, const std::string& name, const std::string& type, const std::string& parent,
-           const std::string& child, const Eigen::Isometry3d& t, const Eigen::Vector3d* axis, const std::string& limit) {
+           const std::string& child, const Eigen::Isometry3d& t, const Eigen::Vector3d* axis,
+           const std::string& limit) {
   out << "  <joint name=\"" << name << "\" type=\"" << type << "\">\n"
       << "    <parent link=\"" << parent << "\"/>\n    <child link=\"" << child << "\"/>\n    " << origin(t) << "\n";
   if (axis) out << "    <axis xyz=\"" << vec(*axis) << "\"/>\n";
@@ -54,7 +55,8 @@ std::string urdf_from_robot(const model::Robot& robot) {
     if (frame_link[static_cast<std::size_t>(p.frame)].empty() && p.frame_T_link.matrix().isIdentity(0.0))
       frame_link[static_cast<std::size_t>(p.frame)] = p.link;
   for (int f = 0; f <= n; ++f)
-    if (frame_link[static_cast<std::size_t>(f)].empty()) frame_link[static_cast<std::size_t>(f)] = "frame_" + std::to_string(f);
+    if (frame_link[static_cast<std::size_t>(f)].empty())
+      frame_link[static_cast<std::size_t>(f)] = "frame_" + std::to_string(f);
 
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n<robot name=\"" << robot.name() << "\">\n";

@@ -29,8 +29,10 @@ inline Kkt kkt_at(control::SqpController& sqp, const Eigen::VectorXd& u) {
   std::vector<double> side;
   const double band = 1e-9;
   for (int i = 0; i < n; ++i) {
-    if (u[i] <= sqp.last_lower()[i] + band) active.push_back(i), side.push_back(+1.0);
-    else if (u[i] >= sqp.last_upper()[i] - band) active.push_back(i), side.push_back(-1.0);
+    if (u[i] <= sqp.last_lower()[i] + band)
+      active.push_back(i), side.push_back(+1.0);
+    else if (u[i] >= sqp.last_upper()[i] - band)
+      active.push_back(i), side.push_back(-1.0);
   }
   const int a = static_cast<int>(active.size());
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, m + a);

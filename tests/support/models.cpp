@@ -7,7 +7,9 @@
 
 namespace holotrack::test {
 
-std::string model_path(const std::string& relative) { return std::string(HOLOTRACK_SOURCE_DIR) + "/models/" + relative; }
+std::string model_path(const std::string& relative) {
+  return std::string(HOLOTRACK_SOURCE_DIR) + "/models/" + relative;
+}
 
 model::Robot baxter_thesis() {
   return model::load_urdf(model_path("baxter/baxter_right_arm_thesis.urdf"), {"base", "thesis_end_effector"});
@@ -33,8 +35,7 @@ model::Robot random_chain(std::mt19937& rng, int n, double prismatic_probability
     j.name = "j" + std::to_string(i + 1);
     j.type = prismatic(rng) ? model::JointType::Prismatic : model::JointType::Revolute;
     j.parent_T_joint.translation() = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    j.parent_T_joint.linear() =
-        Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    j.parent_T_joint.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
     const int kind = pick(rng);
     j.axis_in_joint = kind < 3 ? Eigen::Vector3d::Unit(kind) : Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
     joints.push_back(j);

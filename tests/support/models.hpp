@@ -8,8 +8,8 @@
 namespace holotrack::test {
 
 std::string model_path(const std::string& relative);  // relative to the source tree's models/
-model::Robot baxter_thesis();                          // base -> thesis_end_effector, Table 4.1 limits
-model::Robot baxter_official();                        // base -> right_hand, official limits
+model::Robot baxter_thesis();                         // base -> thesis_end_effector, Table 4.1 limits
+model::Robot baxter_official();                       // base -> right_hand, official limits
 // Tip point of a chain: the origin of its last link (the tip link of the selection).
 model::PointOnLink tip_point(const model::Robot& robot);
 

@@ -41,8 +41,8 @@ inline task::TrackingProblem thesis_4_5_problem(double period_s = 0.05, bool wit
   return p;
 }
 
-// The 4.5 problem with distance constraints: a ball above the tip's position at `start` and a table below it, d_s = 10 mm,
-// influence 60 mm, a tool sphere and a forearm capsule (4 pairs).
+// The 4.5 problem with distance constraints: a ball above the tip's position at `start` and a table below it, d_s = 10
+// mm, influence 60 mm, a tool sphere and a forearm capsule (4 pairs).
 inline task::TrackingProblem thesis_4_5_obstacle_problem(const Eigen::VectorXd& start = table_4_2_start()) {
   auto problem = thesis_4_5_problem(0.05, true);
   kinematics::Workspace ws(*problem.robot);

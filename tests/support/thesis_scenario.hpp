@@ -9,18 +9,21 @@ namespace holotrack::test {
 // From `name:` through the task's constraint: the thesis URDF, Table 4.2 start, eq 4.9 at T = 0.05 s and the
 // elbow plane. description (when not empty) is the description line's value; position_only adds that key.
 // The caller appends the plant and methods blocks.
-inline std::string thesis_4_5_scenario_head(const std::string& name, const std::string& duration_s,
-                                            bool position_only, const std::string& description = "") {
+inline std::string thesis_4_5_scenario_head(const std::string& name, const std::string& duration_s, bool position_only,
+                                            const std::string& description = "") {
   return "name: " + name + "\n" + (description.empty() ? "" : "description: " + description + "\n") +
          "model:\n"
-         "  urdf: " + model_path("baxter/baxter_right_arm_thesis.urdf") + "\n"
+         "  urdf: " +
+         model_path("baxter/baxter_right_arm_thesis.urdf") +
+         "\n"
          "  base_link: base\n"
          "  tip_link: thesis_end_effector\n"
          "start:\n"
          "  q_rad: [pi/6, -pi/6, pi/3, pi/4, -pi/3, pi/4, 0]\n"
          "task:\n"
          "  period_s: 0.05\n"
-         "  duration_s: " + duration_s + "\n" + (position_only ? "  position_only: true\n" : "") +
+         "  duration_s: " +
+         duration_s + "\n" + (position_only ? "  position_only: true\n" : "") +
          "  trajectory:\n"
          "    type: thesis_4_9\n"
          "  constraints:\n"

@@ -33,7 +33,8 @@ TEST(TrackingProblem, CountsRowsUpToEachLinkAndTheRemoteCentre) {
   p.constraints.push_back(row_on(*p.robot, "a", 3, 1));
   p.constraints.push_back(row_on(*p.robot, "b", 3, 2));
   p.constraints.push_back(row_on(*p.robot, "f", 2, 0));  // 4 rows act on joints 1..4: m < b fails at frame 4
-  EXPECT_EQ(error_key(p).rfind("constraints.plane: expected fewer constraint rows on frames 1..4", 0), 0u) << error_key(p);
+  EXPECT_EQ(error_key(p).rfind("constraints.plane: expected fewer constraint rows on frames 1..4", 0), 0u)
+      << error_key(p);
   p.constraints.pop_back();
   EXPECT_EQ(error_key(p), "");
   p.constraints.resize(1);
@@ -45,7 +46,7 @@ TEST(TrackingProblem, CountsRowsUpToEachLinkAndTheRemoteCentre) {
   p.constraints.push_back(row_on(*p.robot, "c", 6, 0));
   p.constraints.push_back(row_on(*p.robot, "d", 6, 1));
   p.constraints.push_back(row_on(*p.robot, "e", 6, 2));
-  EXPECT_EQ(error_key(p), "");  // 4 + 2 rows < 7
+  EXPECT_EQ(error_key(p), "");                           // 4 + 2 rows < 7
   p.constraints.push_back(row_on(*p.robot, "g", 5, 0));  // 5 + 2 = 7 rows for 7 joints
   EXPECT_NE(error_key(p).find("the remote centre counts 2"), std::string::npos) << error_key(p);
 }
@@ -56,7 +57,8 @@ TEST(TrackingProblem, RefusesABentShaftAndANegativeGain) {
   rcm.shaft_start = p.robot->point_on_frame("p1", 6, Eigen::Vector3d::Zero());
   rcm.shaft_end = p.robot->point_on_frame("p2", 7, Eigen::Vector3d(0, 0, 0.2));
   p.remote_centre = rcm;
-  EXPECT_EQ(error_key(p).rfind("remote_centre.shaft_end: expected both shaft points on one link", 0), 0u) << error_key(p);
+  EXPECT_EQ(error_key(p).rfind("remote_centre.shaft_end: expected both shaft points on one link", 0), 0u)
+      << error_key(p);
   p.remote_centre.reset();
   p.constraint_feedback_per_s = -1.0;
   EXPECT_EQ(error_key(p).rfind("constraint_feedback_per_s:", 0), 0u) << error_key(p);

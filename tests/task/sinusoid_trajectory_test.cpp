@@ -41,9 +41,9 @@ TEST(SinusoidTrajectory, Eq49AtChosenTimes) {
 TEST(SinusoidTrajectory, Eq415AtChosenTimes) {
   const auto w = SinusoidTrajectory::thesis_4_15(kStart);
   // p_d(t) - p(0) = [15 sin(pi t/20), 66 cos(2 pi t/20) - 66, 30 sin(2 pi t/20)] mm.
-  EXPECT_LT((w.position_m(0.0) - kStart).norm(), 1e-15);                // cos 0 = 1
-  EXPECT_NEAR(1e3 * (w.position_m(5.0) - kStart).y(), -66.0, 1e-9);     // 66 cos(pi/2) - 66
-  EXPECT_NEAR(1e3 * (w.position_m(10.0) - kStart).y(), -132.0, 1e-9);   // 66 cos(pi) - 66
+  EXPECT_LT((w.position_m(0.0) - kStart).norm(), 1e-15);               // cos 0 = 1
+  EXPECT_NEAR(1e3 * (w.position_m(5.0) - kStart).y(), -66.0, 1e-9);    // 66 cos(pi/2) - 66
+  EXPECT_NEAR(1e3 * (w.position_m(10.0) - kStart).y(), -132.0, 1e-9);  // 66 cos(pi) - 66
   // t = 12 s: 66 cos(1.2 pi) - 66 = -66 (1 + cos(pi/5)) = -66 (1 + 0.80901699) = -119.395122 mm,
   // and x = 15 sin(0.6 pi) = 15 cos(pi/10) = 15 * 0.95105652 = 14.2658477 mm.
   EXPECT_NEAR(1e3 * (w.position_m(12.0) - kStart).y(), -119.395122, 1e-6);
@@ -55,8 +55,7 @@ TEST(SinusoidTrajectory, Eq415AtChosenTimes) {
 TEST(SinusoidTrajectory, VelocityEqualsCentralDifferences) {
   const SinusoidTrajectory w(kStart, Eigen::Vector3d(0.01, 0, -0.02),
                              {std::vector<task::SinusoidTerm>{{0.015, 0.157, 0.0}, {0.004, 2.0, 0.3}},
-                              std::vector<task::SinusoidTerm>{{0.045, 0.314, 1.0}},
-                              std::vector<task::SinusoidTerm>{}});
+                              std::vector<task::SinusoidTerm>{{0.045, 0.314, 1.0}}, std::vector<task::SinusoidTerm>{}});
   const double h = 1e-5;
   double worst = 0;
   for (double t = 0.0; t < 40.0; t += 0.37) {

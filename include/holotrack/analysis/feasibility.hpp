@@ -46,6 +46,7 @@ WindowMaxima window_maxima(const sim::Log& log, double start_s, double end_s);
 const ConstraintError& enforced_constraint_error(const Metrics& metrics, control::MethodKind kind);
 
 // The rule's verdict on a run (NaN errors are rejected). `window` is only read by the thesis rule.
-Rejection judge(const Metrics& metrics, const WindowMaxima& window, control::MethodKind kind, const FeasibilityRule& rule);
+Rejection judge(const Metrics& metrics, const WindowMaxima& window, control::MethodKind kind,
+                const FeasibilityRule& rule);
 
 }  // namespace holotrack::analysis

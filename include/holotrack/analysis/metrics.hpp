@@ -33,7 +33,7 @@ struct ConstraintError {
 // Full pose: the same integrals per RPY axis of the wrapped error e_o = wrap(phi_d - phi) (rad, s), and the
 // rotation angle between the desired and the actual orientation (free of the RPY singularity).
 struct OrientationMetrics {
-  bool present = false;  // the run tracked the full pose
+  bool present = false;                            // the run tracked the full pose
   Eigen::Vector3d ise = Eigen::Vector3d::Zero();   // rad^2 s
   Eigen::Vector3d iae = Eigen::Vector3d::Zero();   // rad s
   Eigen::Vector3d itae = Eigen::Vector3d::Zero();  // rad s^2
@@ -46,7 +46,7 @@ struct OrientationMetrics {
 
 // Distance constraints: the smallest signed distance of each (body, obstacle) pair over the run (m).
 struct ObstacleMetrics {
-  std::vector<std::string> names;     // the log's distance columns
+  std::vector<std::string> names;      // the log's distance columns
   std::vector<double> min_distance_m;  // per pair
   double min_over_pairs_m = 0.0;       // min of the above (0 without obstacles)
   double required_m = 0.0;             // d_s the constraints keep
@@ -68,9 +68,9 @@ struct Metrics {
   // method can act on (the controller sees only theta) and which is the same in every run of a seed.
   double max_abs_error_without_offset_m = 0.0;
   double W_b = 0.0, W_r = 0.0;
-  ConstraintError vc;                 // algorithm level, A(theta) u (KC and QP meet eq 3.28b here)
-  ConstraintError vc_end;             // end of period, A(theta + u T) u (SQP meets eq 3.84b here)
-  ConstraintError vc_plant;           // the arm's mean constraint velocity over each period
+  ConstraintError vc;        // algorithm level, A(theta) u (KC and QP meet eq 3.28b here)
+  ConstraintError vc_end;    // end of period, A(theta + u T) u (SQP meets eq 3.84b here)
+  ConstraintError vc_plant;  // the arm's mean constraint velocity over each period
   // Drift of the constraint points along D (sim::Log::drift, m or rad): max over rows and constraint rows of
   // |drift|, the largest |drift| of the last row, and sqrt(mean drift^2) over rows x constraint rows (0 without
   // constraints).

@@ -21,9 +21,8 @@ namespace holotrack::analysis {
 // sequence, bit for bit.
 class PacketOrderSum {
  public:
-  static constexpr int kPacket = Eigen::internal::packet_traits<double>::Vectorizable
-                                     ? Eigen::internal::packet_traits<double>::size
-                                     : 1;
+  static constexpr int kPacket =
+      Eigen::internal::packet_traits<double>::Vectorizable ? Eigen::internal::packet_traits<double>::size : 1;
   void add(double x) noexcept;
   double value() const noexcept;
   std::int64_t count() const noexcept { return count_; }

@@ -36,19 +36,18 @@ struct StudyVariant {
 
 // The plant parameters a seed draws; unset: the scenario's value.
 struct PlantDistributions {
-  std::optional<Distribution> latency_s, bandwidth_hz, encoder_resolution_rad, angle_noise_rad,
-      position_disturbance_m;
+  std::optional<Distribution> latency_s, bandwidth_hz, encoder_resolution_rad, angle_noise_rad, position_disturbance_m;
   double start_radius_rad = 0.0;  // start configuration uniform in the ball |dq| <= radius (clipped to the limits)
 };
 
 struct Study {
-  std::string source;         // the study file
-  std::string scenario_text;  // the scenario path as written in the study file
-  std::string method;         // the method block (label or type) every run uses
-  std::vector<StudyVariant> variants;            // at least one
-  std::vector<double> alpha;                     // eq 3.83 weights of an sqp block; empty: the block's own
-  std::vector<io::Scenario> scenarios;           // one per variant, loaded with its overrides
-  std::vector<std::size_t> method_index;         // the block of each scenario
+  std::string source;                     // the study file
+  std::string scenario_text;              // the scenario path as written in the study file
+  std::string method;                     // the method block (label or type) every run uses
+  std::vector<StudyVariant> variants;     // at least one
+  std::vector<double> alpha;              // eq 3.83 weights of an sqp block; empty: the block's own
+  std::vector<io::Scenario> scenarios;    // one per variant, loaded with its overrides
+  std::vector<std::size_t> method_index;  // the block of each scenario
   int seeds = 1;
   std::uint64_t random_seed = 1;
   bool common_plants = true;  // seed s draws the same plant at every grid point (paired comparisons)

@@ -35,9 +35,12 @@ class ConstraintDrift {
   // out += k_c drift, each row clipped to +-max_correction (displacement rows, m/s) or +-max_correction_rad (rotation
   // rows, rad/s): the feedback corrects drift, it must not ask for velocities that the arm meets only by saturating
   // (near a singularity of A a large correction needs large joint velocities). No allocation.
-  void add_correction(double k_c_per_s, Eigen::Ref<Eigen::VectorXd> out) const { add_correction(k_c_per_s, drift_, out); }
+  void add_correction(double k_c_per_s, Eigen::Ref<Eigen::VectorXd> out) const {
+    add_correction(k_c_per_s, drift_, out);
+  }
   // The same for a given drift (rows(), e.g. one predicted ahead of the last update). No allocation.
-  void add_correction(double k_c_per_s, const Eigen::Ref<const Eigen::VectorXd>& drift, Eigen::Ref<Eigen::VectorXd> out) const;
+  void add_correction(double k_c_per_s, const Eigen::Ref<const Eigen::VectorXd>& drift,
+                      Eigen::Ref<Eigen::VectorXd> out) const;
   // The right-hand side of D V_c = target imposed at the end of a period [t_a, t_a + T] with the feedback:
   // the drift at t_a + T predicted to first order, drift + int v_d - T D V_c, fed back with k_c and solved for D V_c:
   //   target = (v_d(t_a + T) + k_c int_t_a^t_a+T v_d + clip(k_c drift)) / (1 + k_c T)

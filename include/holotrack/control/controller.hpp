@@ -14,10 +14,10 @@ namespace holotrack::control {
 struct StepInfo {
   StepStatus status = StepStatus::Solved;
   int iterations = 0;
-  double tracking_residual_m = 0.0;   // |tracking equality| at the returned u (meaning per method)
-  double constraint_residual = 0.0;   // |D V_c - v_d| at the returned u (m/s or rad/s)
-  double solve_us = 0.0;              // wall-clock time of the step
-  bool guard_clipped = false;         // the final safety guard changed u
+  double tracking_residual_m = 0.0;  // |tracking equality| at the returned u (meaning per method)
+  double constraint_residual = 0.0;  // |D V_c - v_d| at the returned u (m/s or rad/s)
+  double solve_us = 0.0;             // wall-clock time of the step
+  bool guard_clipped = false;        // the final safety guard changed u
 };
 
 struct Command {

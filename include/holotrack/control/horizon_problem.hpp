@@ -123,7 +123,7 @@ class HorizonProblem final : public solvers::SmoothProblem {
   SqpSettings settings_;
   int N_, n_, rows_track_, rows_constraints_, rows_rcm_;
   double period_s_, k_c_;
-  double error_ratio_;      // r = 1 - k_e T of the tracking feedback (0: the thesis' law, settings.hpp)
+  double error_ratio_;     // r = 1 - k_e T of the tracking feedback (0: the thesis' law, settings.hpp)
   double chain_length_m_;  // l_w of the relative index
   kinematics::Workspace ws_;
   std::vector<manipulability::ConstrainedJacobian> constrained_;
@@ -133,8 +133,8 @@ class HorizonProblem final : public solvers::SmoothProblem {
   const kinematics::Matrix6X* tip_J_at_ = nullptr;
   IndexObjectives index_objectives_;  // the manipulability-index terms (index_objectives.hpp)
   Eigen::MatrixXd rows_, quadratic_hessian_;
-  Eigen::MatrixXd pd_m_;   // 3 x N: p_d(t + (k+1)T)
-  Eigen::MatrixXd vd_;     // rows_constraints x N: r_k
+  Eigen::MatrixXd pd_m_;    // 3 x N: p_d(t + (k+1)T)
+  Eigen::MatrixXd vd_;      // rows_constraints x N: r_k
   Eigen::Matrix3Xd rpy_d_;  // 3 x N: phi_d(t + (k+1)T) (full pose)
   ConstraintDrift drift_;
   OrientationReference orientation_;
@@ -146,7 +146,7 @@ class HorizonProblem final : public solvers::SmoothProblem {
   Eigen::MatrixXd stage_block_, rows_derivative_;
   DistanceConstraints distances_;  // the enforced (body, obstacle) pairs, none without enforced obstacles
   Eigen::VectorXd row_lower_, row_upper_;
-  Eigen::VectorXd no_h_;           // size 0: evaluate() without the inequalities
+  Eigen::VectorXd no_h_;  // size 0: evaluate() without the inequalities
   Eigen::MatrixXd no_h_jacobian_;
   Eigen::VectorXd scratch_grad_, scratch_c_;  // evaluate_inequalities() alone
   Eigen::MatrixXd scratch_jacobian_;

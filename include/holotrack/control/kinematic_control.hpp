@@ -20,14 +20,14 @@
 //    (it vanishes in the thesis' Baxter setting, where null(S J_b) = e_b and dw_b/dtheta_b = 0); TaskNullSpace
 //    climbs w_b through the task null space and keeps both equalities.
 // Velocity limits (Table 3.4): Clamp clips each joint to +-v_max (the thesis); Scale divides u by
-// max(1, max_i |u_i| / v_max_i), keeping its direction. Then control::guard_command (one-period joint-limit box). J^+ is control::Pseudoinverse (damped near singularities, see pseudoinverse.hpp).
-// Constraint feedback (constraint_feedback.hpp): v_d is replaced by v_d(t) + k_c drift(theta), the drift measured
-// at the start of the period, where KC imposes the constraint.
-// Remote centre (remote_centre_rows.hpp) on its own, without holonomic constraints: A = J_rcm over all n joints
-// (b = n), v = -k_c e, solved by VelocityConstrainedTask; k_b and k_r must be 0 (w_b and w_r of that constraint are
-// not derived), K_0 is kept.
-// StepInfo: tracking_residual_m = |J_Ae u - u_p|, constraint_residual = |A u_1..b - v_d| at the returned u;
-// status Solved, or Fallback (u = 0, then guarded) when theta, t or the computed u is not finite.
+// max(1, max_i |u_i| / v_max_i), keeping its direction. Then control::guard_command (one-period joint-limit box). J^+
+// is control::Pseudoinverse (damped near singularities, see pseudoinverse.hpp). Constraint feedback
+// (constraint_feedback.hpp): v_d is replaced by v_d(t) + k_c drift(theta), the drift measured at the start of the
+// period, where KC imposes the constraint. Remote centre (remote_centre_rows.hpp) on its own, without holonomic
+// constraints: A = J_rcm over all n joints (b = n), v = -k_c e, solved by VelocityConstrainedTask; k_b and k_r must be
+// 0 (w_b and w_r of that constraint are not derived), K_0 is kept. StepInfo: tracking_residual_m = |J_Ae u - u_p|,
+// constraint_residual = |A u_1..b - v_d| at the returned u; status Solved, or Fallback (u = 0, then guarded) when
+// theta, t or the computed u is not finite.
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
@@ -89,9 +89,9 @@ class KinematicControl final : public Controller {
   kinematics::Workspace kin_;
   kinematics::Matrix6X Je_;
   TipTask tip_task_;
-  TipVolume tip_volume_;                                     // no constraint, k_r != 0
-  std::optional<manipulability::ConstrainedJacobian> cj_;    // constrained
-  Pseudoinverse pinv_e_, pinv_r_, pinv_b_, pinv_a_;  // of J_Ae, J_r, S J_b, A
+  TipVolume tip_volume_;                                   // no constraint, k_r != 0
+  std::optional<manipulability::ConstrainedJacobian> cj_;  // constrained
+  Pseudoinverse pinv_e_, pinv_r_, pinv_b_, pinv_a_;        // of J_Ae, J_r, S J_b, A
   model::PointOnLink frame_b_origin_;
   kinematics::Matrix6X Jb_;
   Eigen::VectorXd u_p_, v_p_, vd_, x0_, rhs_, uc_, mu_r_, mu_b_;

@@ -55,13 +55,15 @@ class ManipulabilityModel {
 
   bool weighted() const { return alpha_b_ != 0.0 || alpha_r_ != 0.0; }
   double value() const { return value_; }
-  const Eigen::VectorXd& gradient() const { return gradient_; }  // dW/dtheta at theta (n)
-  const Eigen::MatrixXd& hessian() const { return hessian_; }    // d2W/dtheta2 at theta (n x n, symmetric)
+  const Eigen::VectorXd& gradient() const { return gradient_; }              // dW/dtheta at theta (n)
+  const Eigen::MatrixXd& hessian() const { return hessian_; }                // d2W/dtheta2 at theta (n x n, symmetric)
   const Eigen::VectorXd& exact_gradient() const { return exact_gradient_; }  // from the last evaluate(.., true)
-  int evaluations() const { return evaluations_; }                 // W evaluations in the last compute()
+  int evaluations() const { return evaluations_; }                           // W evaluations in the last compute()
 
   int constraint_count() const { return static_cast<int>(constrained_.size()); }
-  const manipulability::ConstrainedJacobian& constrained(int c) const { return constrained_[static_cast<std::size_t>(c)]; }
+  const manipulability::ConstrainedJacobian& constrained(int c) const {
+    return constrained_[static_cast<std::size_t>(c)];
+  }
   const kinematics::Matrix6X& tip_jacobian() const;  // base frame, 6 x n
 
  private:

@@ -25,9 +25,12 @@ double rotation_angle_between(const Eigen::Vector3d& rpy_a_rad, const Eigen::Vec
 // second form also writes analytic_J = blkdiag(I, E^-1(phi)) base_J (eq 2.29, base_J the tip's 6 x n Jacobian at kin),
 // so that d(error)/d(theta) = -analytic_J.bottomRows<3>(); pitch is kept off +-pi/2 there (max_rpy_pitch_rad).
 // The one-step SQP and every stage of the receding-horizon SQP use them. No allocation.
-Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip, const Eigen::Vector3d& rpy_d_rad);
-Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip, const Eigen::Vector3d& rpy_d_rad,
-                                  const Eigen::Ref<const kinematics::Matrix6X>& base_J, Eigen::Ref<kinematics::Matrix6X> analytic_J);
+Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip,
+                                  const Eigen::Vector3d& rpy_d_rad);
+Eigen::Vector3d orientation_error(const kinematics::Workspace& kin, const model::PointOnLink& tip,
+                                  const Eigen::Vector3d& rpy_d_rad,
+                                  const Eigen::Ref<const kinematics::Matrix6X>& base_J,
+                                  Eigen::Ref<kinematics::Matrix6X> analytic_J);
 
 class OrientationReference {
  public:

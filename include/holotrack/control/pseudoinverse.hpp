@@ -45,9 +45,9 @@ class Pseudoinverse {
 
   int rows() const { return rows_; }
   int cols() const { return cols_; }
-  int rank() const { return rank_; }                 // singular values kept
-  double damping() const { return lambda_; }         // lambda, 0 away from singularities
-  bool used_svd() const { return !fast_; }           // the conditioning bound did not suffice
+  int rank() const { return rank_; }          // singular values kept
+  double damping() const { return lambda_; }  // lambda, 0 away from singularities
+  bool used_svd() const { return !fast_; }    // the conditioning bound did not suffice
   const PseudoinverseSettings& settings() const { return settings_; }
 
  private:
@@ -60,9 +60,9 @@ class Pseudoinverse {
   bool valid_ = false, fast_ = false;
   int rank_ = 0;
   double lambda_ = 0.0;
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;   // of the tall side (big x small)
-  Small r_;                                     // its triangular factor R
-  Small r_inverse_;                             // R^-1 (fast path)
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;                // of the tall side (big x small)
+  Small r_;                                                 // its triangular factor R
+  Small r_inverse_;                                         // R^-1 (fast path)
   Eigen::JacobiSVD<Small, Eigen::NoQRPreconditioner> svd_;  // R = U S V^T
   SmallVector inverse_filter_, projector_filter_;           // s / (s^2 + lambda^2); 1 for kept, 0 for dropped
   mutable SmallVector small_work_;

@@ -69,7 +69,7 @@ class QpControl final : public Controller {
   const Eigen::VectorXd& upper_bounds() const { return upper_; }
   // The unconvexified model Hessian -T H_W of the last step.
   const Eigen::MatrixXd& model_hessian() const { return H_model_; }
-  bool elastic() const { return elastic_; }  // the last step solved the elastic problem
+  bool elastic() const { return elastic_; }               // the last step solved the elastic problem
   const solvers::DenseQp& solver() const { return qp_; }  // multipliers of the last non-elastic solve
   const ManipulabilityModel& model() const { return model_; }
   const QpSettings& settings() const { return settings_; }

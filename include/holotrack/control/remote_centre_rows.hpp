@@ -18,9 +18,9 @@ class RemoteCentreRows {
   // At the configuration of kin (compute_forward has run); with_jacobian also fills jacobian(). No allocation.
   void compute(const kinematics::Workspace& kin, bool with_jacobian);
 
-  const Eigen::Vector2d& error() const { return error_; }     // e (m)
-  const Eigen::MatrixXd& jacobian() const { return J_; }      // de/dtheta, 2 x n (m/rad)
-  double line_distance_m() const { return error_.norm(); }    // distance from c to the shaft's line
+  const Eigen::Vector2d& error() const { return error_; }   // e (m)
+  const Eigen::MatrixXd& jacobian() const { return J_; }    // de/dtheta, 2 x n (m/rad)
+  double line_distance_m() const { return error_.norm(); }  // distance from c to the shaft's line
   // Distance from c to the shaft segment [p_1, p_2] (= line_distance_m() while c lies between the two points),
   // and how far along the shaft from p_1 the trocar's projection lies (m).
   double segment_distance_m() const { return segment_distance_m_; }

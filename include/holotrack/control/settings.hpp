@@ -7,10 +7,10 @@
 
 namespace holotrack::control {
 
-enum class VelocityLimitMode { Clamp, Scale };       // KC: clip each joint (thesis), or scale u uniformly
+enum class VelocityLimitMode { Clamp, Scale };        // KC: clip each joint (thesis), or scale u uniformly
 enum class WbPushMode { JointSpace, TaskNullSpace };  // KC: eq 3.13 as printed, or through the task null space
 enum class KcGradients { Exact, ThesisFit };          // KC: exact grad w_b, w_r, or of the thesis' fits (eqs 4.11-4.12)
-enum class QpDerivatives { FiniteDifference, Exact }; // QP: eqs 3.25-3.26 with delta, or analytic
+enum class QpDerivatives { FiniteDifference, Exact };  // QP: eqs 3.25-3.26 with delta, or analytic
 // SQP backend: holotrack's solver; NLopt's SLSQP (Kraft's code) to the block's tolerance; or the same SLSQP stopped as
 // the thesis ran it, pyOpt's SLSQP at its defaults (ACC = 1e-6 on the objective change and the constraints, MAXIT = 50)
 // with no second solve where it stops infeasible (docs/methods.md, "The thesis' solver, as run").
@@ -19,46 +19,46 @@ enum class SqpBackend { Own, NloptSlsqp, PyoptSlsqp };
 // Kinematic control (thesis 3.1, Algorithm 2).
 struct KcSettings {
   Eigen::VectorXd kp_per_s = Eigen::Vector3d(2.5, 3.0, 3.75);  // diag K_p (eq 2.33), 3 or 6 entries
-  double k_b = 0.0;                  // eq 3.15 gain on grad w_b
-  double k_r = 0.0;                  // eq 3.16 gain on grad w_r
+  double k_b = 0.0;                                            // eq 3.15 gain on grad w_b
+  double k_r = 0.0;                                            // eq 3.16 gain on grad w_r
   WbPushMode wb_push = WbPushMode::JointSpace;
   // The gradients eqs 3.15-3.16 climb: exact, or those of the thesis' curve fits on Baxter (eqs 4.11-4.12 with
   // Table 4.5, manipulability/thesis_fits.hpp), as the thesis computed them; the fits hold for its arm and constraint.
   KcGradients gradients = KcGradients::Exact;
-  double k_joint_limits = 0.0;       // K_0 on grad beta(theta), Table 3.4
+  double k_joint_limits = 0.0;  // K_0 on grad beta(theta), Table 3.4
   VelocityLimitMode velocity_limits = VelocityLimitMode::Clamp;
-  double pinv_tolerance = 1e-9;      // singular values below tol * sigma_max are dropped
+  double pinv_tolerance = 1e-9;  // singular values below tol * sigma_max are dropped
   void validate(int task_rows, const std::string& source, const std::string& key) const;
 };
 
 // Quadratic programming (thesis 3.2, eqs 3.27-3.28, Algorithm 3).
 struct QpSettings {
-  double k1_per_s = 6.0;             // eq 3.28a
-  double alpha_b = 0.0;              // eq 3.27 weights
+  double k1_per_s = 6.0;  // eq 3.28a
+  double alpha_b = 0.0;   // eq 3.27 weights
   double alpha_r = 0.0;
   QpDerivatives derivatives = QpDerivatives::FiniteDifference;
-  double fd_delta_rad = 0.01;        // delta of eqs 3.25-3.26
-  double regularization = 1e-6;      // minimum eigenvalue of the convexified QP Hessian
+  double fd_delta_rad = 0.01;    // delta of eqs 3.25-3.26
+  double regularization = 1e-6;  // minimum eigenvalue of the convexified QP Hessian
   void validate(const std::string& source, const std::string& key) const;
 };
 
 // Weights of the SQP objective, a weighted sum of terms evaluated at the end of each period
 // (docs/methods.md, "SQP objectives"). The default is the thesis' eq 3.83 alone.
 struct SqpObjectiveWeights {
-  double thesis = 1.0;                // (1 - alpha)(-w_b) + alpha (-w_r), or -w of the tip without constraints
-  double tip_manipulability = 0.0;    // -w(S J_e), the tip's Yoshikawa index (eq 2.49)
-  double joint_limit_distance = 0.0;  // -beta(theta), the joint-limit potential of Table 3.4
-  double velocity_norm = 0.0;         // |u|^2 (rad/s)^2: the minimum joint-velocity norm
+  double thesis = 1.0;                   // (1 - alpha)(-w_b) + alpha (-w_r), or -w of the tip without constraints
+  double tip_manipulability = 0.0;       // -w(S J_e), the tip's Yoshikawa index (eq 2.49)
+  double joint_limit_distance = 0.0;     // -beta(theta), the joint-limit potential of Table 3.4
+  double velocity_norm = 0.0;            // |u|^2 (rad/s)^2: the minimum joint-velocity norm
   double relative_manipulability = 0.0;  // -w_n = -det(S J_e S J_e')^(1/3) / l_w^2, the relative index of the tip
   // The other indexes of thesis 2.6 at the tip's position rows S J_e (manipulability/index_gradients.hpp):
-  double min_semi_axis = 0.0;             // -sigma_min(S J_e) (m/rad), the velocity ellipsoid's smallest semi-axis
-  double inverse_condition = 0.0;         // -sigma_min / sigma_max of S J_e, in [0, 1]
-  double polytope_volume = 0.0;           // -vol (m/s)^3 of the velocity polytope (zonotope, eqs 2.52-2.54)
-  double extended_manipulability = 0.0;   // -w_em (eq 2.66), the conservative joint-limit penalties
-  double null_space_manipulability = 0.0; // -w_rm (eq 2.67) for failed_joints
-  double avoidance = 0.0;                 // -||J_A (I - J_e^+ J_e)||_F^2 (m/rad)^2 (eq 2.60) at the avoidance point
-  std::vector<int> failed_joints{};       // joint indices 0..n-1 of w_rm (distinct, at least one)
-  std::string avoidance_link{};           // the link of the avoidance point J_A
+  double min_semi_axis = 0.0;              // -sigma_min(S J_e) (m/rad), the velocity ellipsoid's smallest semi-axis
+  double inverse_condition = 0.0;          // -sigma_min / sigma_max of S J_e, in [0, 1]
+  double polytope_volume = 0.0;            // -vol (m/s)^3 of the velocity polytope (zonotope, eqs 2.52-2.54)
+  double extended_manipulability = 0.0;    // -w_em (eq 2.66), the conservative joint-limit penalties
+  double null_space_manipulability = 0.0;  // -w_rm (eq 2.67) for failed_joints
+  double avoidance = 0.0;                  // -||J_A (I - J_e^+ J_e)||_F^2 (m/rad)^2 (eq 2.60) at the avoidance point
+  std::vector<int> failed_joints{};        // joint indices 0..n-1 of w_rm (distinct, at least one)
+  std::string avoidance_link{};            // the link of the avoidance point J_A
   Eigen::Vector3d avoidance_offset_m = Eigen::Vector3d::Zero();  // its offset in that link's frame
   bool has_index_terms() const {
     return min_semi_axis != 0.0 || inverse_condition != 0.0 || polytope_volume != 0.0 ||
@@ -72,15 +72,15 @@ struct SqpObjectiveWeights {
 
 // Sequential quadratic programming (thesis 3.3.5, eqs 3.79-3.85, Algorithm 13).
 struct SqpSettings {
-  double alpha = 0.5;                // eq 3.83: (1 - alpha)(-w_b) + alpha (-w_r)
-  double epsilon_radps = 0.5;        // trust box |u - u_prev| <= epsilon (the thesis gives no value)
-  double tolerance = 1e-10;          // KKT / equality tolerance
+  double alpha = 0.5;          // eq 3.83: (1 - alpha)(-w_b) + alpha (-w_r)
+  double epsilon_radps = 0.5;  // trust box |u - u_prev| <= epsilon (the thesis gives no value)
+  double tolerance = 1e-10;    // KKT / equality tolerance
   int max_iterations = 100;
-  double time_budget_us = 0.0;       // 0: none
-  double smoothing_weight = 0.0;     // optional w_s |u - u_prev|^2 (0 = faithful to eq 3.83)
+  double time_budget_us = 0.0;    // 0: none
+  double smoothing_weight = 0.0;  // optional w_s |u - u_prev|^2 (0 = faithful to eq 3.83)
   SqpBackend backend = SqpBackend::Own;
-  int horizon = 1;                   // N periods planned ahead (receding horizon, first command applied); 1 = eq 3.83
-  double horizon_metric = 1.0;       // mu of the SQP's starting Hessian mu I (+ the exact quadratic terms), every N
+  int horizon = 1;              // N periods planned ahead (receding horizon, first command applied); 1 = eq 3.83
+  double horizon_metric = 1.0;  // mu of the SQP's starting Hessian mu I (+ the exact quadratic terms), every N
   // The arm acts latency_s after the angles were read (messaging, the solve): plan from theta + latency_s u_prev at
   // t + latency_s, where the command will start to act (0: plan from the angles as read, the thesis' law).
   double latency_s = 0.0;

@@ -42,9 +42,9 @@ class SqpController final : public Controller {
   HorizonProblem& program() { return nlp_; }
 
  private:
-  void solve() noexcept;             // x_ from the warm start, by the configured backend
+  void solve() noexcept;  // x_ from the warm start, by the configured backend
   void keep_within_guard(const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept;  // stage 0 inside the guard's box
-  double solve_tolerance() const;    // the tolerance the backend solves to (pyopt_slsqp: its ACC)
+  double solve_tolerance() const;                 // the tolerance the backend solves to (pyopt_slsqp: its ACC)
   static constexpr double kPyoptAccuracy = 1e-6;  // pyOpt SLSQP's default ACC
   static constexpr int kPyoptIterations = 50;     // and MAXIT
   // backend nlopt_slsqp: NLopt counts evaluations, not iterations, so max_iterations allows this many evaluations

@@ -26,7 +26,8 @@ class TipTask {
   const Eigen::VectorXd& error() const { return error_; }              // e_p: m, and rad (RPY differences in (-pi, pi])
   const Eigen::VectorXd& feedforward() const { return feedforward_; }  // p_d'(t): m/s, and phi_d'(t): rad/s
   // Analytic rates [p'; phi'] -> geometric rows [v; omega] = [p'; E(phi) phi'] (a copy when position-only).
-  void analytic_to_geometric(const Eigen::Ref<const Eigen::VectorXd>& analytic, Eigen::Ref<Eigen::VectorXd> geometric) const;
+  void analytic_to_geometric(const Eigen::Ref<const Eigen::VectorXd>& analytic,
+                             Eigen::Ref<Eigen::VectorXd> geometric) const;
 
   void reset() { orientation_.reset(); }
   const Eigen::Vector3d& desired_rpy() const { return desired_rpy_rad_; }  // phi_d(t) of the last evaluation

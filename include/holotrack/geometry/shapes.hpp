@@ -28,7 +28,7 @@ struct Nearest {
   double s = 0.0;                                       // the body's nearest axis point is p + s (q - p), s in [0, 1]
   Eigen::Vector3d on_body_m = Eigen::Vector3d::Zero();  // nearest point of the body's axis (segment p-q)
   Eigen::Vector3d on_obstacle_m = Eigen::Vector3d::Zero();  // nearest point of the obstacle's axis / surface
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();    // unit, from the obstacle towards the body
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();        // unit, from the obstacle towards the body
 };
 
 // Closest points of segments p1-q1 and p2-q2: parameters s, t in [0, 1] (p1 + s (q1 - p1), p2 + t (q2 - p2)).

@@ -40,9 +40,9 @@ struct Range {
   }
   std::string text() const;  // "> 0", ">= 0", "in [0, 1]", "in (0, 1)", "" (docs)
 };
-Range any_finite(std::string expected);       // (-inf, inf)
-Range positive(std::string expected);         // > 0
-Range non_negative(std::string expected);     // >= 0
+Range any_finite(std::string expected);    // (-inf, inf)
+Range positive(std::string expected);      // > 0
+Range non_negative(std::string expected);  // >= 0
 Range closed(double lo, double hi, std::string expected);
 Range open(double lo, double hi, std::string expected);
 
@@ -66,17 +66,17 @@ enum class FieldKind {
 // One setting of struct S.
 template <class S>
 struct Field {
-  std::string key;                  // the YAML key; with `units`, the base the suffixes are appended to
+  std::string key;  // the YAML key; with `units`, the base the suffixes are appended to
   FieldKind kind = FieldKind::Number;
-  std::vector<UnitSpelling> units;  // empty: `key` as written, in `unit`
-  std::string unit;                 // docs: "1/s", "rad", "s" (empty: none); with `units`, the SI one
-  Range range;                      // Number, Integer, and each of Gains
-  std::vector<std::string> words;   // Word
-  bool per_joint = false;           // Gains: one per joint (else one per task row); empty is the default
-  std::string meaning;              // one line, for the docs
-  std::string default_text;         // docs: overrides the default read from S{} (e.g. "from `bandwidth_hz`")
-  std::function<FieldValue(const S&)> get;             // null for Custom
-  std::function<void(S&, const FieldValue&)> set;      // null for Custom
+  std::vector<UnitSpelling> units;          // empty: `key` as written, in `unit`
+  std::string unit;                         // docs: "1/s", "rad", "s" (empty: none); with `units`, the SI one
+  Range range;                              // Number, Integer, and each of Gains
+  std::vector<std::string> words;           // Word
+  bool per_joint = false;                   // Gains: one per joint (else one per task row); empty is the default
+  std::string meaning;                      // one line, for the docs
+  std::string default_text;                 // docs: overrides the default read from S{} (e.g. "from `bandwidth_hz`")
+  std::function<FieldValue(const S&)> get;  // null for Custom
+  std::function<void(S&, const FieldValue&)> set;                                  // null for Custom
   std::function<std::optional<FieldProblem>(const S&, const FieldContext&)> rule;  // extra or Custom rule
 
   // The spellings the reader accepts, the SI one first.
@@ -98,7 +98,7 @@ std::string format_field_number(double x);
 // The first field of `s` that breaks its rule (in table order), with that field.
 template <class S>
 std::optional<std::pair<const Field<S>*, FieldProblem>> first_problem(const FieldTable<S>& table, const S& s,
-                                                                     const FieldContext& context) {
+                                                                      const FieldContext& context) {
   for (const auto& f : table) {
     if (f.get) {
       const FieldValue v = f.get(s);
@@ -109,9 +109,9 @@ std::optional<std::pair<const Field<S>*, FieldProblem>> first_problem(const Fiel
       if (const auto* g = std::get_if<std::vector<double>>(&v); g && f.kind == FieldKind::Gains) {
         const auto size = static_cast<std::size_t>(f.per_joint ? context.dof : context.task_rows);
         if (g->size() != size && !(f.per_joint && g->empty()))
-          return std::pair{&f, FieldProblem{"expected " + std::to_string(size) + " gains (one per " +
-                                            (f.per_joint ? "joint" : "task row") + "), got " +
-                                            std::to_string(g->size())}};
+          return std::pair{&f,
+                           FieldProblem{"expected " + std::to_string(size) + " gains (one per " +
+                                        (f.per_joint ? "joint" : "task row") + "), got " + std::to_string(g->size())}};
         for (std::size_t i = 0; i < g->size(); ++i)
           if (!f.range.contains((*g)[i]))
             return std::pair{&f, FieldProblem{"expected " + f.range.expected + ", got " + format_field_number((*g)[i]),

@@ -20,25 +20,25 @@ const char* to_string(PlantKind kind);
 // dynamics in MuJoCo with a velocity servo per joint (mujoco, sim::MujocoPlant).
 struct PlantSpec {
   PlantKind kind = PlantKind::Ideal;
-  double bandwidth_hz = 10.0;            // velocity loop, theta'' = 2 pi f (u - theta')
-  int substeps = 10;                      // integration steps per control period
-  double latency_s = 0.0;                 // command delay (a multiple of T is exact)
-  double encoder_resolution_rad = 0.0;    // quantisation of the measured angles (0 = none)
-  double angle_noise_rad = 0.0;           // std of white noise on measured angles
-  double position_disturbance_m = 0.0;    // amplitude of the tip accuracy disturbance (Baxter: 0.005)
+  double bandwidth_hz = 10.0;           // velocity loop, theta'' = 2 pi f (u - theta')
+  int substeps = 10;                    // integration steps per control period
+  double latency_s = 0.0;               // command delay (a multiple of T is exact)
+  double encoder_resolution_rad = 0.0;  // quantisation of the measured angles (0 = none)
+  double angle_noise_rad = 0.0;         // std of white noise on measured angles
+  double position_disturbance_m = 0.0;  // amplitude of the tip accuracy disturbance (Baxter: 0.005)
   unsigned seed = 1;
   // mujoco only.
-  std::string mjcf_path;                  // the MJCF, resolved; default: the scenario's URDF with extension .xml
-  double timestep_s = 0.001;              // largest MuJoCo step inside a period
-  Eigen::VectorXd kv;                     // servo gains per joint (N m s/rad); empty: from bandwidth_hz
-  bool gravity_compensation = true;       // the drive adds gravity (and Coriolis) torques
+  std::string mjcf_path;                         // the MJCF, resolved; default: the scenario's URDF with extension .xml
+  double timestep_s = 0.001;                     // largest MuJoCo step inside a period
+  Eigen::VectorXd kv;                            // servo gains per joint (N m s/rad); empty: from bandwidth_hz
+  bool gravity_compensation = true;              // the drive adds gravity (and Coriolis) torques
   static const FieldTable<PlantSpec>& fields();  // scenario_plant.cpp; `mjcf` is a Custom field (a path)
   // The table's rules (kv: none or one gain per joint); throws holotrack::Error naming "<key>.<field>".
   void validate(int dof, const std::string& source, const std::string& key = "plant") const;
 };
 
 struct Scenario {
-  std::string source;       // the file it came from
+  std::string source;  // the file it came from
   std::string name;
   std::string description;
   task::TrackingProblem problem;

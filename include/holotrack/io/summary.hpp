@@ -16,7 +16,7 @@ struct SummaryEntry {
   std::string controller;  // Controller::name()
   std::string log_file;    // relative to the summary's directory, e.g. "sqp/log.csv"
   analysis::Metrics metrics;
-  bool partial = false;    // the run was stopped before its last row (sim::Log::partial)
+  bool partial = false;  // the run was stopped before its last row (sim::Log::partial)
 };
 
 // `partial`: the command was interrupted (SIGINT/SIGTERM) and the summary holds what was done: methods not run

@@ -47,10 +47,10 @@ class ConstrainedJacobian {
   int m() const { return m_; }
   int task_rows() const { return k_; }
 
-  const kinematics::Matrix6X& tip_jacobian() const { return Je_; }        // 6 x n, base frame
-  const Eigen::MatrixXd& constraint_rows() const { return A_; }           // A, m x b
-  const Eigen::MatrixXd& null_basis() const { return Z_; }                // Z, b x (b-m)
-  const Eigen::MatrixXd& constrained_jacobian() const { return Jr_; }     // J_r, k x (n-m)
+  const kinematics::Matrix6X& tip_jacobian() const { return Je_; }     // 6 x n, base frame
+  const Eigen::MatrixXd& constraint_rows() const { return A_; }        // A, m x b
+  const Eigen::MatrixXd& null_basis() const { return Z_; }             // Z, b x (b-m)
+  const Eigen::MatrixXd& constrained_jacobian() const { return Jr_; }  // J_r, k x (n-m)
   double w_b() const { return w_b_; }
   double w_r() const { return w_r_; }
   const Eigen::VectorXd& grad_w_b() const { return grad_w_b_; }

@@ -26,7 +26,9 @@ class GramVolume {
   double compute(const Eigen::Ref<const Eigen::MatrixXd>& J, bool with_dual);
   const Eigen::MatrixXd& dual() const { return dual_; }
   // dw for a derivative dJ of J: w * <X, dJ>_F.
-  double derivative(double w, const Eigen::Ref<const Eigen::MatrixXd>& dJ) const { return w * dual_.cwiseProduct(dJ).sum(); }
+  double derivative(double w, const Eigen::Ref<const Eigen::MatrixXd>& dJ) const {
+    return w * dual_.cwiseProduct(dJ).sum();
+  }
 
   // The QR route only, with G = w X: returns w = |prod R_ii|, or 0 when some |R_ii| <= rank_tolerance (rank
   // deficient to working precision); when with_weights, tall_side_weights() holds G laid out along the tall
@@ -42,7 +44,7 @@ class GramVolume {
 
   bool wide_;
   int small_, big_;
-  Eigen::MatrixXd qr_;        // Householder QR of the tall side (big x small), reflectors below the diagonal
+  Eigen::MatrixXd qr_;  // Householder QR of the tall side (big x small), reflectors below the diagonal
   Eigen::VectorXd tau_;
   Eigen::MatrixXd adjugate_;  // adj(R), small x small, upper triangular
   Eigen::MatrixXd q1_adj_;    // sign(det R) Q1 adj(R)^T (big x small): G^T for wide J, G for tall

@@ -186,7 +186,8 @@ void extended_jacobian(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::
                        const Eigen::Ref<const Eigen::VectorXd>& upper, Eigen::Ref<Eigen::MatrixXd> J_em);
 // w_em = sqrt(det(J_em J_em^T)) (eq 2.66). 0 <= w_em <= w (every p_i <= 1), w_em = w at mid-range.
 double extended_manipulability(const Eigen::Ref<const Eigen::MatrixXd>& J, const Eigen::Ref<const Eigen::VectorXd>& q,
-                               const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& lower,
+                               const Eigen::Ref<const Eigen::VectorXd>& qd,
+                               const Eigen::Ref<const Eigen::VectorXd>& lower,
                                const Eigen::Ref<const Eigen::VectorXd>& upper);
 
 // ---------------------------------------------------------------------------------------------

@@ -14,7 +14,7 @@ struct Joint {
   std::string name;
   JointType type = JointType::Revolute;
   Eigen::Isometry3d parent_T_joint = Eigen::Isometry3d::Identity();  // F_{i-1} -> F_i at q_i = 0
-  Eigen::Vector3d axis_in_joint = Eigen::Vector3d::UnitZ();           // unit axis, in F_i
+  Eigen::Vector3d axis_in_joint = Eigen::Vector3d::UnitZ();          // unit axis, in F_i
 };
 
 // Position limits in rad (revolute) or m (prismatic); velocity limits symmetric, rad/s or m/s.

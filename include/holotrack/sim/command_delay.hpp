@@ -26,7 +26,7 @@ class CommandDelay {
   }
 
   struct Split {
-    int older = 0, newer = 0;  // columns of the commands acting in this period
+    int older = 0, newer = 0;     // columns of the commands acting in this period
     double older_fraction = 0.0;  // r: the share of the period the older command acts, at its start
   };
   Split split(double period_s) const noexcept {

@@ -61,7 +61,7 @@ struct Log {
   Eigen::MatrixXd distance_m;
   std::vector<std::string> distance_names;
   double min_distance_m = 0.0;
-  bool partial = false;                  // stopped before its last row (keep_rows); every kept row is complete
+  bool partial = false;  // stopped before its last row (keep_rows); every kept row is complete
 };
 
 // Keeps the first `rows` rows of every column (0 < rows <= log.rows()) and marks the log partial

@@ -7,7 +7,8 @@
 // a velocity loop whose rate per joint is (K_v,i + D_i) / M_ii. Without `kv`, K_v,i = max(0, 2 pi f M_ii - D_i)
 // at the start configuration, so each joint alone has the bandwidth f of the kinematic plant; the coupling
 // through M, its change with the configuration, gravity, damping and the torque limits are what differ.
-//  * MuJoCo steps at its own rate, h = T / ceil(T / timestep) (semi-implicit Euler: damping implicit), inside each period;
+//  * MuJoCo steps at its own rate, h = T / ceil(T / timestep) (semi-implicit Euler: damping implicit), inside each
+//  period;
 //  * u is held over the period (sample and hold); with latency L = k T + r T the command issued k + 1 periods
 //    earlier runs for the first round(r T / h) sub-steps, then the one issued k periods earlier (as the kinematic
 //    plant, to the sub-step);
@@ -69,7 +70,7 @@ class MujocoPlant final : public Plant {
   const Eigen::VectorXd& damping() const noexcept { return damping_; }          // D of the model (N m s/rad)
   const Eigen::VectorXd& effort() const noexcept { return effort_; }            // torque limits (N m)
   const Eigen::VectorXd& drive_torque() const noexcept { return torque_; }      // tau of the last sub-step (N m)
-  int substeps(double period_s) const noexcept;  // MuJoCo steps per control period
+  int substeps(double period_s) const noexcept;                                 // MuJoCo steps per control period
   const mjModel_* mujoco_model() const noexcept { return model_; }
   mjData_* mujoco_data() const noexcept { return data_; }
   // MuJoCo's joint index (qpos address) of the robot's joint i.

@@ -69,7 +69,8 @@ class ClosedLoop {
   manipulability::GramVolume tip_volume_;
   kinematics::Matrix6X tip_jacobian_;
   control::Command command_;
-  control::OrientationReference orientation_;  // full pose: phi_d(t), held from the measured start like the controllers'
+  control::OrientationReference
+      orientation_;  // full pose: phi_d(t), held from the measured start like the controllers'
   Eigen::Vector3d rpy_d_, rpy_rate_;
   control::DistanceConstraints distances_;  // obstacles: the distances logged at true theta
   LogRow row_;                              // the period in progress

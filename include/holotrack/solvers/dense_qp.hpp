@@ -95,12 +95,13 @@ class DenseQp {
   // leading zeros are tracked through the rotations), and adding a constraint rotates only where J'n is nonzero:
   // with a lower-triangular F (solvers::LowerInverseFactor) and staircase rows (row i reaching the first
   // variables only, as in a condensed multi-stage program) the rows cost a fraction of the dense case.
-  QpInfo solve_with_inverse_factor(const Eigen::Ref<const Eigen::MatrixXd>& inverse_factor,
-                                   const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
-                                   const Eigen::Ref<const Eigen::MatrixXd>& Ae, const Eigen::Ref<const Eigen::VectorXd>& be,
-                                   const Eigen::Ref<const Eigen::MatrixXd>& Ai, const Eigen::Ref<const Eigen::VectorXd>& cl,
-                                   const Eigen::Ref<const Eigen::VectorXd>& cu, const Eigen::Ref<const Eigen::VectorXd>& xl,
-                                   const Eigen::Ref<const Eigen::VectorXd>& xu, Eigen::Ref<Eigen::VectorXd> x) noexcept;
+  QpInfo solve_with_inverse_factor(
+      const Eigen::Ref<const Eigen::MatrixXd>& inverse_factor, const Eigen::Ref<const Eigen::MatrixXd>& H,
+      const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& Ae,
+      const Eigen::Ref<const Eigen::VectorXd>& be, const Eigen::Ref<const Eigen::MatrixXd>& Ai,
+      const Eigen::Ref<const Eigen::VectorXd>& cl, const Eigen::Ref<const Eigen::VectorXd>& cu,
+      const Eigen::Ref<const Eigen::VectorXd>& xl, const Eigen::Ref<const Eigen::VectorXd>& xu,
+      Eigen::Ref<Eigen::VectorXd> x) noexcept;
 
   DenseQpSettings& settings() noexcept { return settings_; }
   const DenseQpSettings& settings() const noexcept { return settings_; }
@@ -141,17 +142,17 @@ class DenseQp {
   int n_max_, m_eq_max_, m_in_max_;
   int n_ = 0, m_eq_ = 0, m_in_ = 0;  // sizes of the last solve
   bool has_bounds_ = false;
-  int q_ = 0;                         // number of active constraints
-  int guess_count_ = 0;               // warm-start guess taken from the previous active set
-  bool previous_valid_ = false;       // active_ holds a usable guess for the same sizes
+  int q_ = 0;                    // number of active constraints
+  int guess_count_ = 0;          // warm-start guess taken from the previous active set
+  bool previous_valid_ = false;  // active_ holds a usable guess for the same sizes
 
-  Eigen::MatrixXd L_, J_, R_;         // Cholesky factor, J = L^-T Q, upper-triangular R (q x q)
-  Eigen::VectorXd x_, u_, d_, z_, r_; // iterate, multipliers of the active set (+1 pending), steps
+  Eigen::MatrixXd L_, J_, R_;          // Cholesky factor, J = L^-T Q, upper-triangular R (q x q)
+  Eigen::VectorXd x_, u_, d_, z_, r_;  // iterate, multipliers of the active set (+1 pending), steps
   Eigen::VectorXd work_, eq_work_, row_ax_, row_scale_;
   Eigen::VectorXd lambda_eq_, lambda_in_, lambda_b_;
-  std::vector<int> active_, guess_;   // constraint ids (see decode) of the active set, in R's order
-  std::vector<int> top_;              // top_[c]: rows above it are exactly zero in J's column c
-  bool leading_zeros_ = false;        // the start factor had some (else compute_d takes the plain product)
+  std::vector<int> active_, guess_;  // constraint ids (see decode) of the active set, in R's order
+  std::vector<int> top_;             // top_[c]: rows above it are exactly zero in J's column c
+  bool leading_zeros_ = false;       // the start factor had some (else compute_d takes the plain product)
   std::vector<ActiveSide> row_side_, bound_side_;
 };
 

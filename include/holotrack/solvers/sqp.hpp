@@ -38,22 +38,22 @@ enum class SqpStatus {
 const char* to_string(SqpStatus status) noexcept;
 
 struct SqpSolverSettings {
-  double tolerance = 1e-10;       // on |c|_inf and max(0, -h); the step and dual tests scale with it (header)
+  double tolerance = 1e-10;  // on |c|_inf and max(0, -h); the step and dual tests scale with it (header)
   int max_iterations = 100;
-  double time_budget_us = 0.0;    // 0: none
+  double time_budget_us = 0.0;  // 0: none
   // rho of the elastic QP, 0.5 rho |J d + c|^2 (c in the problem's units: m and rad for the SQP's programs). Large
   // keeps the equalities nearly met when they cannot be met exactly; larger makes the elastic QP ill-conditioned.
   double elastic_weight = 1e6;
-  double initial_hessian = 1.0;   // mu of B_0 = mu I + the problem's constant Hessian
-  bool qp_warm_start = true;      // DenseQpSettings::warm_start of the QP subproblems (previous active set)
+  double initial_hessian = 1.0;  // mu of B_0 = mu I + the problem's constant Hessian
+  bool qp_warm_start = true;     // DenseQpSettings::warm_start of the QP subproblems (previous active set)
 };
 
 struct SqpResult {
   SqpStatus status = SqpStatus::Failed;
   int iterations = 0;
   int qp_iterations = 0;
-  int evaluations = 0;                // of the problem (each with derivatives)
-  int corrections = 0;                // second-order corrections tried
+  int evaluations = 0;  // of the problem (each with derivatives)
+  int corrections = 0;  // second-order corrections tried
   double objective = 0.0;
   double constraint_violation = 0.0;  // max(|c(x)|_inf, max_i -h_i(x), 0)
   double stationarity = 0.0;          // |B d|_inf = |grad f - J' lambda - A' mu|_inf at the last QP
@@ -134,7 +134,7 @@ class SqpSolver {
   bool relax_inequalities();
   bool second_order_correction();
   void lagrangian_change();  // y_ = grad L(x_trial_) - grad L(x_) with lambda_, mu_
-  void bfgs_update();                    // from s_, y_ and Bs_ = B s_ (Powell-damped)
+  void bfgs_update();        // from s_, y_ and Bs_ = B s_ (Powell-damped)
   SqpResult finish(SqpStatus status, double f, Eigen::Ref<Eigen::VectorXd> x);
   void keep_best(const Eigen::VectorXd& x, const Eigen::VectorXd& c, double f, const Eigen::VectorXd& h);
 

@@ -34,7 +34,8 @@ struct ObstacleSet {
   bool constrains() const { return enforce && !empty(); }  // the controllers must keep the distances
   // Pair k = body k / obstacles.size(), obstacle k % obstacles.size(); its log column "<body>_<obstacle>_distance_m".
   std::string pair_name(int k) const;
-  // Throws holotrack::Error (source, key "obstacles...") on a non-positive radius, a zero plane normal, d_i <= d_s, etc.
+  // Throws holotrack::Error (source, key "obstacles...") on a non-positive radius, a zero plane normal, d_i <= d_s,
+  // etc.
   void validate(const std::string& source) const;
 };
 

@@ -21,15 +21,17 @@ struct TrackingProblem {
   // Full pose only: the desired tip orientation as Z-Y-X RPY angles (rad) and their rates (rad/s), read through
   // the Trajectory interface (its three components are angles here). Null: hold the start orientation.
   std::shared_ptr<const Trajectory> orientation_rpy;
-  double period_s = 0.05;  // T
+  double period_s = 0.05;                     // T
   std::optional<RemoteCentre> remote_centre;  // a trocar the tool shaft must pass through (2 more constraint rows)
   // k_c (1/s) of the constraint feedback D V_c = v_d + k_c (drift), docs/methods.md; unset: the default
   // default_feedback_fraction / T; 0 switches it off.
   std::optional<double> constraint_feedback_per_s;
   static constexpr double default_feedback_fraction = 0.2;  // k_c T: the drift decays by 20 % per period
 
-  double constraint_gain_per_s() const { return constraint_feedback_per_s.value_or(default_feedback_fraction / period_s); }
-  ObstacleSet obstacles;   // distance constraints (QP, SQP); empty: none
+  double constraint_gain_per_s() const {
+    return constraint_feedback_per_s.value_or(default_feedback_fraction / period_s);
+  }
+  ObstacleSet obstacles;  // distance constraints (QP, SQP); empty: none
 
   int dof() const { return robot->dof(); }
   int task_rows() const { return position_only ? 3 : 6; }

@@ -11,7 +11,7 @@
 
 namespace holotrack::task {
 
-std::optional<std::string> period_problem(double period_s);         // every sampling period: T > 0 s
+std::optional<std::string> period_problem(double period_s);           // every sampling period: T > 0 s
 std::optional<std::string> feedback_gain_problem(double gain_per_s);  // the constraint feedback gain: k_c >= 0 1/s
 // Waypoint times increase strictly: the 0-based index of the first that does not, and the message.
 std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints);

@@ -14,8 +14,8 @@ namespace holotrack::task {
 
 struct RemoteCentre {
   std::string name = "rcm";
-  model::PointOnLink shaft_start;  // p_1, on the tool link
-  model::PointOnLink shaft_end;    // p_2, on the same link
+  model::PointOnLink shaft_start;                      // p_1, on the tool link
+  model::PointOnLink shaft_end;                        // p_2, on the same link
   Eigen::Vector3d trocar_m = Eigen::Vector3d::Zero();  // c, base frame
 
   static constexpr int rows = 2;

@@ -11,7 +11,8 @@ class Trajectory {
  public:
   virtual ~Trajectory() = default;
   // Desired tip position (m, base frame) and velocity (m/s) at time t. No allocation.
-  virtual void evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> position_m, Eigen::Ref<Eigen::Vector3d> velocity_mps) const = 0;
+  virtual void evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> position_m,
+                        Eigen::Ref<Eigen::Vector3d> velocity_mps) const = 0;
   Eigen::Vector3d position_m(double t_s) const;
 };
 
@@ -26,7 +27,8 @@ struct SinusoidTerm {
 class SinusoidTrajectory final : public Trajectory {
  public:
   SinusoidTrajectory(Eigen::Vector3d start_m, Eigen::Vector3d offset_m, std::array<std::vector<SinusoidTerm>, 3> terms);
-  void evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> position_m, Eigen::Ref<Eigen::Vector3d> velocity_mps) const override;
+  void evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> position_m,
+                Eigen::Ref<Eigen::Vector3d> velocity_mps) const override;
 
   // Eq 4.9: [15 sin(pi t/20), 45 sin(2 pi t/20), 30 sin(2 pi t/20)] mm about p(0).
   static SinusoidTrajectory thesis_4_9(const Eigen::Vector3d& start_m);

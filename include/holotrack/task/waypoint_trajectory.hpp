@@ -18,9 +18,11 @@ class WaypointTrajectory final : public Trajectory {
  public:
   // The path through origin_m + w.position_m at w.t_s. Throws holotrack::Error (key "waypoints[k]", 1-based)
   // unless there is at least one point, every value is finite and the times increase strictly.
-  explicit WaypointTrajectory(const std::vector<Waypoint>& waypoints, const Eigen::Vector3d& origin_m = Eigen::Vector3d::Zero());
+  explicit WaypointTrajectory(const std::vector<Waypoint>& waypoints,
+                              const Eigen::Vector3d& origin_m = Eigen::Vector3d::Zero());
 
-  void evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> position_m, Eigen::Ref<Eigen::Vector3d> velocity_mps) const override;
+  void evaluate(double t_s, Eigen::Ref<Eigen::Vector3d> position_m,
+                Eigen::Ref<Eigen::Vector3d> velocity_mps) const override;
 
   int size() const { return static_cast<int>(t_.size()); }
   double start_time_s() const { return t_.front(); }

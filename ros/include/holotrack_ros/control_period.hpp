@@ -22,7 +22,7 @@ class ControlPeriod {
   const Eigen::VectorXd& step(const Eigen::Ref<const Eigen::VectorXd>& theta_rad, double state_age_s,
                               double t_s) noexcept;
 
-  bool stopped() const { return stopped_; }                    // the last step was a watchdog stop
+  bool stopped() const { return stopped_; }  // the last step was a watchdog stop
   const control::StepInfo& info() const { return command_.info; }
   const Eigen::Vector3d& tip_error_m() const { return tip_error_m_; }  // p_d(t) - FK(theta); NaN on a stop
   double watchdog_s() const { return watchdog_s_; }
