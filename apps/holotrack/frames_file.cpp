@@ -34,15 +34,6 @@ std::vector<std::string_view> cells(std::string_view line) {
 
 }  // namespace
 
-void write_frames_json(const io::Scenario& scenario, const sim::Log& log, const std::string& path) {
-  int stride = 1;
-  SceneSampler sampler(scenario.problem);
-  // The tip as logged (p_e - d = FK(true theta), log.csv), not recomputed: the page shows what the log says.
-  for (const int k : sampled_rows(log.rows(), stride))
-    sampler.add(log.t_s[k], k, log.theta_rad.col(k), log.pe_m.col(k) - log.d_m.col(k));
-  io::write_file_atomically(path, sampler.document(log.label, stride).dump() + "\n");
-}
-
 void write_frames_json(const io::Scenario& scenario, const std::string& label, const std::string& log_csv,
                        const std::string& path) {
   const int n = scenario.problem.dof();
