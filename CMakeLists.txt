@@ -79,6 +79,13 @@ target_compile_definitions(holotrack_cli PRIVATE
   HOLOTRACK_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/report/holotrack_report.py")
 
 if(HOLOTRACK_BUILD_TESTS)
+  # The interpreter of the check scripts (format, benchmark commands): Debian's, else the one CMake finds.
+  if(EXISTS /usr/bin/python3)
+    set(HOLOTRACK_CHECK_PYTHON /usr/bin/python3)
+  else()
+    find_package(Python3 REQUIRED COMPONENTS Interpreter)
+    set(HOLOTRACK_CHECK_PYTHON ${Python3_EXECUTABLE})
+  endif()
   enable_testing()
   add_subdirectory(tests)
 endif()

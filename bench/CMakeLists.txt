@@ -37,3 +37,19 @@ if(IPOPT_FOUND AND TARGET holotrack_bench_support)
 else()
   message(STATUS "holotrack: no Ipopt (coinor-libipopt-dev), no ipopt_horizon_bench")
 endif()
+
+# Every benchmark command quoted in README.md, docs/ and the benchmarks' comments selects a benchmark of the binary
+# it names (bench/check/check_bench_commands.py).
+if(HOLOTRACK_BUILD_TESTS)
+  set(HOLOTRACK_BENCH_EXECUTABLES)
+  foreach(src ${HOLOTRACK_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    list(APPEND HOLOTRACK_BENCH_EXECUTABLES $<TARGET_FILE:${name}>)
+  endforeach()
+  if(TARGET ipopt_horizon_bench)
+    list(APPEND HOLOTRACK_BENCH_EXECUTABLES $<TARGET_FILE:ipopt_horizon_bench>)
+  endif()
+  add_test(NAME bench_commands
+    COMMAND ${HOLOTRACK_CHECK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check/check_bench_commands.py ${PROJECT_SOURCE_DIR}
+    ${HOLOTRACK_BENCH_EXECUTABLES} --optional ipopt_horizon_bench)
+endif()

@@ -31,23 +31,26 @@ void horizon_step(benchmark::State& state, int horizon, double tolerance, bool k
   time_loop_steps(state, *controller, states, 1 << 18);
 }
 
-BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e - 10, 1, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e - 10, 5, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e - 10, 10, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e - 10, 20, 1e-10)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e - 6, 1, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e - 6, 5, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e - 6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e - 6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_5_tol1e - 6, 5, 1e-6, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e - 6, 10, 1e-6, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e - 6, 20, 1e-6, true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e - 8, 10, 1e-8, true)->Unit(benchmark::kMicrosecond);
+// The names are benchmark names (tol1e-10), not expressions for clang-format to space out.
+// clang-format off
+BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-10, 1, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e-10, 5, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e-10, 10, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-10, 20, 1e-10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-6, 1, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_5_tol1e-6, 5, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_10_tol1e-6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_5_tol1e-6, 5, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6, 10, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6, 20, 1e-6, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-8, 10, 1e-8, true)->Unit(benchmark::kMicrosecond);
 // The starting Hessian mu I of the horizon before the merge (horizon_metric 1e-3), for docs/methods.md's choice.
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e - 6_metric1e-3, 10, 1e-6, true, 1e-3)
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6_metric1e-3, 10, 1e-6, true, 1e-3)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e - 6_metric1e-3, 20, 1e-6, true, 1e-3)
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6_metric1e-3, 20, 1e-6, true, 1e-3)
     ->Unit(benchmark::kMicrosecond);
+// clang-format on
 
 }  // namespace
 }  // namespace holotrack::bench

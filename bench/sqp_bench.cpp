@@ -107,35 +107,38 @@ void sqp_solve(benchmark::State& state, Peer peer, double tolerance) {
   state.counters["converged_fraction"] = double(converged) / double(steps);
 }
 
-BENCHMARK_CAPTURE(sqp_step, own_tol1e - 10, control::SqpBackend::Own, 1e-10)
+// The names are benchmark names (tol1e-10), not expressions for clang-format to space out.
+// clang-format off
+BENCHMARK_CAPTURE(sqp_step, own_tol1e-10, control::SqpBackend::Own, 1e-10)
     ->Iterations(8000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_step, nlopt_tol1e - 10, control::SqpBackend::NloptSlsqp, 1e-10)
+BENCHMARK_CAPTURE(sqp_step, nlopt_tol1e-10, control::SqpBackend::NloptSlsqp, 1e-10)
     ->Iterations(8000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_step, own_tol1e - 6, control::SqpBackend::Own, 1e-6)
+BENCHMARK_CAPTURE(sqp_step, own_tol1e-6, control::SqpBackend::Own, 1e-6)
     ->Iterations(8000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_step, nlopt_tol1e - 6, control::SqpBackend::NloptSlsqp, 1e-6)
+BENCHMARK_CAPTURE(sqp_step, nlopt_tol1e-6, control::SqpBackend::NloptSlsqp, 1e-6)
     ->Iterations(8000)
     ->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_CAPTURE(sqp_solve, own_tol1e - 10, Peer::Own, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e - 10, Peer::Nlopt, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, nlopt_ftol_tol1e - 10, Peer::NloptFtol, 1e-10)
+BENCHMARK_CAPTURE(sqp_solve, own_tol1e-10, Peer::Own, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e-10, Peer::Nlopt, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_ftol_tol1e-10, Peer::NloptFtol, 1e-10)
     ->Iterations(8000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e - 10, Peer::NloptFd, 1e-10)
+BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e-10, Peer::NloptFd, 1e-10)
     ->Iterations(1600)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e - 10, Peer::OwnFd, 1e-10)->Iterations(1600)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, own_tol1e - 6, Peer::Own, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e - 6, Peer::Nlopt, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, nlopt_ftol_tol1e - 6, Peer::NloptFtol, 1e-6)
+BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e-10, Peer::OwnFd, 1e-10)->Iterations(1600)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, own_tol1e-6, Peer::Own, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_tol1e-6, Peer::Nlopt, 1e-6)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_ftol_tol1e-6, Peer::NloptFtol, 1e-6)
     ->Iterations(8000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e - 6, Peer::NloptFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e - 6, Peer::OwnFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e-6, Peer::NloptFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e-6, Peer::OwnFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
+// clang-format on
 
 }  // namespace
 }  // namespace holotrack::bench

@@ -38,11 +38,5 @@ endforeach()
 
 # The house format (tests/format/check_format.py): clang-format as .clang-format says, no line over 120 characters.
 find_program(HOLOTRACK_CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
-if(EXISTS /usr/bin/python3)
-  set(HOLOTRACK_FORMAT_PYTHON /usr/bin/python3)
-else()
-  find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  set(HOLOTRACK_FORMAT_PYTHON ${Python3_EXECUTABLE})
-endif()
-add_test(NAME format_check COMMAND ${HOLOTRACK_FORMAT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py
+add_test(NAME format_check COMMAND ${HOLOTRACK_CHECK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py
   ${HOLOTRACK_CLANG_FORMAT} ${PROJECT_SOURCE_DIR})
