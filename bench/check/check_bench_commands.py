@@ -21,7 +21,8 @@ def quoted_commands(source):
     for path in files:
         text = path.read_text()
         if path.suffix == ".cpp":  # the comments only; "// " continuation lines joined as one text
-            text = "\n".join(re.sub(r"^\s*// ?", "", line) for line in text.splitlines() if line.lstrip().startswith("//"))
+            comments = [line for line in text.splitlines() if line.lstrip().startswith("//")]
+            text = "\n".join(re.sub(r"^\s*// ?", "", line) for line in comments)
         for match in COMMAND.finditer(text):
             name, pattern = match.group(1), match.group(3)
             if pattern[0] in "'\"":

@@ -68,6 +68,14 @@ methods:
     k1_per_s: 6.0
     alpha_b: 2
     alpha_r: 0.2
+  # Not the thesis' law: the QP a practitioner would send to a real arm. 4.4's second QP setting (Table 4.7) at the
+  # period of the KC and SQP blocks, with a velocity cost that keeps the command off the limits (docs/methods.md, QP).
+  - name: qp_recommended
+    type: qp
+    k1_per_s: 6.0
+    alpha_b: 2
+    alpha_r: 0.2
+    velocity_weight: 0.01        # + 0.01 |u|^2 in eq 3.27: max abs(u) 0.23 instead of 4 rad/s, every step solved
   # Not the thesis' law: the SQP a practitioner would send to a real arm (README, "Which SQP block"). The same
   # program as the blocks above (eq 3.83-3.85) planned over 5 periods, with a motion cost, a gentler trust box, the
   # latency compensated and the measured tip error decayed rather than cancelled in one period.

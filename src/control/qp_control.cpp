@@ -125,6 +125,11 @@ void QpControl::build(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s
   convexify();
 }
 
+// + w_v |u|^2 (QpSettings::velocity_weight): H += 2 w_v I, after the convexification.
+void QpControl::add_velocity_cost() noexcept {
+  if (settings_.velocity_weight > 0.0) H_.diagonal().array() += 2.0 * settings_.velocity_weight;
+}
+
 void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                      const Eigen::Ref<const Eigen::VectorXd>&, Command& command) noexcept {
   const auto start = std::chrono::steady_clock::now();
@@ -140,6 +145,7 @@ void QpControl::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
   bool ok = finite_input;
   if (ok) {
     build(theta, t_s);
+    add_velocity_cost();
     qp_.settings().warm_start = !cold_start_;
     elastic_qp_.settings().warm_start = !cold_start_;
     cold_start_ = false;

@@ -48,6 +48,8 @@ const FieldTable<QpSettings>& qp_fields() {
       io::number_field("fd_delta_rad", &S::fd_delta_rad, io::positive("delta > 0"), "rad", "delta of eqs 3.25-3.26"),
       io::number_field("regularization", &S::regularization, io::positive("a value > 0"), "",
                        "minimum eigenvalue of the convexified QP Hessian"),
+      io::number_field("velocity_weight", &S::velocity_weight, io::non_negative("a weight >= 0"), "",
+                       "w_v |u|^2 added to eq 3.27 (not in the thesis), per (rad/s)^2"),
   };
   return table;
 }

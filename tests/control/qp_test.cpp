@@ -357,6 +357,51 @@ TEST(QpControl, EqualitiesAreTheTrackingAndConstraintVelocitiesOfTheMotion) {
 
 // Brute force: every assignment of the 7 joints to {free, lower, upper} (3^7 = 2187), the equality-constrained
 // QP on the free ones solved directly; the feasible candidate of least objective is the optimum of the convex QP.
+// The minimiser of 1/2 u'Hu + g'u subject to E u = e and lo <= u <= hi by enumerating every bound state of every
+// joint (free, at lower, at upper: 3^n KKT systems), keeping the feasible point of least objective. Returns an empty
+// vector when no state is feasible.
+VectorXd brute_force_qp(const MatrixXd& H, const VectorXd& g, const MatrixXd& E, const VectorXd& e, const VectorXd& lo,
+                        const VectorXd& hi) {
+  const int n = static_cast<int>(H.rows()), m = static_cast<int>(E.rows());
+  int states = 1;
+  for (int i = 0; i < n; ++i) states *= 3;
+  double best = std::numeric_limits<double>::infinity();
+  VectorXd best_u;
+  for (int code = 0; code < states; ++code) {
+    std::vector<int> state(n);
+    for (int i = 0, c = code; i < n; ++i, c /= 3) state[i] = c % 3;  // 0 free, 1 lower, 2 upper
+    VectorXd u = VectorXd::Zero(n);
+    std::vector<int> free;
+    for (int i = 0; i < n; ++i) {
+      if (state[i] == 0)
+        free.push_back(i);
+      else
+        u[i] = state[i] == 1 ? lo[i] : hi[i];
+    }
+    const int f = static_cast<int>(free.size());
+    MatrixXd K = MatrixXd::Zero(f + m, f + m);
+    VectorXd r(f + m);
+    for (int a = 0; a < f; ++a) {
+      for (int b = 0; b < f; ++b) K(a, b) = H(free[a], free[b]);
+      for (int j = 0; j < m; ++j) K(a, f + j) = K(f + j, a) = E(j, free[a]);
+      r[a] = -g[free[a]] - H.row(free[a]).dot(u);
+    }
+    r.tail(m) = e - E * u;
+    Eigen::FullPivLU<MatrixXd> lu(K);
+    if (lu.rank() < f + m) continue;
+    const VectorXd x = lu.solve(r);
+    for (int a = 0; a < f; ++a) u[free[a]] = x[a];
+    if ((u - lo).minCoeff() < -1e-9 || (hi - u).minCoeff() < -1e-9 || (E * u - e).cwiseAbs().maxCoeff() > 1e-8)
+      continue;
+    const double obj = 0.5 * u.dot(H * u) + g.dot(u);
+    if (obj < best) {
+      best = obj;
+      best_u = u;
+    }
+  }
+  return best_u;
+}
+
 TEST(QpControl, MatchesBruteForceActiveSetEnumeration) {
   const auto p = test::thesis_4_5_problem(0.05, true);
   control::QpControl qp(p, qp_settings(1.0, 1.0, control::QpDerivatives::Exact));
@@ -369,46 +414,11 @@ TEST(QpControl, MatchesBruteForceActiveSetEnumeration) {
     if (k % 20 == 0 && cmd.info.status == control::StepStatus::Solved) {
       const MatrixXd& H = qp.hessian();
       const VectorXd& g = qp.gradient();
-      const MatrixXd& E = qp.equality_matrix();
-      const VectorXd& e = qp.equality_rhs();
-      const VectorXd &lo = qp.lower_bounds(), &hi = qp.upper_bounds();
-      const int n = 7, m = static_cast<int>(E.rows());
-      double best = std::numeric_limits<double>::infinity();
-      VectorXd best_u;
-      for (int code = 0; code < 2187; ++code) {
-        std::vector<int> state(n);
-        for (int i = 0, c = code; i < n; ++i, c /= 3) state[i] = c % 3;  // 0 free, 1 lower, 2 upper
-        VectorXd u = VectorXd::Zero(n);
-        std::vector<int> free;
-        for (int i = 0; i < n; ++i) {
-          if (state[i] == 0)
-            free.push_back(i);
-          else
-            u[i] = state[i] == 1 ? lo[i] : hi[i];
-        }
-        const int f = static_cast<int>(free.size());
-        MatrixXd K = MatrixXd::Zero(f + m, f + m);
-        VectorXd r(f + m);
-        for (int a = 0; a < f; ++a) {
-          for (int b = 0; b < f; ++b) K(a, b) = H(free[a], free[b]);
-          for (int j = 0; j < m; ++j) K(a, f + j) = K(f + j, a) = E(j, free[a]);
-          r[a] = -g[free[a]] - H.row(free[a]).dot(u);
-        }
-        r.tail(m) = e - E * u;
-        Eigen::FullPivLU<MatrixXd> lu(K);
-        if (lu.rank() < f + m) continue;
-        const VectorXd x = lu.solve(r);
-        for (int a = 0; a < f; ++a) u[free[a]] = x[a];
-        if ((u - lo).minCoeff() < -1e-9 || (hi - u).minCoeff() < -1e-9 || (E * u - e).cwiseAbs().maxCoeff() > 1e-8)
-          continue;
-        const double obj = 0.5 * u.dot(H * u) + g.dot(u);
-        if (obj < best) {
-          best = obj;
-          best_u = u;
-        }
-      }
-      ASSERT_TRUE(std::isfinite(best));
+      const VectorXd best_u =
+          brute_force_qp(H, g, qp.equality_matrix(), qp.equality_rhs(), qp.lower_bounds(), qp.upper_bounds());
+      ASSERT_GT(best_u.size(), 0);
       ++compared;
+      const double best = 0.5 * best_u.dot(H * best_u) + g.dot(best_u);
       const double ours = 0.5 * cmd.u.dot(H * cmd.u) + g.dot(cmd.u);
       // The minimiser of a strictly convex QP is unique; both are solved to ~1e-12 in objective.
       EXPECT_NEAR(ours, best, 1e-10 * std::max(1.0, std::abs(best))) << "step " << k;
@@ -419,6 +429,41 @@ TEST(QpControl, MatchesBruteForceActiveSetEnumeration) {
   }
   EXPECT_GE(compared, 4);
   std::cout << "[ max err  ] QP vs brute force (" << compared << " states): |u - u_bf| " << worst_u << "\n";
+}
+
+// velocity_weight w_v adds w_v |u|^2 to the objective: at the same state, the weighted controller's command is the
+// brute-force minimiser of the unweighted controller's QP plus w_v |u|^2, and it is shorter than the unweighted one.
+TEST(QpControl, VelocityWeightAddsTheSquaredNormOfTheCommand) {
+  const auto p = test::thesis_4_5_problem(0.05, true);
+  const control::QpSettings plain = qp_settings(2.0, 0.2, control::QpDerivatives::Exact);
+  control::QpSettings weighted = plain;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> jitter(0.0, 0.05);
+  int compared = 0;
+  for (const double w_v : {0.001, 0.01, 0.1}) {
+    weighted.velocity_weight = w_v;
+    for (int trial = 0; trial < 4; ++trial) {
+      VectorXd q = test::table_4_2_start();
+      for (int i = 0; i < 7; ++i) q[i] += jitter(rng);
+      control::QpControl qp0(p, plain), qpw(p, weighted);
+      control::Command c0(7), cw(7);
+      const double t_s = 0.5 * trial;
+      qp0.step(q, t_s, c0.u, c0);
+      qpw.step(q, t_s, cw.u, cw);
+      if (c0.info.status != control::StepStatus::Solved || cw.info.status != control::StepStatus::Solved) continue;
+      // The quadratic model of W is the same; only H gains 2 w_v I (eq 3.27 + w_v |u|^2).
+      const MatrixXd H = qp0.hessian() + 2.0 * w_v * MatrixXd::Identity(7, 7);
+      EXPECT_LT((qpw.hessian() - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
+      const VectorXd best = brute_force_qp(H, qp0.gradient(), qp0.equality_matrix(), qp0.equality_rhs(),
+                                           qp0.lower_bounds(), qp0.upper_bounds());
+      ASSERT_GT(best.size(), 0);
+      // Both solve the same strictly convex QP to ~1e-12; 1e-6 rad/s leaves room for its conditioning.
+      EXPECT_LT((cw.u - best).norm(), 1e-6) << "w_v " << w_v << " trial " << trial;
+      EXPECT_LE(cw.u.norm(), c0.u.norm() + 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 8);
 }
 
 struct NloptQp {

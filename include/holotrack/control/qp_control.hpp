@@ -17,6 +17,8 @@
 // Convexification: -T H_W is indefinite in general (W is maximised); its eigen-decomposition V diag(l) V' is
 // replaced by V diag(max(l, regularization)) V' (the nearest matrix, in the Frobenius norm, with eigenvalues
 // >= regularization). With alpha_b = alpha_r = 0, H = regularization I: the minimum-norm velocity QP.
+// Velocity cost (not in the thesis; QpSettings::velocity_weight w_v): + w_v |u|^2, i.e. H += 2 w_v I after the
+// convexification, so that the directions of negative curvature have a minimiser inside the box.
 // Solved by solvers::DenseQp (Goldfarb-Idnani, warm-started from the previous step's active set).
 // Infeasible equalities (e.g. the tracking velocity is out of reach inside the bounds): the elastic problem
 //   minimise 1/2 u' H u + g' u + rho/2 |E u - e|^2  subject to the bounds only  (rho = elastic_weight)
@@ -78,6 +80,7 @@ class QpControl final : public Controller {
  private:
   using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, max_dof, max_dof>;
 
+  void add_velocity_cost() noexcept;
   void build(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s);
   void convexify();
 

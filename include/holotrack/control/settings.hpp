@@ -39,6 +39,9 @@ struct QpSettings {
   QpDerivatives derivatives = QpDerivatives::FiniteDifference;
   double fd_delta_rad = 0.01;    // delta of eqs 3.25-3.26
   double regularization = 1e-6;  // minimum eigenvalue of the convexified QP Hessian
+  // Not in the thesis: w_v |u|^2 added to eq 3.27's objective (its rate form, docs/methods.md), per (rad/s)^2. It
+  // gives the directions of negative curvature a finite minimiser inside the box, so u stops riding the limits.
+  double velocity_weight = 0.0;
   void validate(const std::string& source, const std::string& key) const;
 };
 
