@@ -5,6 +5,7 @@
 
 #include "holotrack/control/kinematic_control.hpp"
 
+#include "field_marks.hpp"
 #include "scenario_sections.hpp"
 
 namespace holotrack::io {
@@ -33,27 +34,11 @@ std::pair<std::string, std::string> parse_override(const std::string& text) {
 
 namespace {
 
-// TrackingProblem::validate names problem fields without lines: put each where the scenario sets it. The period and
-// the feedback gain never get here: the task section applies their rules (task::period_problem,
-// feedback_gain_problem) at their nodes.
-void validate_problem(const Scenario& s, const YamlNode& root) {
-  try {
-    s.problem.validate(s.source);
-  } catch (const Error& e) {
-    if (e.where().line > 0) throw;
-    const std::string& key = e.where().key;
-    const YamlNode task = root.child("task");
-    if (key.rfind("constraints", 0) == 0 && task.find("constraints")) task.child("constraints").fail(e.message());
-    if (key.rfind("remote_centre", 0) == 0 && task.find("remote_centre")) task.child("remote_centre").fail(e.message());
-    if (key.rfind("limits", 0) == 0) {
-      const YamlNode model = root.child("model");
-      const auto limits = model.find("limits");
-      if (limits && limits->find("velocity_max_radps")) limits->child("velocity_max_radps").fail(e.message());
-      if (limits && limits->find("velocity_max_degps")) limits->child("velocity_max_degps").fail(e.message());
-      model.child("urdf").fail(e.message() + "; give model.limits.velocity_max_radps");
-    }
-    root.fail(e.message());
-  }
+// TrackingProblem's rules report the field path of the value they refuse: the error goes where that value was read
+// (the task section applies the constraints' and the shaft's rules as it reads them, and the period's and the
+// feedback gain's at their nodes). Obstacles are checked by their section.
+void validate_problem(const Scenario& s, const YamlNode& root, const detail::FieldMarks& marks) {
+  if (const auto problem = s.problem.first_problem()) marks.fail(*problem, root);
 }
 
 // What a method cannot take of the task (KC: constraints on one link only) is refused at the method's type, naming
@@ -93,19 +78,20 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
   s.name = root.find("name") ? root.child("name").as_string() : file.stem().string();
   if (const auto d = root.find("description")) s.description = d->is_null() ? "" : d->as_string();
 
-  detail::ModelSection model = detail::read_model(root.child("model"), folder);
+  detail::FieldMarks marks;
+  detail::ModelSection model = detail::read_model(root.child("model"), folder, marks);
   s.urdf_path = model.urdf_path;
   s.problem.robot = model.robot;
   s.problem.tip = model.tip;
   s.start_q = detail::read_start(root.child("start"), *model.robot);
-  detail::read_task(root.child("task"), folder, s);
+  detail::read_task(root.child("task"), folder, s, marks);
   if (const auto obstacles = root.find("obstacles"))
     s.problem.obstacles = detail::read_obstacles(*obstacles, *model.robot);
   if (const auto plant = root.find("plant")) s.plant = detail::read_plant(*plant, folder, s.urdf_path, s.problem.dof());
   if (const auto methods = root.find("methods"))
     s.methods = detail::read_methods(*methods, s.problem.task_rows(), *s.problem.robot);
 
-  validate_problem(s, root);
+  validate_problem(s, root, marks);
   check_method_support(s, root);
   return s;
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "holotrack/model/urdf.hpp"
+#include "field_marks.hpp"
 #include "scenario_sections.hpp"
 
 namespace holotrack::io::detail {
@@ -117,7 +118,7 @@ void at_node(const YamlNode& node, const std::function<void()>& check) {
   }
 }
 
-ModelSection read_model(const YamlNode& model, const std::string& folder) {
+ModelSection read_model(const YamlNode& model, const std::string& folder, FieldMarks& marks) {
   model.check_keys({"urdf", "base_link", "tip_link", "tool_offset_m", "tool_offset_mm", "limits"});
   std::filesystem::path path = model.child("urdf").as_string();
   if (path.is_relative()) path = std::filesystem::path(folder) / path;
@@ -125,7 +126,10 @@ ModelSection read_model(const YamlNode& model, const std::string& folder) {
   out.urdf_path = path.lexically_normal().string();
 
   model::Robot robot = load_robot(model, out.urdf_path);
+  marks.mark({{"limits"}, {"velocity_max"}}, model.child("urdf"), "; give model.limits.velocity_max_radps");
   if (const auto limits = model.find("limits")) {
+    if (const auto v = limits->find_unit({{"velocity_max_radps", 1.0}, {"velocity_max_degps", 1.0}}))
+      marks.mark({{"limits"}, {"velocity_max"}}, v->node);
     const model::JointLimits overridden = read_limits(*limits, robot);
     at_node(*limits, [&] { robot = robot.with_limits(overridden); });
   }

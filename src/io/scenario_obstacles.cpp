@@ -2,6 +2,8 @@
 // and the distance-constraint settings (docs/scenario.md, docs/obstacles.md).
 #include <map>
 
+#include "holotrack/task/obstacle_fields.hpp"
+#include "scenario_fields.hpp"
 #include "scenario_sections.hpp"
 
 namespace holotrack::io::detail {
@@ -64,17 +66,10 @@ model::PointOnLink read_body_point(const YamlNode& node, const model::Robot& rob
 task::ObstacleSet read_obstacles(const YamlNode& node, const model::Robot& robot) {
   task::ObstacleSet out;
   if (node.is_null()) return out;
-  node.check_keys({"min_distance_m", "min_distance_mm", "influence_distance_m", "influence_distance_mm",
-                   "damper_speed_mps", "enforce", "shapes", "bodies"});
-  if (const auto enforce = node.find("enforce")) out.enforce = enforce->as_bool();
-  if (node.find_unit(length_keys("min_distance"))) out.min_distance_m = length(node, "min_distance");
-  if (node.find_unit(length_keys("influence_distance"))) out.influence_distance_m = length(node, "influence_distance");
-  if (const auto xi = node.find("damper_speed_mps")) out.damper_speed_mps = xi->as_number();
-  if (!(out.min_distance_m >= 0.0)) node.child_unit(length_keys("min_distance")).node.fail("expected a distance >= 0");
-  if (!(out.influence_distance_m > out.min_distance_m))
-    node.fail("expected influence_distance (" + format_number(out.influence_distance_m) + " m) above min_distance (" +
-              format_number(out.min_distance_m) + " m)");
-  if (!(out.damper_speed_mps > 0.0)) node.child("damper_speed_mps").fail("expected a speed > 0 m/s");
+  node.check_keys(keys_of(task::obstacle_fields()));
+  read_fields(node, task::obstacle_fields(), {}, out);
+  validate_fields_at(node, task::obstacle_fields(), out, {});
+  if (const auto problem = task::influence_distance_problem(out)) node.fail(*problem);
 
   std::map<std::string, int> names;
   auto unique = [&](const YamlNode& item, const std::string& name) {

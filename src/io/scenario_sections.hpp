@@ -16,13 +16,16 @@ struct ModelSection {
   std::string urdf_path;
 };
 
-// model: urdf, base_link, tip_link, tool_offset_m|mm, limits. `folder` resolves a relative urdf path.
-ModelSection read_model(const YamlNode& model, const std::string& folder);
+class FieldMarks;
+
+// model: urdf, base_link, tip_link, tool_offset_m|mm, limits. `folder` resolves a relative urdf path. Marks
+// limits.velocity_max at the limit's node, or at the urdf that gave it.
+ModelSection read_model(const YamlNode& model, const std::string& folder, FieldMarks& marks);
 // start: q_rad|q_deg, checked against the joint limits.
 Eigen::VectorXd read_start(const YamlNode& start, const model::Robot& robot);
 // task: period_s, duration_s, position_only, trajectory, constraints -> out.problem (robot and tip already set),
-// out.duration_s, out.warnings.
-void read_task(const YamlNode& task, const std::string& folder, Scenario& out);
+// out.duration_s, out.warnings; each value's node marked by its field path (period_s, constraints[i].D[r], ...).
+void read_task(const YamlNode& task, const std::string& folder, Scenario& out, FieldMarks& marks);
 // plant: `folder` resolves a relative mjcf path; without one, a mujoco plant uses urdf_path with extension .xml.
 // kv has one gain or `dof`.
 PlantSpec read_plant(const YamlNode& plant, const std::string& folder, const std::string& urdf_path, int dof);

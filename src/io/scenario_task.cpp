@@ -8,6 +8,7 @@
 #include "holotrack/manipulability/constrained.hpp"
 #include "holotrack/task/problem_rules.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
+#include "field_marks.hpp"
 #include "scenario_sections.hpp"
 
 namespace holotrack::io::detail {
@@ -119,23 +120,12 @@ std::shared_ptr<const task::Trajectory> read_trajectory(const YamlNode& node, co
   node.fail("unknown trajectory type");
 }
 
-// The node where an error of task::validate belongs: its key is "constraints.<name>[.D[r] | .D | .vd]".
-YamlNode constraint_error_node(const YamlNode& item, const std::string& validate_key, const std::string& name) {
-  const std::string suffix = validate_key.substr(std::min(validate_key.size(), ("constraints." + name).size()));
-  if (suffix.rfind(".D[", 0) == 0) {
-    const int row = std::stoi(suffix.substr(3));
-    const auto rows = item.child("rows").items();
-    if (row >= 1 && row <= static_cast<int>(rows.size())) return rows[static_cast<std::size_t>(row - 1)];
-  }
-  if (suffix == ".D") return item.child("rows");
-  if (suffix == ".vd" && item.find("vd")) return item.child("vd");
-  // m >= b: the placement of the point is what leaves no freedom.
-  if (const auto link = item.find("link")) return *link;
-  if (const auto frame = item.find("frame")) return *frame;
-  return item;
-}
-
-task::HolonomicConstraint read_constraint(const YamlNode& item, const model::Robot& robot, bool position_only) {
+// One entry of task.constraints, the index-th: its nodes marked under constraints[index], its rules (thesis 2.5)
+// applied as soon as it is read.
+task::HolonomicConstraint read_constraint(const YamlNode& item, const model::Robot& robot, bool position_only,
+                                          int index, FieldMarks& marks) {
+  const task::FieldPath at{{"constraints", index}};
+  marks.mark(at, item);
   item.check_keys({"name", "link", "frame", "offset_m", "offset_mm", "rows", "vd"});
   task::HolonomicConstraint c;
   c.name = item.child("name").as_string();
@@ -153,29 +143,30 @@ task::HolonomicConstraint read_constraint(const YamlNode& item, const model::Rob
   } else {
     item.fail("missing key: expected link (a link name) or frame (a joint frame index)");
   }
+  marks.mark(under(at, {{"point"}}), link ? *link : *frame);
 
   const YamlNode rows = item.child("rows");
   const auto row_items = rows.items();
   if (row_items.empty()) rows.fail("expected at least one row of D, got none");
+  marks.mark(under(at, {{"D"}}), rows);
   c.D.resize(static_cast<Eigen::Index>(row_items.size()), 6);
-  for (std::size_t r = 0; r < row_items.size(); ++r)
+  for (std::size_t r = 0; r < row_items.size(); ++r) {
     c.D.row(static_cast<Eigen::Index>(r)) = row_items[r].as_vector(6).transpose();
+    marks.mark(under(at, {{"D", static_cast<int>(r)}}), row_items[r]);
+  }
 
   const int m = c.rows();
   c.vd = task::ConstraintVelocity::zero(m);  // scleronomic unless vd says otherwise (eq 2.36)
   if (const auto vd = item.find("vd")) {
+    marks.mark(under(at, {{"vd"}}), *vd);
     vd->check_keys({"offset", "amplitude", "omega_radps", "phase_rad", "phase_deg"});
     if (const auto v = vd->find("offset")) c.vd.offset = v->as_vector(m);
     if (const auto v = vd->find("amplitude")) c.vd.amplitude = v->as_vector(m);
     if (const auto v = vd->find("omega_radps")) c.vd.omega_radps = v->as_number();
     if (const auto v = vd->find_unit(angle_keys("phase"))) c.vd.phase_rad = v->node.as_number() * v->to_si;
   }
-  try {
-    task::validate(c, position_only, item.source());  // feasibility rules of thesis 2.5
-  } catch (const Error& e) {
-    const YamlNode at = constraint_error_node(item, e.where().key, c.name);
-    at.fail(e.message());
-  }
+  if (const auto problem = task::constraint_problem(c, position_only))  // thesis 2.5
+    marks.fail({under(at, problem->path), problem->message}, item);
   return c;
 }
 
@@ -197,8 +188,10 @@ void warn_singular_start(const YamlNode& item, const task::TrackingProblem& prob
 // task.remote_centre: the tool shaft [shaft_start, shaft_end] on one link and the trocar it must pass through,
 // given in the base frame or as the distance along the shaft from shaft_start at the start configuration.
 task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& robot,
-                                      const kinematics::Workspace& start, std::vector<std::string>& warnings) {
+                                      const kinematics::Workspace& start, std::vector<std::string>& warnings,
+                                      FieldMarks& marks) {
   node.expect_map();
+  marks.mark({{"remote_centre"}}, node);
   node.check_keys({"name", "link", "frame", "shaft_start_m", "shaft_start_mm", "shaft_end_m", "shaft_end_mm",
                    "trocar_m", "trocar_mm", "trocar_along_shaft_m", "trocar_along_shaft_mm"});
   task::RemoteCentre rcm;
@@ -207,6 +200,8 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
   const auto end_unit = node.child_unit(length_keys("shaft_end"));
   const Eigen::Vector3d p1 = start_unit.node.as_vector(3, start_unit.to_si),
                         p2 = end_unit.node.as_vector(3, end_unit.to_si);
+  marks.mark({{"remote_centre"}, {"shaft_start"}}, start_unit.node);
+  marks.mark({{"remote_centre"}, {"shaft_end"}}, end_unit.node);
   const auto link = node.find("link"), frame = node.find("frame");
   if (link && frame) frame->fail("expected either link or frame, got both");
   if (link) {
@@ -221,12 +216,9 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
   } else {
     node.fail("missing key: expected link (the tool's link name) or frame (a joint frame index)");
   }
+  if (const auto problem = task::shaft_problem(rcm))  // before the trocar, which may be given along the shaft
+    marks.fail({under({{"remote_centre"}}, problem->path), problem->message}, node);
   const double length = (p2 - p1).norm();
-  if (!(length >= 1e-3))
-    end_unit.node.fail("expected a shaft at least 1 mm long, got " + format_number(1e3 * length) + " mm");
-  if (rcm.frame() < task::RemoteCentre::rows + 1)
-    node.fail("expected the shaft on frame 3 or later (its 2 rows need m < b, thesis 2.5), got frame " +
-              std::to_string(rcm.frame()));
   const Eigen::Vector3d start_p1 = kinematics::point_position_m(start, rcm.shaft_start);
   const Eigen::Vector3d start_p2 = kinematics::point_position_m(start, rcm.shaft_end);
   const auto trocar = node.find_unit(length_keys("trocar"));
@@ -255,13 +247,14 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
 
 }  // namespace
 
-void read_task(const YamlNode& task_node, const std::string& folder, Scenario& out) {
+void read_task(const YamlNode& task_node, const std::string& folder, Scenario& out, FieldMarks& marks) {
   task_node.check_keys({"period_s", "duration_s", "position_only", "trajectory", "orientation", "constraints",
                         "constraint_feedback_per_s", "remote_centre"});
   task::TrackingProblem& problem = out.problem;
 
   const YamlNode period = task_node.child("period_s");
   problem.period_s = period.as_number();
+  marks.mark({{"period_s"}}, period);
   if (const auto bad = task::period_problem(problem.period_s)) period.fail(*bad);
   const YamlNode duration = task_node.child("duration_s");
   out.duration_s = duration.as_number();
@@ -273,6 +266,7 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   problem.constraint_feedback_per_s.reset();  // default: k_c = 0.2 / T of the method that runs
   if (const auto k = task_node.find("constraint_feedback_per_s")) {
     problem.constraint_feedback_per_s = k->as_number();
+    marks.mark({{"constraint_feedback_per_s"}}, *k);
     if (const auto bad = task::feedback_gain_problem(*problem.constraint_feedback_per_s)) k->fail(*bad);
   }
 
@@ -283,7 +277,7 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   problem.trajectory = read_trajectory(task_node.child("trajectory"), folder, start_m, out.warnings);
   problem.orientation_rpy = nullptr;
   if (const auto orientation = task_node.find("orientation"); orientation && !orientation->is_null()) {
-    if (problem.position_only) orientation->fail("expected position_only: false for a desired orientation (full pose)");
+    marks.mark({{"orientation"}}, *orientation);  // a position-only task refuses it (TrackingProblem's rules)
     const Eigen::Vector3d start_rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws, problem.tip));
     problem.orientation_rpy = read_orientation(*orientation, start_rpy, out.duration_s, problem.period_s);
   }
@@ -291,10 +285,12 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   problem.constraints.clear();
   if (const auto constraints = task_node.find("constraints")) {
     if (!constraints->is_null()) {
+      marks.mark({{"constraints"}}, *constraints);
       std::map<std::string, int> lines;
       for (const auto& item : constraints->named_items()) {
         item.expect_map();
-        problem.constraints.push_back(read_constraint(item, *problem.robot, problem.position_only));
+        const int index = static_cast<int>(problem.constraints.size());
+        problem.constraints.push_back(read_constraint(item, *problem.robot, problem.position_only, index, marks));
         const auto [first, inserted] = lines.emplace(problem.constraints.back().name, item.line());
         if (!inserted)
           item.child("name").fail("expected unique constraint names, got '" + first->first + "' again (first at line " +
@@ -305,7 +301,7 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   }
   problem.remote_centre.reset();
   if (const auto rcm = task_node.find("remote_centre"))
-    if (!rcm->is_null()) problem.remote_centre = read_remote_centre(*rcm, *problem.robot, ws, out.warnings);
+    if (!rcm->is_null()) problem.remote_centre = read_remote_centre(*rcm, *problem.robot, ws, out.warnings, marks);
 }
 
 }  // namespace holotrack::io::detail

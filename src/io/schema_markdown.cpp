@@ -8,6 +8,7 @@
 #include "holotrack/control/settings_fields.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/io/scenario.hpp"
+#include "holotrack/task/obstacle_fields.hpp"
 
 namespace holotrack::io {
 namespace {
@@ -73,9 +74,10 @@ std::string table_text(const FieldTable<S>& table) {
 
 }  // namespace
 
-std::vector<std::string> schema_table_names() { return {"plant", "kc", "qp", "sqp", "sqp_objective"}; }
+std::vector<std::string> schema_table_names() { return {"obstacles", "plant", "kc", "qp", "sqp", "sqp_objective"}; }
 
 std::string schema_table(const std::string& name) {
+  if (name == "obstacles") return table_text(task::obstacle_fields());
   if (name == "plant") return table_text(PlantSpec::fields());
   if (name == "kc") return table_text(control::kc_fields());
   if (name == "qp") return table_text(control::qp_fields());

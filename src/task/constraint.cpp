@@ -3,7 +3,7 @@
 #include <Eigen/QR>
 #include <cmath>
 
-#include "holotrack/error.hpp"
+#include "holotrack/task/problem_rules.hpp"
 
 namespace holotrack::task {
 
@@ -28,36 +28,36 @@ void ConstraintVelocity::integrate(double t0_s, double t1_s, Eigen::Ref<Eigen::V
   displacement = offset * dt + amplitude * s;
 }
 
-void validate(const HolonomicConstraint& c, bool position_only, const std::string& source) {
-  const std::string key = "constraints." + c.name;
+std::optional<RuleProblem> constraint_problem(const HolonomicConstraint& c, bool position_only) {
   const int m = c.rows();
   const int b = c.frame();
-  if (c.D.cols() != 6) throw Error({source, 0, key + ".D"}, "expected rows of 6 columns [v; omega]");
-  if (m < 1) throw Error({source, 0, key + ".D"}, "expected at least one row");
-  if (!c.D.allFinite()) throw Error({source, 0, key + ".D"}, "NaN or infinite value");
-  if (m >= 6) throw Error({source, 0, key + ".D"}, "expected m < 6 rows (thesis 2.5), got " + std::to_string(m));
+  auto at = [](FieldPath path, std::string message) { return RuleProblem{std::move(path), std::move(message)}; };
+  if (c.D.cols() != 6) return at({{"D"}}, "expected rows of 6 columns [v; omega]");
+  if (m < 1) return at({{"D"}}, "expected at least one row");
+  if (!c.D.allFinite()) return at({{"D"}}, "NaN or infinite value");
+  if (m >= 6) return at({{"D"}}, "expected m < 6 rows (thesis 2.5), got " + std::to_string(m));
   if (m >= b)
-    throw Error({source, 0, key}, "expected m < b (thesis 2.5): " + std::to_string(m) + " rows on frame " +
-                                      std::to_string(b) + " leave no freedom before the constraint");
+    return at({{"point"}}, "expected m < b (thesis 2.5): " + std::to_string(m) + " rows on frame " + std::to_string(b) +
+                               " leave no freedom before the constraint");
   for (int r = 0; r < m; ++r) {
     const auto row = c.D.row(r);
-    const std::string rkey = key + ".D[" + std::to_string(r + 1) + "]";
+    const FieldPath path{{"D", r}};
     if (std::abs(row.norm() - 1.0) > 1e-9)
-      throw Error({source, 0, rkey}, "expected a unit row, norm is " + std::to_string(row.norm()));
+      return at(path, "expected a unit row, norm is " + std::to_string(row.norm()));
     const bool displacement = row.tail<3>().isZero(0.0), rotation = row.head<3>().isZero(0.0);
     if (!displacement && !rotation)
-      throw Error({source, 0, rkey},
-                  "a row is either a displacement (first 3 columns) or a rotation (last 3), not both");
-    if (position_only && !displacement) throw Error({source, 0, rkey}, "rotation row in a position-only task");
+      return at(path, "a row is either a displacement (first 3 columns) or a rotation (last 3), not both");
+    if (position_only && !displacement) return at(path, "rotation row in a position-only task");
   }
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(c.D.transpose());
   qr.setThreshold(1e-9);
-  if (qr.rank() < m) throw Error({source, 0, key + ".D"}, "rows are linearly dependent");
+  if (qr.rank() < m) return at({{"D"}}, "rows are linearly dependent");
   if (c.vd.offset.size() != m || c.vd.amplitude.size() != m)
-    throw Error({source, 0, key + ".vd"}, "expected " + std::to_string(m) + " values (one per row of D)");
+    return at({{"vd"}}, "expected " + std::to_string(m) + " values (one per row of D)");
   if (!c.vd.offset.allFinite() || !c.vd.amplitude.allFinite() || !std::isfinite(c.vd.omega_radps) ||
       !std::isfinite(c.vd.phase_rad))
-    throw Error({source, 0, key + ".vd"}, "NaN or infinite value");
+    return at({{"vd"}}, "NaN or infinite value");
+  return std::nullopt;
 }
 
 }  // namespace holotrack::task

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "holotrack/error.hpp"
+#include "holotrack/task/obstacle_fields.hpp"
 
 namespace holotrack::task {
 
@@ -13,16 +14,8 @@ std::string ObstacleSet::pair_name(int k) const {
 }
 
 void ObstacleSet::validate(const std::string& source) const {
-  if (!(std::isfinite(min_distance_m) && min_distance_m >= 0.0))
-    throw Error({source, 0, "obstacles.min_distance_m"},
-                "expected a distance >= 0 m, got " + std::to_string(min_distance_m));
-  if (!(std::isfinite(influence_distance_m) && influence_distance_m > min_distance_m))
-    throw Error({source, 0, "obstacles.influence_distance_m"}, "expected an influence distance above min_distance_m (" +
-                                                                   std::to_string(min_distance_m) + " m), got " +
-                                                                   std::to_string(influence_distance_m));
-  if (!(std::isfinite(damper_speed_mps) && damper_speed_mps > 0.0))
-    throw Error({source, 0, "obstacles.damper_speed_mps"},
-                "expected a speed > 0 m/s, got " + std::to_string(damper_speed_mps));
+  io::validate_fields(obstacle_fields(), *this, {}, source, "obstacles");
+  if (const auto problem = influence_distance_problem(*this)) throw Error({source, 0, "obstacles"}, *problem);
   for (const auto& b : bodies)
     if (!(std::isfinite(b.radius_m) && b.radius_m >= 0.0))
       throw Error({source, 0, "obstacles.bodies." + b.name + ".radius_m"}, "expected a radius >= 0 m");

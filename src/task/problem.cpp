@@ -1,6 +1,7 @@
 #include "holotrack/task/problem.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "holotrack/error.hpp"
 #include "holotrack/io/field_table.hpp"
@@ -27,48 +28,84 @@ std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const 
   return std::nullopt;
 }
 
+std::string format_rule_number(double x) {
+  std::ostringstream text;
+  text.precision(6);
+  text << x;
+  return text.str();
+}
+
 int TrackingProblem::constraint_rows() const {
   int m = 0;
   for (const auto& c : constraints) m += c.rows();
   return m;
 }
 
-void TrackingProblem::validate(const std::string& source) const {
-  if (!robot) throw Error({source, 0, "model"}, "no robot");
-  if (!trajectory) throw Error({source, 0, "trajectory"}, "no trajectory");
-  if (const auto problem = period_problem(period_s)) throw Error({source, 0, "period_s"}, *problem);
+std::optional<RuleProblem> TrackingProblem::first_problem() const {
+  auto at = [](FieldPath path, std::string message) { return RuleProblem{std::move(path), std::move(message)}; };
+  if (!robot) return at({{"model"}}, "no robot");
+  if (!trajectory) return at({{"trajectory"}}, "no trajectory");
+  if (auto problem = period_problem(period_s)) return at({{"period_s"}}, std::move(*problem));
   if (orientation_rpy && position_only)
-    throw Error({source, 0, "orientation"}, "a desired orientation needs the full-pose task (position_only: false)");
-  for (const auto& c : constraints) task::validate(c, position_only, source);
+    return at({{"orientation"}}, "expected position_only: false for a desired orientation (full pose)");
+  for (std::size_t i = 0; i < constraints.size(); ++i)
+    if (auto problem = constraint_problem(constraints[i], position_only)) {
+      problem->path.insert(problem->path.begin(), FieldStep{"constraints", static_cast<int>(i)});
+      return problem;
+    }
   // Thesis 2.5's m < b over every constraint up to a link: the rows on frames 1..b all act on joints 1..b.
   for (const auto& c : constraints) {
     int rows_up_to = 0;
     for (const auto& other : constraints)
       if (other.frame() <= c.frame()) rows_up_to += other.rows();
     if (rows_up_to >= c.frame())
-      throw Error({source, 0, "constraints." + c.name},
-                  "expected fewer constraint rows on frames 1.." + std::to_string(c.frame()) +
-                      " than b = " + std::to_string(c.frame()) +
-                      " (thesis 2.5: m < b, all constraints up to this link), got " + std::to_string(rows_up_to));
+      return at({{"constraints"}}, "expected fewer constraint rows on frames 1.." + std::to_string(c.frame()) +
+                                       " than b = " + std::to_string(c.frame()) +
+                                       " (thesis 2.5: m < b, all constraints up to this link), got " +
+                                       std::to_string(rows_up_to));
   }
-  if (remote_centre) {
-    task::validate(*remote_centre, source);
-    if (remote_centre->frame() > dof())
-      throw Error({source, 0, "remote_centre"}, "the shaft's frame is not on the chain");
-  }
+  if (remote_centre)
+    if (auto problem = remote_centre_problem(*remote_centre, dof())) {
+      problem->path.insert(problem->path.begin(), FieldStep{"remote_centre"});
+      return problem;
+    }
   const int rows = constraint_rows() + remote_centre_rows();
   if (rows >= dof())
-    throw Error({source, 0, "constraints"}, "expected fewer constraint rows than joints (thesis 2.5: m < n), got " +
-                                                std::to_string(rows) + " for " + std::to_string(dof()) +
-                                                (remote_centre ? " (the remote centre counts 2)" : ""));
+    return at({{"constraints"}}, "expected fewer constraint rows than joints (thesis 2.5: m < n), got " +
+                                     std::to_string(rows) + " for " + std::to_string(dof()) +
+                                     (remote_centre ? " (the remote centre counts 2)" : ""));
   if (constraint_feedback_per_s)
-    if (const auto problem = feedback_gain_problem(*constraint_feedback_per_s))
-      throw Error({source, 0, "constraint_feedback_per_s"}, *problem);
-  obstacles.validate(source);
+    if (auto problem = feedback_gain_problem(*constraint_feedback_per_s))
+      return at({{"constraint_feedback_per_s"}}, std::move(*problem));
   for (int i = 0; i < dof(); ++i)
     if (!std::isfinite(robot->limits().velocity_max[i]))
-      throw Error({source, 0, "limits.velocity_max[" + std::to_string(i + 1) + "]"},
-                  "expected a finite velocity limit for joint '" + robot->joint(i).name + "' (the URDF gives none)");
+      return at({{"limits"}, {"velocity_max", i}},
+                "expected a finite velocity limit for joint '" + robot->joint(i).name + "' (the URDF gives none)");
+  return std::nullopt;
+}
+
+std::string TrackingProblem::key_of(const FieldPath& path) const {
+  std::string key;
+  for (const auto& step : path) {
+    if (!key.empty()) key += '.';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string
+    key += step.member;
+    if (step.index < 0) continue;
+    const auto i = static_cast<std::size_t>(step.index);
+    if (step.member == "constraints" && i < constraints.size()) {
+      key += '.';
+      key += constraints[i].name;  // named, as the scenario's keys are
+    } else {
+      key += '[';
+      key += std::to_string(step.index + 1);
+      key += ']';
+    }
+  }
+  return key;
+}
+
+void TrackingProblem::validate(const std::string& source) const {
+  if (const auto problem = first_problem()) throw Error({source, 0, key_of(problem->path)}, problem->message);
+  obstacles.validate(source);
 }
 
 }  // namespace holotrack::task

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "holotrack/error.hpp"
+#include "holotrack/task/problem_rules.hpp"
 
 namespace holotrack::task {
 
@@ -17,23 +17,29 @@ Eigen::Vector3d RemoteCentre::normal_in_frame(int i) const {
   return i == 0 ? n1 : Eigen::Vector3d(s.cross(n1));
 }
 
-void validate(const RemoteCentre& rcm, const std::string& source) {
-  const std::string key = "remote_centre";
+std::optional<RuleProblem> shaft_problem(const RemoteCentre& rcm) {
   if (rcm.shaft_start.frame != rcm.shaft_end.frame)
-    throw Error({source, 0, key + ".shaft_end"}, "expected both shaft points on one link (a rigid tool), got frames " +
-                                                     std::to_string(rcm.shaft_start.frame) + " and " +
-                                                     std::to_string(rcm.shaft_end.frame));
+    return RuleProblem{{{"shaft_end"}},
+                       "expected both shaft points on one link (a rigid tool), got frames " +
+                           std::to_string(rcm.shaft_start.frame) + " and " + std::to_string(rcm.shaft_end.frame)};
+  const double length_m = (rcm.shaft_end.offset_in_frame_m - rcm.shaft_start.offset_in_frame_m).norm();
+  if (!(length_m >= 1e-3))
+    return RuleProblem{{{"shaft_end"}},
+                       "expected a shaft at least 1 mm long, got " + format_rule_number(1e3 * length_m) + " mm"};
   if (rcm.frame() < RemoteCentre::rows + 1)
-    throw Error({source, 0, key},
-                "expected the shaft on frame 3 or later (its 2 rows need m < b, thesis 2.5), got frame " +
-                    std::to_string(rcm.frame()));
+    return RuleProblem{{},
+                       "expected the shaft on frame 3 or later (its 2 rows need m < b, thesis 2.5), got frame " +
+                           std::to_string(rcm.frame())};
+  return std::nullopt;
+}
+
+std::optional<RuleProblem> remote_centre_problem(const RemoteCentre& rcm, int dof) {
   if (!rcm.shaft_start.offset_in_frame_m.allFinite() || !rcm.shaft_end.offset_in_frame_m.allFinite() ||
       !rcm.trocar_m.allFinite())
-    throw Error({source, 0, key}, "NaN or infinite value");
-  const double length = (rcm.shaft_end.offset_in_frame_m - rcm.shaft_start.offset_in_frame_m).norm();
-  if (!(length >= 1e-3))
-    throw Error({source, 0, key + ".shaft_end"},
-                "expected a shaft at least 1 mm long, got " + std::to_string(1e3 * length) + " mm");
+    return RuleProblem{{}, "NaN or infinite value"};
+  if (auto problem = shaft_problem(rcm)) return problem;
+  if (rcm.frame() > dof) return RuleProblem{{}, "the shaft's frame is not on the chain"};
+  return std::nullopt;
 }
 
 }  // namespace holotrack::task

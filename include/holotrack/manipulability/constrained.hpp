@@ -25,7 +25,7 @@ class ConstrainedJacobian {
     Everything,      // + dA/dq_j for every j (constraint_rows_derivative)
   };
 
-  // Allocates every buffer; the constraint must be valid (task::validate).
+  // Allocates every buffer; the constraint must be valid (task::constraint_problem).
   ConstrainedJacobian(const model::Robot& robot, const model::PointOnLink& tip,
                       const task::HolonomicConstraint& constraint, bool position_only);
 

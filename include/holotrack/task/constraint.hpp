@@ -33,8 +33,6 @@ struct HolonomicConstraint {
   int frame() const { return point.frame; }  // b
 };
 
-// Feasibility rules of 2.5 (m < b, m < 6, unit independent rows, each row displacement or rotation);
-// when position_only, rotation rows are refused. Throws holotrack::Error naming the constraint.
-void validate(const HolonomicConstraint& constraint, bool position_only, const std::string& source);
+// Its feasibility rules (thesis 2.5): task::constraint_problem, holotrack/task/problem_rules.hpp.
 
 }  // namespace holotrack::task

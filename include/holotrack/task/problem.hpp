@@ -8,6 +8,7 @@
 #include "holotrack/task/constraint.hpp"
 #include "holotrack/task/remote_centre.hpp"
 #include "holotrack/task/obstacles.hpp"
+#include "holotrack/task/problem_rules.hpp"
 #include "holotrack/task/trajectory.hpp"
 
 namespace holotrack::task {
@@ -37,7 +38,13 @@ struct TrackingProblem {
   int task_rows() const { return position_only ? 3 : 6; }
   int constraint_rows() const;  // sum of m over constraints (holonomic ones; the RCM's rows are not included)
   int remote_centre_rows() const { return remote_centre ? RemoteCentre::rows : 0; }
-  // Throws holotrack::Error (file, key) when T <= 0, a constraint is infeasible (2.5), etc.
+  // The first rule the problem breaks (T <= 0, a constraint infeasible by 2.5, m >= n, a bent shaft, a joint
+  // without a finite velocity limit, ...), with the field path of the value: constraints[i]..., remote_centre...,
+  // limits.velocity_max[i], period_s, orientation, constraint_feedback_per_s. Obstacles are ObstacleSet's own.
+  std::optional<RuleProblem> first_problem() const;
+  // The path as an Error key: "constraints.<name>.D[2]", "limits.velocity_max[3]" (items 1-based).
+  std::string key_of(const FieldPath& path) const;
+  // Throws holotrack::Error (source, key_of(path), no line) for first_problem(), then the obstacles' own rules.
   void validate(const std::string& source) const;
 };
 

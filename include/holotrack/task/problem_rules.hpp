@@ -1,19 +1,48 @@
 #pragma once
-// Rules TrackingProblem::validate() applies to one value, for the scenario reader to apply at the value's node:
-// nullopt when the value is acceptable, else "expected ..., got ..." (src/task/problem.cpp).
+// The rules of a tracking problem, one function each, and where a rule failed as data: the field path from the
+// struct the rule is about down to the value. The scenario reader keeps the YAML node it read each path from and
+// fails there (src/io/field_marks.hpp); TrackingProblem::validate spells the path as an Error key.
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "holotrack/task/constraint.hpp"
+#include "holotrack/task/remote_centre.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
 
 namespace holotrack::task {
+
+// One member, or one item of a list member: constraints[1].D[0] is {{"constraints", 1}, {"D", 0}}.
+struct FieldStep {
+  std::string member;
+  int index = -1;  // 0-based item of a list member; -1: the member itself
+  bool operator==(const FieldStep&) const = default;
+};
+using FieldPath = std::vector<FieldStep>;
+
+// A rule's failure: where (relative to the struct checked) and "expected ..., got ...".
+struct RuleProblem {
+  FieldPath path;
+  std::string message;
+};
 
 std::optional<std::string> period_problem(double period_s);           // every sampling period: T > 0 s
 std::optional<std::string> feedback_gain_problem(double gain_per_s);  // the constraint feedback gain: k_c >= 0 1/s
 // Waypoint times increase strictly: the 0-based index of the first that does not, and the message.
 std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints);
+
+// Thesis 2.5 on one constraint (m < b, m < 6, unit independent rows, each a displacement or a rotation row; no
+// rotation row when position_only) and v_d's size. Paths: D, D[r], vd, point (m >= b: where the point sits).
+std::optional<RuleProblem> constraint_problem(const HolonomicConstraint& constraint, bool position_only);
+// The tool shaft: both points on one link (path shaft_end), at least 1 mm long (shaft_end), on frame 3 or later
+// (its 2 rows need m < b; path empty: the remote centre).
+std::optional<RuleProblem> shaft_problem(const RemoteCentre& rcm);
+// shaft_problem, finite points, and the shaft's frame on a chain of `dof` joints.
+std::optional<RuleProblem> remote_centre_problem(const RemoteCentre& rcm, int dof);
+
+// The text of a number as a problem message writes it: 6 significant digits ("0.5", "1e-10").
+std::string format_rule_number(double x);
 
 }  // namespace holotrack::task

@@ -25,8 +25,6 @@ struct RemoteCentre {
   Eigen::Vector3d normal_in_frame(int i) const;
 };
 
-// Both points on one frame >= 1, a shaft at least 1 mm long, a finite trocar. Throws holotrack::Error with key
-// "remote_centre[...]".
-void validate(const RemoteCentre& rcm, const std::string& source);
+// Its rules (one link, frame 3 or later, at least 1 mm, finite): task::remote_centre_problem, problem_rules.hpp.
 
 }  // namespace holotrack::task
