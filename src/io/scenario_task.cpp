@@ -6,9 +6,11 @@
 
 #include "holotrack/kinematics/forward.hpp"
 #include "holotrack/manipulability/constrained.hpp"
+#include "holotrack/task/constraint_fields.hpp"
 #include "holotrack/task/problem_rules.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
 #include "field_marks.hpp"
+#include "scenario_fields.hpp"
 #include "scenario_sections.hpp"
 
 namespace holotrack::io::detail {
@@ -159,11 +161,10 @@ task::HolonomicConstraint read_constraint(const YamlNode& item, const model::Rob
   c.vd = task::ConstraintVelocity::zero(m);  // scleronomic unless vd says otherwise (eq 2.36)
   if (const auto vd = item.find("vd")) {
     marks.mark(under(at, {{"vd"}}), *vd);
-    vd->check_keys({"offset", "amplitude", "omega_radps", "phase_rad", "phase_deg"});
+    vd->check_keys(keys_of(task::constraint_velocity_fields()));
     if (const auto v = vd->find("offset")) c.vd.offset = v->as_vector(m);
     if (const auto v = vd->find("amplitude")) c.vd.amplitude = v->as_vector(m);
-    if (const auto v = vd->find("omega_radps")) c.vd.omega_radps = v->as_number();
-    if (const auto v = vd->find_unit(angle_keys("phase"))) c.vd.phase_rad = v->node.as_number() * v->to_si;
+    read_fields(*vd, task::constraint_velocity_fields(), {}, c.vd);  // omega_radps, phase_rad | phase_deg
   }
   if (const auto problem = task::constraint_problem(c, position_only))  // thesis 2.5
     marks.fail({under(at, problem->path), problem->message}, item);

@@ -8,6 +8,7 @@
 #include "holotrack/control/settings_fields.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/io/scenario.hpp"
+#include "holotrack/task/constraint_fields.hpp"
 #include "holotrack/task/obstacle_fields.hpp"
 
 namespace holotrack::io {
@@ -74,9 +75,12 @@ std::string table_text(const FieldTable<S>& table) {
 
 }  // namespace
 
-std::vector<std::string> schema_table_names() { return {"obstacles", "plant", "kc", "qp", "sqp", "sqp_objective"}; }
+std::vector<std::string> schema_table_names() {
+  return {"constraint_vd", "obstacles", "plant", "kc", "qp", "sqp", "sqp_objective"};
+}
 
 std::string schema_table(const std::string& name) {
+  if (name == "constraint_vd") return table_text(task::constraint_velocity_fields());
   if (name == "obstacles") return table_text(task::obstacle_fields());
   if (name == "plant") return table_text(PlantSpec::fields());
   if (name == "kc") return table_text(control::kc_fields());

@@ -18,7 +18,8 @@ namespace holotrack::task {
 struct FieldStep {
   std::string member;
   int index = -1;  // 0-based item of a list member; -1: the member itself
-  bool operator==(const FieldStep&) const = default;
+  // Spelled out: the header is also built as C++17 (the ROS node).
+  friend bool operator==(const FieldStep& a, const FieldStep& b) { return a.member == b.member && a.index == b.index; }
 };
 using FieldPath = std::vector<FieldStep>;
 
