@@ -20,7 +20,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 }
 
 // The words a parameter's draws are keyed by (third word of the key).
-enum Stream : std::uint64_t { kLatency = 1, kBandwidth, kEncoder, kNoise, kOffset, kPlantSeed, kStart };
+enum Stream : std::uint64_t { kLatency = 1, kBandwidth, kEncoder, kNoise, kOffset, kPlantSeed, kStart, kLink, kZero };
 
 // The draws of one run: key (random_seed, point or 0, seed), counter (stream, i).
 struct RunDraws {
@@ -92,6 +92,8 @@ PreparedRun prepare_run(const Study& study, std::size_t run) {
   plant.encoder_resolution_rad = draws.draw(d.encoder_resolution_rad, plant.encoder_resolution_rad, kEncoder);
   plant.angle_noise_rad = draws.draw(d.angle_noise_rad, plant.angle_noise_rad, kNoise);
   plant.position_disturbance_m = draws.draw(d.position_disturbance_m, plant.position_disturbance_m, kOffset);
+  plant.link_error_m = draws.draw(d.link_error_m, plant.link_error_m, kLink);  // the arm itself: from plant.seed
+  plant.joint_offset_rad = draws.draw(d.joint_offset_rad, plant.joint_offset_rad, kZero);
   plant.seed = static_cast<unsigned>(draws.uniform(kPlantSeed, 0) * 4294967296.0) + 1u;
   if (d.start_radius_rad > 0.0) {  // uniform in the ball: direction from n normals, radius r u^(1/n)
     const Eigen::Index n = p.scenario.start_q.size();
@@ -114,6 +116,8 @@ PreparedRun prepare_run(const Study& study, std::size_t run) {
   r.encoder_resolution_rad = plant.encoder_resolution_rad;
   r.angle_noise_rad = plant.angle_noise_rad;
   r.position_disturbance_m = plant.position_disturbance_m;
+  r.link_error_m = plant.link_error_m;
+  r.joint_offset_rad = plant.joint_offset_rad;
   return p;
 }
 
@@ -130,8 +134,9 @@ StudyRun run_study_run(const Study& study, std::size_t run) {
 
 std::string study_runs_header() {
   return "run,point,variant,alpha,seed,plant_seed,latency_s,bandwidth_hz,encoder_resolution_rad,angle_noise_rad,"
-         "position_disturbance_m,start_offset_rad,W_b,W_r,max_error_mm,max_error_without_offset_mm,max_vc_error,"
-         "max_velocity_ratio,rms_command_change_radps,infeasible_steps,strict,thesis";
+         "position_disturbance_m,link_error_m,joint_offset_rad,start_offset_rad,W_b,W_r,max_error_mm,"
+         "max_error_without_offset_mm,max_vc_error,max_velocity_ratio,rms_command_change_radps,max_drift,"
+         "infeasible_steps,strict,thesis";
 }
 
 std::string study_run_row(const StudyRun& r, const std::string& variant, double alpha) {
@@ -141,8 +146,9 @@ std::string study_run_row(const StudyRun& r, const std::string& variant, double 
   row += variant + "," + study_number(alpha) + "," + std::to_string(r.seed) + "," + std::to_string(r.plant_seed);
   for (const double v :
        {r.latency_s, r.bandwidth_hz, r.encoder_resolution_rad, r.angle_noise_rad, r.position_disturbance_m,
-        r.start_offset_rad, m.W_b, m.W_r, 1e3 * m.max_abs_error_m, 1e3 * m.max_abs_error_without_offset_m,
-        std::max(m.vc.max_abs, m.vc_end.max_abs), m.max_velocity_ratio, m.rms_command_change_radps})
+        r.link_error_m, r.joint_offset_rad, r.start_offset_rad, m.W_b, m.W_r, 1e3 * m.max_abs_error_m,
+        1e3 * m.max_abs_error_without_offset_m, std::max(m.vc.max_abs, m.vc_end.max_abs), m.max_velocity_ratio,
+        m.rms_command_change_radps, m.max_abs_drift})
     row.append(",").append(study_number(v));
   row.append(",").append(std::to_string(infeasible));
   row.append(",").append(r.strict == Rejection::None ? "ok" : to_string(r.strict));

@@ -31,8 +31,17 @@ const FieldTable<PlantSpec>& PlantSpec::fields() {
         number_field("position_disturbance", &S::position_disturbance_m, non_negative("a disturbance amplitude >= 0"),
                      "m", "amplitude of a slow offset of the real tip from the model's (Baxter: 5 mm, thesis 4.2)",
                      length_units()),
+        number_field("link_error", &S::link_error_m, non_negative("a standard deviation >= 0"), "m",
+                     "the arm's link-length errors: each joint origin's translation (URDF `<origin xyz>`, fixed joints "
+                     "before it folded in) is off by N(0, s^2) per axis, drawn from `seed`; the controllers keep the "
+                     "model (0 = the model is the arm)",
+                     length_units()),
+        number_field("joint_offset", &S::joint_offset_rad, non_negative("a standard deviation >= 0"), "rad",
+                     "the arm's zero-offset errors: each revolute joint is at q + N(0, s^2) when its encoder reads q, "
+                     "drawn from `seed`",
+                     angle_units()),
         integer_field("seed", &S::seed, 0, UINT_MAX, "an integer in [0, 4294967295]",
-                      "seed of the noise and the disturbance"),
+                      "seed of the noise, the disturbance and the arm's errors"),
         custom_field<S>("mjcf", "path", "the model's `urdf` with extension `.xml`",
                         "`mujoco`: the MuJoCo model, relative to the scenario's folder; it must have exactly the "
                         "robot's joints (matched by name) and a `<velocity>` actuator on each (models/baxter/*.xml)"),
@@ -44,7 +53,7 @@ const FieldTable<PlantSpec>& PlantSpec::fields() {
                       "`mujoco`: the drive adds MuJoCo's bias torques (gravity, Coriolis), as Baxter's controller "
                       "compensates gravity"),
     };
-    t[10].default_text = "from `bandwidth_hz`";
+    t[12].default_text = "from `bandwidth_hz`";
     return t;
   }();
   return table;

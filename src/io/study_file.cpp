@@ -63,7 +63,7 @@ analysis::Distribution read_distribution(const YamlNode& node) {
 void read_plant(const YamlNode& node, analysis::PlantDistributions& plant) {
   node.expect_map();
   node.check_keys({"latency_s", "bandwidth_hz", "encoder_resolution_rad", "angle_noise_rad", "position_disturbance_m",
-                   "start_radius_rad"});
+                   "link_error_m", "joint_offset_rad", "start_radius_rad"});
   if (const auto n = node.find("latency_s")) plant.latency_s = read_distribution(*n);
   if (const auto n = node.find("bandwidth_hz")) {
     plant.bandwidth_hz = read_distribution(*n);
@@ -77,6 +77,8 @@ void read_plant(const YamlNode& node, analysis::PlantDistributions& plant) {
   if (const auto n = node.find("encoder_resolution_rad")) plant.encoder_resolution_rad = read_distribution(*n);
   if (const auto n = node.find("angle_noise_rad")) plant.angle_noise_rad = read_distribution(*n);
   if (const auto n = node.find("position_disturbance_m")) plant.position_disturbance_m = read_distribution(*n);
+  if (const auto n = node.find("link_error_m")) plant.link_error_m = read_distribution(*n);  // any plant type
+  if (const auto n = node.find("joint_offset_rad")) plant.joint_offset_rad = read_distribution(*n);
   if (const auto n = node.find("start_radius_rad")) {
     plant.start_radius_rad = n->as_number();
     if (plant.start_radius_rad < 0.0) n->fail("expected a radius >= 0 rad");

@@ -19,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Columns of runs.csv (analysis::study_runs_header).
-constexpr std::size_t kPointColumn = 1, kFirstMetricColumn = 12, kStrictColumn = 20, kThesisColumn = 21, kColumns = 22;
+constexpr std::size_t kPointColumn = 1, kFirstMetricColumn = 14, kStrictColumn = 23, kThesisColumn = 24, kColumns = 25;
 
 nlohmann::json distribution_json(const std::optional<analysis::Distribution>& d) {
   if (!d) return nullptr;
@@ -67,6 +67,8 @@ std::string study_json_header(const analysis::Study& study) {
                 {"encoder_resolution_rad", distribution_json(p.encoder_resolution_rad)},
                 {"angle_noise_rad", distribution_json(p.angle_noise_rad)},
                 {"position_disturbance_m", distribution_json(p.position_disturbance_m)},
+                {"link_error_m", distribution_json(p.link_error_m)},
+                {"joint_offset_rad", distribution_json(p.joint_offset_rad)},
                 {"start_radius_rad", p.start_radius_rad}};
   const double strict_vc = study.strict.max_abs_vc_error;
   j["feasible"] = {{"error_mm", 1e3 * study.strict.max_abs_error_m},

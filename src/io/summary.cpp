@@ -48,6 +48,11 @@ json plant_json(const PlantSpec& plant) {
     out["position_disturbance_m"] = plant.position_disturbance_m;
     out["seed"] = plant.seed;
   }
+  if (plant.link_error_m > 0.0 || plant.joint_offset_rad > 0.0) {  // the arm's own kinematics (absent: the model's)
+    out["link_error_m"] = plant.link_error_m;
+    out["joint_offset_rad"] = plant.joint_offset_rad;
+    out["seed"] = plant.seed;
+  }
   if (plant.kind == PlantKind::Mujoco) {
     out["mjcf"] = plant.mjcf_path;
     out["timestep_s"] = plant.timestep_s;

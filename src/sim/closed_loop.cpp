@@ -9,6 +9,20 @@
 #include "holotrack/sim/run.hpp"
 
 namespace holotrack::sim {
+namespace {
+
+// The problem on the plant's own arm (the same tip, constraints, obstacles, trajectory), when it has one.
+std::optional<task::TrackingProblem> arm_problem_of(const task::TrackingProblem& problem, const Plant& plant) {
+  if (!plant.arm()) return std::nullopt;
+  if (plant.arm()->dof() != problem.dof())
+    throw Error({"", 0, "plant"}, "expected the plant's arm to have " + std::to_string(problem.dof()) +
+                                      " joints, got " + std::to_string(plant.arm()->dof()));
+  task::TrackingProblem arm = problem;
+  arm.robot = plant.arm();
+  return arm;
+}
+
+}  // namespace
 
 ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller& controller, Plant& plant)
     : problem_(&problem),
@@ -17,15 +31,17 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
       period_s_(problem.period_s),
       n_(problem.dof()),
       m_(problem.constraint_rows()),
+      arm_problem_(arm_problem_of(problem, plant)),
+      arm_(arm_problem_ ? &*arm_problem_ : &problem),
       kin_(*problem.robot),
-      drift_(problem),
+      drift_(*arm_),
       tip_volume_(problem.task_rows(), problem.dof()),
       tip_jacobian_(kinematics::Matrix6X::Zero(6, problem.dof())),
       command_(problem.dof()),
       orientation_(problem),
       rpy_d_(Eigen::Vector3d::Zero()),
       rpy_rate_(Eigen::Vector3d::Zero()),
-      distances_(problem),
+      distances_(*arm_),
       row_(log_header(problem, 0.0)),
       u_prev_(Eigen::VectorXd::Zero(n_)),
       theta_next_(Eigen::VectorXd::Zero(n_)),
@@ -42,7 +58,12 @@ ClosedLoop::ClosedLoop(const task::TrackingProblem& problem, control::Controller
   constrained_.reserve(problem.constraints.size());
   for (const auto& c : problem.constraints)
     constrained_.emplace_back(*problem.robot, problem.tip, c, problem.position_only);
-  if (problem.remote_centre) rcm_rows_.emplace(*problem.robot, *problem.remote_centre);
+  if (arm_problem_) {
+    arm_constrained_.reserve(arm_->constraints.size());
+    for (const auto& c : arm_->constraints)
+      arm_constrained_.emplace_back(*arm_->robot, arm_->tip, c, arm_->position_only);
+  }
+  if (problem.remote_centre) rcm_rows_.emplace(*arm_->robot, *arm_->remote_centre);
 }
 
 LogHeader log_header(const task::TrackingProblem& problem, double duration_s) {
@@ -84,28 +105,31 @@ Log ClosedLoop::start(const Eigen::Ref<const Eigen::VectorXd>& theta0_rad, doubl
   return make_log(reset(theta0_rad, duration_s));
 }
 
-void ClosedLoop::compute_constraint_velocity(const kinematics::Workspace& kin, const Eigen::VectorXd& joint_velocity,
+void ClosedLoop::compute_constraint_velocity(ConstrainedRows& rows, const kinematics::Workspace& kin,
+                                             const Eigen::VectorXd& joint_velocity,
                                              Eigen::Ref<Eigen::VectorXd> out) noexcept {
   // D V_c = A theta'_1..b per constraint (eq 2.43), stacked.
   int row = 0;
-  for (auto& c : constrained_) {
+  for (auto& c : rows) {
     c.compute(kin, false);
     out.segment(row, c.m()).noalias() = c.constraint_rows() * joint_velocity.head(c.b());
     row += c.m();
   }
 }
 
+// The arm's indexes at kin.
 void ClosedLoop::compute_indexes(const kinematics::Workspace& kin, double& w_b, double& w_r) noexcept {
-  if (constrained_.empty()) {
+  ConstrainedRows& rows = arm_constrained();
+  if (rows.empty()) {
     // No constraint: J_r = S J_e (eq 2.69 with m = 0), and w_b is reported as the same index.
-    kinematics::point_jacobian(*problem_->robot, kin, problem_->tip, tip_jacobian_);
-    w_r = tip_volume_.compute(tip_jacobian_.topRows(problem_->task_rows()), false);
+    kinematics::point_jacobian(*arm_->robot, kin, arm_->tip, tip_jacobian_);
+    w_r = tip_volume_.compute(tip_jacobian_.topRows(arm_->task_rows()), false);
     w_b = w_r;
     return;
   }
-  constrained_.front().compute(kin, false);
-  w_b = constrained_.front().w_b();  // eq 2.68
-  w_r = constrained_.front().w_r();  // eq 2.69
+  rows.front().compute(kin, false);
+  w_b = rows.front().w_b();  // eq 2.68
+  w_r = rows.front().w_r();  // eq 2.69
 }
 
 // The plant's state at t_k: what the controller will see and what the arm is.
@@ -126,14 +150,15 @@ void ClosedLoop::command(double t_s) noexcept {
   if (!problem_
            ->position_only)  // phi_d(t); a held orientation is latched from the measured start, as the controllers do
     orientation_.desired(t_s, kinematics::rpy_from_rotation(kinematics::point_rotation(kin_, tip)), rpy_d_, rpy_rate_);
-  if (m_ > 0) compute_constraint_velocity(kin_, command_.u, row_.vc);
+  if (m_ > 0) compute_constraint_velocity(constrained_, kin_, command_.u, row_.vc);
 }
 
-// The arm at the true angles: tip, error, drift, RCM, orientation, distances, indexes.
+// The arm at the true angles: tip, error, drift, RCM, orientation, distances, indexes (of the plant's own arm
+// when it has one).
 void ClosedLoop::observe(double t_s) noexcept {
-  const model::PointOnLink& tip = problem_->tip;
-  if (!exact_measurement_) kinematics::compute_forward(*problem_->robot, row_.theta_rad, kin_);
-  // The arm: model tip at true theta plus its accuracy offset; e = p_d - p_e (eq 2.32).
+  const model::PointOnLink& tip = arm_->tip;
+  if (arm_problem_ || !exact_measurement_) kinematics::compute_forward(*arm_->robot, row_.theta_rad, kin_);
+  // The arm: its tip at true theta plus its accuracy offset; e = p_d - p_e (eq 2.32).
   problem_->trajectory->evaluate(t_s, pd_, pd_dot_);
   row_.pd_m = pd_;
   row_.pe_m = kinematics::point_position_m(kin_, tip) + tip_offset_m_;
@@ -158,7 +183,7 @@ void ClosedLoop::observe(double t_s) noexcept {
     distances_.compute(kin_, false);
     row_.distance_m = distances_.distances();
   }
-  if (exact_measurement_ && !constrained_.empty()) {  // computed at these angles for vc in command()
+  if (!arm_problem_ && exact_measurement_ && !constrained_.empty()) {  // computed at these angles in command()
     row_.w_b = constrained_.front().w_b();            // eq 2.68
     row_.w_r = constrained_.front().w_r();            // eq 2.69
   } else {
@@ -171,7 +196,7 @@ void ClosedLoop::predict(double t_s) noexcept {
   if (m_ == 0) return;
   theta_next_ = row_.theta_meas_rad + period_s_ * command_.u;
   kinematics::compute_forward(*problem_->robot, theta_next_, kin_);
-  compute_constraint_velocity(kin_, command_.u, row_.vc_end);
+  compute_constraint_velocity(constrained_, kin_, command_.u, row_.vc_end);
   int offset = 0;
   for (const auto& c : problem_->constraints) {
     c.vd.evaluate(t_s, vd_work_.head(c.rows()));
@@ -186,12 +211,12 @@ void ClosedLoop::advance() noexcept {
   plant_->apply(u, period_s_);
   const Eigen::VectorXd& theta_true = row_.theta_rad;
   if (m_ > 0) {
-    // What the arm did: its mean joint velocity over the period, at the mid configuration.
+    // What the arm did: its mean joint velocity over the period, at the mid configuration, on the arm.
     const Eigen::VectorXd& theta_after = plant_->true_theta();
     velocity_ = (theta_after - theta_true) / period_s_;
     theta_next_ = 0.5 * (theta_true + theta_after);
-    kinematics::compute_forward(*problem_->robot, theta_next_, kin_);
-    compute_constraint_velocity(kin_, velocity_, row_.vc_plant);
+    kinematics::compute_forward(*arm_->robot, theta_next_, kin_);
+    compute_constraint_velocity(arm_constrained(), kin_, velocity_, row_.vc_plant);
   }
   const model::JointLimits& limits = problem_->robot->limits();
   double margin = INFINITY;

@@ -1,3 +1,4 @@
+#include "holotrack/sim/arm_errors.hpp"
 #include "holotrack/sim/kinematic_plant.hpp"
 #include "holotrack/sim/mujoco_plant.hpp"
 #include "holotrack/sim/run.hpp"
@@ -36,9 +37,8 @@ class Labelled final : public LogSink {
   std::string label_;
 };
 
-}  // namespace
-
-std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
+// The plant's joints: ideal, the kinematic plant or MuJoCo.
+std::unique_ptr<Plant> make_drive(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
   switch (spec.kind) {
     case io::PlantKind::Ideal: return std::make_unique<IdealPlant>(robot.dof());
     case io::PlantKind::Kinematic: {
@@ -56,6 +56,16 @@ std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot&
     }
   }
   return std::make_unique<IdealPlant>(robot.dof());
+}
+
+}  // namespace
+
+// The drive, and the arm's kinematics when they have errors (drawn from the plant's seed).
+std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
+  std::unique_ptr<Plant> plant = make_drive(spec, robot, period_s);
+  const ArmErrors errors{spec.link_error_m, spec.joint_offset_rad, spec.seed};
+  if (errors.any()) plant->set_arm(std::make_shared<const model::Robot>(perturbed_arm(robot, errors)));
+  return plant;
 }
 
 int run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,

@@ -150,6 +150,18 @@ void expect_all_changed(const io::FieldTable<S>& table, const S& read) {
   }
 }
 
+TEST(FieldTables, ArmErrorsAreReadInTheirUnitsAndNegativesRefused) {
+  // The arm's kinematic errors (sim/arm_errors.hpp): mm and deg spellings read as SI (1e-15: one conversion's
+  // rounding), a negative standard deviation refused at its line and key.
+  const io::Scenario read = test::load_text(with_plant("  link_error_mm: 0.5\n  joint_offset_deg: 0.1\n"));
+  EXPECT_NEAR(read.plant.link_error_m, 5e-4, 1e-15);
+  EXPECT_NEAR(read.plant.joint_offset_rad, 0.1 * M_PI / 180.0, 1e-15);
+  test::expect_load_error(with_plant("  seed: 3\n  link_error_mm: -1\n"), "plant.link_error_mm", "link_error_mm",
+                          "a standard deviation >= 0");
+  test::expect_load_error(with_plant("  joint_offset_rad: -0.001\n"), "plant.joint_offset_rad", "joint_offset_rad",
+                          "a standard deviation >= 0");
+}
+
 TEST(FieldTables, EveryMemberTheReaderSetsHasItsKey) {
   const io::FieldContext context{3, 7};
   const std::string objective = "    objective:\n" + every_key(control::sqp_objective_fields(), "      ", context) +

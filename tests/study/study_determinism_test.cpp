@@ -11,6 +11,7 @@
 #include "holotrack/analysis/study.hpp"
 #include "holotrack/io/study_file.hpp"
 #include "holotrack/io/study_outputs.hpp"
+#include "holotrack/sim/run.hpp"
 #include "support/cli_process.hpp"
 
 namespace holotrack::analysis {
@@ -58,6 +59,45 @@ TEST(StudyDeterminism, SameRowsFromAnyChunkingOrderAndThread) {
   for (int i = 0; i <= 7; ++i) std::getline(lines, line);
   EXPECT_EQ(study_run_row(alone, "base", by_two.alpha_of(alone.point)), line);
   EXPECT_EQ(std::count(forward.begin(), forward.end(), '\n'), 9);
+}
+
+TEST(StudyDeterminism, TheArmsErrorsAreDrawnAndReachTheArm) {
+  // plant.link_error_m and joint_offset_rad draw the arm's kinematic errors per seed: in their ranges, the same arm
+  // at every grid point of a seed (common plants: the same plant seed and standard deviations), and a run's
+  // tracking error without the offset differs from the same run with the errors set to 0 (the arm is not the model).
+  test::TempDirectory dir;
+  const Study study = io::load_study(dir.write(
+      "arm.yaml", study_text(2) + "  link_error_m: {uniform: [0.0005, 0.002]}\n  joint_offset_rad: {choice: [0, 1e-3]}\n"));
+  for (std::size_t r = 0; r < study.runs(); ++r) {
+    const PreparedRun p = prepare_run(study, r);
+    EXPECT_GE(p.record.link_error_m, 0.0005);
+    EXPECT_LE(p.record.link_error_m, 0.002);
+    EXPECT_TRUE(p.record.joint_offset_rad == 0.0 || p.record.joint_offset_rad == 1e-3);
+    EXPECT_EQ(p.scenario.plant.link_error_m, p.record.link_error_m);
+    const PreparedRun first_point = prepare_run(study, r % 3);
+    EXPECT_EQ(p.scenario.plant.link_error_m, first_point.scenario.plant.link_error_m);
+    EXPECT_EQ(p.scenario.plant.joint_offset_rad, first_point.scenario.plant.joint_offset_rad);
+    EXPECT_EQ(p.scenario.plant.seed, first_point.scenario.plant.seed);
+  }
+  const StudyRun with_errors = run_study_run(study, 4);
+  PreparedRun without = prepare_run(study, 4);
+  without.scenario.plant.link_error_m = without.scenario.plant.joint_offset_rad = 0.0;
+  const Metrics perfect = compute_metrics(sim::run(without.scenario, without.method, sim::default_controller_factory()));
+  EXPECT_NE(with_errors.metrics.max_abs_error_without_offset_m, perfect.max_abs_error_without_offset_m);
+  EXPECT_NE(with_errors.metrics.max_abs_drift, perfect.max_abs_drift);
+  // The row carries the draws and the drift metric in the header's columns.
+  const std::string row = study_run_row(with_errors, "base", study.alpha_of(with_errors.point));
+  std::vector<std::string> names, cells;
+  std::stringstream header(study_runs_header()), line(row);
+  for (std::string c; std::getline(header, c, ',');) names.push_back(c);
+  for (std::string c; std::getline(line, c, ',');) cells.push_back(c);
+  ASSERT_EQ(names.size(), cells.size());
+  const auto cell = [&](const std::string& name) {
+    return std::stod(cells[static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin())]);
+  };
+  EXPECT_EQ(cell("link_error_m"), with_errors.link_error_m);
+  EXPECT_EQ(cell("joint_offset_rad"), with_errors.joint_offset_rad);
+  EXPECT_EQ(cell("max_drift"), with_errors.metrics.max_abs_drift);
 }
 
 TEST(StudyDeterminism, DrawsLieInTheirDistributionsAndArePairedAcrossPoints) {

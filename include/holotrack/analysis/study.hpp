@@ -1,6 +1,7 @@
 #pragma once
 // Robustness studies (docs/study.md): a grid of method settings (variants x alpha of eq 3.83) crossed with seeds,
-// each seed drawing the plant's parameters (latency, bandwidth, encoder, noise, accuracy offset) and a perturbed
+// each seed drawing the plant's parameters (latency, bandwidth, encoder, noise, accuracy offset, the arm's link and
+// zero-offset errors) and a perturbed
 // start configuration. Run r of the study is (grid point r / seeds, seed r % seeds); its draws come from a
 // counter-based generator (SplitMix64 of a key made of the study's random_seed, the seed, the grid point when
 // plants are not shared, and the parameter), so a run gives the same row wherever and in whatever order it runs.
@@ -37,6 +38,7 @@ struct StudyVariant {
 // The plant parameters a seed draws; unset: the scenario's value.
 struct PlantDistributions {
   std::optional<Distribution> latency_s, bandwidth_hz, encoder_resolution_rad, angle_noise_rad, position_disturbance_m;
+  std::optional<Distribution> link_error_m, joint_offset_rad;  // the arm's kinematic errors (sim/arm_errors.hpp)
   double start_radius_rad = 0.0;  // start configuration uniform in the ball |dq| <= radius (clipped to the limits)
 };
 
@@ -77,6 +79,7 @@ struct StudyRun {
   int seed = 0;
   unsigned plant_seed = 0;
   double latency_s = 0, bandwidth_hz = 0, encoder_resolution_rad = 0, angle_noise_rad = 0, position_disturbance_m = 0;
+  double link_error_m = 0, joint_offset_rad = 0;
   double start_offset_rad = 0;  // |q(0) - scenario start|
   Metrics metrics;
   Rejection strict = Rejection::None, thesis = Rejection::None;

@@ -26,6 +26,8 @@ struct PlantSpec {
   double encoder_resolution_rad = 0.0;  // quantisation of the measured angles (0 = none)
   double angle_noise_rad = 0.0;         // std of white noise on measured angles
   double position_disturbance_m = 0.0;  // amplitude of the tip accuracy disturbance (Baxter: 0.005)
+  double link_error_m = 0.0;            // std of each component of each joint origin's error (sim/arm_errors.hpp)
+  double joint_offset_rad = 0.0;        // std of each revolute joint's zero-offset error
   unsigned seed = 1;
   // mujoco only.
   std::string mjcf_path;                         // the MJCF, resolved; default: the scenario's URDF with extension .xml

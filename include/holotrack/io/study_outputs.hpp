@@ -12,13 +12,14 @@
 namespace holotrack::io {
 
 // The metrics of runs.csv that the summary reduces, in its column order.
-inline constexpr std::array<const char*, 7> kStudyMetrics{"W_b",
+inline constexpr std::array<const char*, 8> kStudyMetrics{"W_b",
                                                           "W_r",
                                                           "max_error_without_offset_mm",
                                                           "max_error_mm",
                                                           "max_vc_error",
                                                           "max_velocity_ratio",
-                                                          "rms_command_change_radps"};
+                                                          "rms_command_change_radps",
+                                                          "max_drift"};
 
 struct PointSummary {
   std::size_t point = 0;

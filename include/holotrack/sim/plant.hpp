@@ -2,7 +2,10 @@
 // The robot a closed loop drives (thesis 2.3, Fig. 2.10): a simulation, a physics engine or real hardware.
 // The loop holds u over one control period (sample and hold) and reads the joint angles back.
 #include <Eigen/Core>
+#include <memory>
 #include <string>
+
+#include "holotrack/model/robot.hpp"
 
 namespace holotrack::sim {
 
@@ -21,9 +24,19 @@ class Plant {
   virtual const Eigen::VectorXd& measured_theta() const noexcept = 0;
   // The angles the arm is at.
   virtual const Eigen::VectorXd& true_theta() const noexcept = 0;
-  // Position accuracy of the arm: base-frame offset (m) of the real tip from the model's tip at true_theta(),
+  // Position accuracy of the arm: base-frame offset (m) of the real tip from the arm's (arm() or the model's) tip
+  // at true_theta(),
   // at time_s(). The controller never sees it; the tracking error of the log does.
   virtual Eigen::Vector3d tip_offset_m() const noexcept { return Eigen::Vector3d::Zero(); }
+  // The arm's own kinematics when they are not the controller's model (link-length and zero-offset errors,
+  // sim/arm_errors.hpp), or nullptr: the model is the arm. The closed loop computes what the arm is (its tip,
+  // error, drift, remote centre, distances, indexes) from it at true_theta().
+  const std::shared_ptr<const model::Robot>& arm() const noexcept { return arm_; }
+  // Gives the plant its arm (make_plant does, from io::PlantSpec); nullptr: the model's. Not during a run.
+  void set_arm(std::shared_ptr<const model::Robot> arm) noexcept { arm_ = std::move(arm); }
+
+ private:
+  std::shared_ptr<const model::Robot> arm_;
 };
 
 // Time after whole periods: k T exactly (not a running sum) while the period stays the same, so a plant's clock

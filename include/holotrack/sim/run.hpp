@@ -31,7 +31,9 @@ namespace holotrack::sim {
 // steps over the loop's state, each filling its part of one LogRow (row()): measure (read the plant), command
 // (the controller's step and what it asks of the model at the measured angles), observe (the arm at the true
 // angles), predict (the end of the period as the controller sees it), advance (the plant one period and what the
-// arm did). Recording the row (into a Log or any LogSink) is apart from making it.
+// arm did). Recording the row (into a Log or any LogSink) is apart from making it. "The arm" is the plant's own
+// kinematics when it has them (Plant::arm(): link-length and zero-offset errors), else the problem's robot; the
+// controller, command() and predict() always use the problem's robot (docs/outputs.md lists which column is which).
 class ClosedLoop {
  public:
   ClosedLoop(const task::TrackingProblem& problem, control::Controller& controller, Plant& plant);  // allocates
@@ -53,18 +55,24 @@ class ClosedLoop {
   void observe(double t_s) noexcept;
   void predict(double t_s) noexcept;
   void advance() noexcept;
-  void compute_constraint_velocity(const kinematics::Workspace& kin, const Eigen::VectorXd& joint_velocity,
-                                   Eigen::Ref<Eigen::VectorXd> out) noexcept;
+  using ConstrainedRows = std::vector<manipulability::ConstrainedJacobian>;
+  static void compute_constraint_velocity(ConstrainedRows& rows, const kinematics::Workspace& kin,
+                                          const Eigen::VectorXd& joint_velocity,
+                                          Eigen::Ref<Eigen::VectorXd> out) noexcept;
   void compute_indexes(const kinematics::Workspace& kin, double& w_b, double& w_r) noexcept;
+  ConstrainedRows& arm_constrained() noexcept { return arm_problem_ ? arm_constrained_ : constrained_; }
 
   const task::TrackingProblem* problem_;
   control::Controller* controller_;
   Plant* plant_;
   double period_s_;
   int n_, m_;
-  kinematics::Workspace kin_;
-  std::vector<manipulability::ConstrainedJacobian> constrained_;
-  control::ConstraintDrift drift_;  // at the true angles, for the log
+  std::optional<task::TrackingProblem> arm_problem_;  // the problem on the plant's arm, when it has its own
+  const task::TrackingProblem* arm_;                  // arm_problem_, or problem_: what the arm is
+  kinematics::Workspace kin_;                         // the frames of either robot (they have the same joints)
+  ConstrainedRows constrained_;                       // the model's (v_c, v_c,end)
+  ConstrainedRows arm_constrained_;                   // the arm's, with arm_problem_ (v_c,plant, w_b, w_r)
+  control::ConstraintDrift drift_;                    // of the arm at the true angles, for the log
   std::optional<control::RemoteCentreRows> rcm_rows_;
   manipulability::GramVolume tip_volume_;
   kinematics::Matrix6X tip_jacobian_;
