@@ -155,6 +155,38 @@ TEST(StudyDeterminism, CliOutputsDoNotDependOnJobsOrAResume) {
   EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 11);
   EXPECT_EQ(runs.rfind("# {", 0), 0u);
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 4);
+  // Each summary column is of the runs.csv column of its name: mean_<metric> of a point is the plain mean of that
+  // column over the point's rows (to 1e-12 relative: the same sum, in the same order or not).
+  const auto table = [](const std::string& text, std::size_t skip) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(text);
+    std::string line;
+    for (std::size_t i = 0; std::getline(in, line); ++i) {
+      if (i < skip) continue;
+      std::vector<std::string> cells;
+      std::stringstream cut(line);
+      for (std::string c; std::getline(cut, c, ',');) cells.push_back(c);
+      rows.push_back(cells);
+    }
+    return rows;
+  };
+  const auto run_rows = table(runs, 1), point_rows = table(summary, 0);
+  const auto column = [](const std::vector<std::string>& header, const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  for (const char* metric : io::kStudyMetrics) {
+    const std::size_t in_runs = column(run_rows[0], metric), in_summary = column(point_rows[0], "mean_" + std::string(metric));
+    ASSERT_LT(in_runs, run_rows[0].size()) << metric;
+    ASSERT_LT(in_summary, point_rows[0].size()) << metric;
+    for (std::size_t p = 1; p < point_rows.size(); ++p) {
+      double sum = 0;
+      int n = 0;
+      for (std::size_t r = 1; r < run_rows.size(); ++r)
+        if (std::stoul(run_rows[r][1]) == p - 1) sum += std::stod(run_rows[r][in_runs]), ++n;
+      const double mean = std::stod(point_rows[p][in_summary]);
+      EXPECT_NEAR(mean, sum / n, 1e-12 * std::max(1.0, std::abs(mean))) << metric << " point " << p - 1;
+    }
+  }
 }
 
 }  // namespace

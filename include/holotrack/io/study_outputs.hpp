@@ -11,11 +11,11 @@
 
 namespace holotrack::io {
 
-// The metrics of runs.csv that the summary reduces, in its column order.
+// The metrics of runs.csv that the summary reduces, in the order of their runs.csv columns (from the first metric).
 inline constexpr std::array<const char*, 8> kStudyMetrics{"W_b",
                                                           "W_r",
-                                                          "max_error_without_offset_mm",
                                                           "max_error_mm",
+                                                          "max_error_without_offset_mm",
                                                           "max_vc_error",
                                                           "max_velocity_ratio",
                                                           "rms_command_change_radps",
