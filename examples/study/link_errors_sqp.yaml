@@ -1,7 +1,8 @@
-# The arm's link-length errors against the controller's model (docs/results.md, "Link-length errors"): thesis 4.5's
-# sqp_recommended block on the kinematic plant of the scenario (10 ms latency, +-5 mm accuracy offset) whose arm has each joint
-# origin off by N(0, s^2) per axis, s = 0, 0.5, 1 and 2 mm (plant.link_error_m), 20 arms each. The arm of seed s is
-# drawn from its plant seed, the same in every variant (common_plants): the variants scale the same errors.
+# The arm's link-length errors against the controller's model (docs/results.md, "Link-length errors"):
+# thesis 4.5's sqp_recommended block on the scenario's kinematic plant (10 ms latency, +-5 mm accuracy offset)
+# whose arm has each joint origin off by N(0, s^2) per axis, s = 0, 0.5, 1 and 2 mm (plant.link_error_m),
+# 20 arms each. The arm of seed k is drawn from its plant seed, the same in every variant (common_plants):
+# the variants scale the same errors.
 # Run it:  holotrack study examples/study/link_errors_sqp.yaml --out out/link_errors_sqp
 scenario: ../thesis/scleronomic_experiment.yaml
 method: sqp_recommended

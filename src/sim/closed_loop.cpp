@@ -184,8 +184,8 @@ void ClosedLoop::observe(double t_s) noexcept {
     row_.distance_m = distances_.distances();
   }
   if (!arm_problem_ && exact_measurement_ && !constrained_.empty()) {  // computed at these angles in command()
-    row_.w_b = constrained_.front().w_b();            // eq 2.68
-    row_.w_r = constrained_.front().w_r();            // eq 2.69
+    row_.w_b = constrained_.front().w_b();                             // eq 2.68
+    row_.w_r = constrained_.front().w_r();                             // eq 2.69
   } else {
     compute_indexes(kin_, row_.w_b, row_.w_r);
   }

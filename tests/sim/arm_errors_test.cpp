@@ -31,9 +31,8 @@ Eigen::Vector3d tip_by_hand(const model::Robot& robot, const model::PointOnLink&
 // Thesis 4.5 (eq 4.9 under the elbow plane) for `duration` s with one block, on the plant lines given.
 io::Scenario scenario(const std::string& plant, const std::string& method, const std::string& duration = "4") {
   test::TempDirectory dir;
-  return io::load_scenario(
-      dir.write("s.yaml", test::thesis_4_5_scenario_head("arm", duration, true) + "plant:\n" + plant + "methods:\n" +
-                              method));
+  return io::load_scenario(dir.write(
+      "s.yaml", test::thesis_4_5_scenario_head("arm", duration, true) + "plant:\n" + plant + "methods:\n" + method));
 }
 
 const std::string kKc = "  - name: kc\n    type: kc\n    k_b: 5\n    k_r: 10\n";
@@ -104,7 +103,8 @@ TEST(ArmErrors, TheSeedDrawsTheArm) {
       if (!(a.joint(i).parent_T_joint.matrix() == b.joint(i).parent_T_joint.matrix())) return false;
     return true;
   };
-  const auto a = sim::make_plant(sc.plant, *sc.problem.robot, 0.05), b = sim::make_plant(sc.plant, *sc.problem.robot, 0.05);
+  const auto a = sim::make_plant(sc.plant, *sc.problem.robot, 0.05),
+             b = sim::make_plant(sc.plant, *sc.problem.robot, 0.05);
   ASSERT_TRUE(a->arm() && b->arm());
   EXPECT_TRUE(same(*a->arm(), *b->arm()));  // same seed: the same arm
   EXPECT_FALSE(same(*a->arm(), *sc.problem.robot));

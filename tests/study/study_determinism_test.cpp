@@ -67,7 +67,8 @@ TEST(StudyDeterminism, TheArmsErrorsAreDrawnAndReachTheArm) {
   // tracking error without the offset differs from the same run with the errors set to 0 (the arm is not the model).
   test::TempDirectory dir;
   const Study study = io::load_study(dir.write(
-      "arm.yaml", study_text(2) + "  link_error_m: {uniform: [0.0005, 0.002]}\n  joint_offset_rad: {choice: [0, 1e-3]}\n"));
+      "arm.yaml",
+      study_text(2) + "  link_error_m: {uniform: [0.0005, 0.002]}\n  joint_offset_rad: {choice: [0, 1e-3]}\n"));
   for (std::size_t r = 0; r < study.runs(); ++r) {
     const PreparedRun p = prepare_run(study, r);
     EXPECT_GE(p.record.link_error_m, 0.0005);
@@ -82,7 +83,8 @@ TEST(StudyDeterminism, TheArmsErrorsAreDrawnAndReachTheArm) {
   const StudyRun with_errors = run_study_run(study, 4);
   PreparedRun without = prepare_run(study, 4);
   without.scenario.plant.link_error_m = without.scenario.plant.joint_offset_rad = 0.0;
-  const Metrics perfect = compute_metrics(sim::run(without.scenario, without.method, sim::default_controller_factory()));
+  const Metrics perfect =
+      compute_metrics(sim::run(without.scenario, without.method, sim::default_controller_factory()));
   EXPECT_NE(with_errors.metrics.max_abs_error_without_offset_m, perfect.max_abs_error_without_offset_m);
   EXPECT_NE(with_errors.metrics.max_abs_drift, perfect.max_abs_drift);
   // The row carries the draws and the drift metric in the header's columns.
@@ -175,7 +177,8 @@ TEST(StudyDeterminism, CliOutputsDoNotDependOnJobsOrAResume) {
     return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
   };
   for (const char* metric : io::kStudyMetrics) {
-    const std::size_t in_runs = column(run_rows[0], metric), in_summary = column(point_rows[0], "mean_" + std::string(metric));
+    const std::size_t in_runs = column(run_rows[0], metric),
+                      in_summary = column(point_rows[0], "mean_" + std::string(metric));
     ASSERT_LT(in_runs, run_rows[0].size()) << metric;
     ASSERT_LT(in_summary, point_rows[0].size()) << metric;
     for (std::size_t p = 1; p < point_rows.size(); ++p) {
