@@ -3,22 +3,20 @@
 //  [--set key=value]... [--out DIR]`: closed-loop runs of a scenario's methods; writes DIR/<label>/log.csv,
 // DIR/<label>/frames.json and DIR/summary.json (docs/outputs.md), prints one line per method, then draws
 // DIR/report.html (report_command.hpp).
-#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <optional>
 
 #include "cli_error.hpp"
 #include "commands.hpp"
+#include "disk_space.hpp"
 #include "frames_file.hpp"
 #include "report_command.hpp"
 #include "interrupt.hpp"
@@ -123,42 +121,22 @@ void print_table(const io::Scenario& s, const std::vector<io::SummaryEntry>& ent
   std::printf("wrote %s/summary.json and <method>/log.csv\n", dir.c_str());
 }
 
-// Free bytes where dir is (or would be created). HOLOTRACK_TEST_FREE_BYTES replaces the figure: for the tests of
-// the refusal below only (tests/cli/long_run_test.cpp), not a setting.
-std::int64_t free_bytes(const std::string& dir) {
-  if (const char* injected = std::getenv("HOLOTRACK_TEST_FREE_BYTES")) return std::strtoll(injected, nullptr, 10);
-  std::filesystem::path at = std::filesystem::absolute(dir);
-  std::error_code ec;
-  while (!std::filesystem::exists(at, ec) && at.has_parent_path() && at != at.parent_path()) at = at.parent_path();
-  struct statvfs fs {};
-  if (::statvfs(at.c_str(), &fs) != 0) throw Error({at.string(), 0, ""}, "cannot read the free space of the disk");
-  return static_cast<std::int64_t>(fs.f_bavail) * static_cast<std::int64_t>(fs.f_frsize);
-}
-
 // Before anything runs or is written: every selected method's row count fits an int, and their log.csv files
 // (at the longest a row can print, plus the solve times kept beside it) fit the free space of the output disk.
 void check_log_fits(const io::Scenario& s, const std::vector<std::size_t>& selected, const std::string& dir) {
-  const ErrorLocation where{s.source, 0, "task.duration_s"};
-  const std::string duration = "duration_s = " + short_text(s.duration_s) + " s";
   std::int64_t needed = 0;
   for (const std::size_t i : selected) {
     const control::MethodSpec& method = s.methods[i];
-    const task::TrackingProblem problem = s.problem_for(method);
-    const std::int64_t rows = sim::row_count_wide(s.duration_s, problem.period_s);
-    if (rows > std::numeric_limits<int>::max())
-      throw Error(where, "expected at most " + std::to_string(std::numeric_limits<int>::max()) +
-                             " log rows per method, got " + duration + " at T = " + short_text(problem.period_s) +
-                             " s: " + std::to_string(rows) + " rows for method '" + method.label + "'");
-    const sim::LogHeader header = sim::log_header(problem, s.duration_s);
-    const std::int64_t row_bytes = io::max_log_csv_row_bytes(header) + static_cast<std::int64_t>(sizeof(double));
-    needed += io::log_csv_header_bytes(header) + rows * row_bytes;
+    const std::int64_t rows = sim::row_count_wide(s.duration_s, s.problem_for(method).period_s);
+    needed += log_csv_bytes_at_most(s, method) + rows * static_cast<std::int64_t>(sizeof(double));
   }
   const std::int64_t available = free_bytes(dir);
   if (needed > available)
-    throw Error(where, "expected a run whose logs fit the free space of " + dir + ": " + duration + " needs up to " +
-                           std::to_string(needed) + " bytes of log.csv and solve times (" +
-                           std::to_string(selected.size()) + " method(s)), the disk has " + std::to_string(available) +
-                           " bytes free");
+    throw Error({s.source, 0, "task.duration_s"}, "expected a run whose logs fit the free space of " + dir +
+                                                      ": duration_s = " + short_text(s.duration_s) + " s needs up to " +
+                                                      std::to_string(needed) + " bytes of log.csv and solve times (" +
+                                                      std::to_string(selected.size()) + " method(s)), the disk has " +
+                                                      std::to_string(available) + " bytes free");
 }
 
 void run_command(const RunOptions& o) {

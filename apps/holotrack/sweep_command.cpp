@@ -1,8 +1,9 @@
 // `holotrack sweep SCENARIO.yaml [--alpha GRID] [--kb GRID] [--kr GRID] [--alpha-b GRID] [--alpha-r GRID]
 //  [--method M]... [--jobs N] [--plant ideal|kinematic|mujoco] [--set key=value]... [--feasible strict|thesis]
 //  [--feasible-start-s S] [--feasible-end-s S] [--feasible-error-mm E]
-//  [--feasible-vc V] [--out DIR]`: one closed-loop run per weight (thesis 4.4-4.6), in parallel; writes
-// DIR/sweep.csv and DIR/pareto.csv (docs/outputs.md), prints the Pareto sets, then draws DIR/report.html.
+//  [--feasible-vc V] [--out DIR] [--resume] [--keep-logs]`: one closed-loop run per weight (thesis 4.4-4.6), in
+// parallel; writes DIR/sweep.csv and DIR/pareto.csv (docs/outputs.md), with --keep-logs every run's log under
+// DIR/runs/ (kept_logs.hpp), prints the Pareto sets, then draws DIR/report.html.
 #include <unistd.h>
 
 #include <chrono>
@@ -42,6 +43,7 @@ struct SweepOptions {
   std::string out;
   bool no_report = false;
   bool resume = false;
+  bool keep_logs = false;
 };
 
 std::vector<double> grid_or(const std::string& text, const char* option, double own) {
@@ -166,7 +168,7 @@ void sweep_command(const SweepOptions& o) {
   const std::filesystem::path dir =
       o.out.empty() ? std::filesystem::path("out") / s.name : std::filesystem::path(o.out);
   const SweepOutcome outcome =
-      run_resumable_sweep(s, jobs, threads, rule, progress, {o.scenario, overrides, dir, o.resume});
+      run_resumable_sweep(s, jobs, threads, rule, progress, {o.scenario, overrides, dir, o.resume, o.keep_logs});
   const auto& results = outcome.results;
   if (shown) std::cerr << "\r\033[K" << std::flush;
 
@@ -209,6 +211,8 @@ void sweep_command(const SweepOptions& o) {
     }
   }
   std::printf("wrote %s and %s\n", (dir / "sweep.csv").string().c_str(), (dir / "pareto.csv").string().c_str());
+  if (o.keep_logs)
+    std::printf("kept %zu run logs in %s (index.json)\n", results.size(), (dir / "runs").string().c_str());
   if (outcome.resumed > 0) std::printf("(%zu runs read back from the journal)\n", outcome.resumed);
   if (outcome.partial)
     std::printf("partial: %zu of %zu runs; holotrack sweep --resume with the same arguments continues\n",
@@ -270,6 +274,9 @@ void add_sweep_command(CLI::App& app) {
   sweep->add_flag("--no-report", o->no_report, "do not draw DIR/figures/ and DIR/report.html (holotrack report DIR)");
   sweep->add_flag("--resume", o->resume,
                   "continue an interrupted sweep from DIR/sweep.journal: finished runs are not recomputed");
+  sweep->add_flag("--keep-logs", o->keep_logs,
+                  "keep every run's log.csv and summary.json in DIR/runs/<label>/<weights>/ (the page's click loads "
+                  "its curves); refused when they would not fit the disk");
   sweep->callback([o] { sweep_command(*o); });
 }
 

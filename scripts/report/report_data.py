@@ -138,8 +138,11 @@ class SweepRun:
 
 
 class Sweep:
-    def __init__(self, runs, pareto, pareto_header):
+    def __init__(self, runs, pareto, pareto_header, kept=None):
+        """kept: per run, the folder of its kept log (DIR/runs/index.json of sweep --keep-logs) or None; None
+        without the index."""
         self.runs = runs
+        self.kept = kept
         self.pareto = pareto
         self.pareto_header = pareto_header
         keys = {}
@@ -174,6 +177,28 @@ class ManipulabilityMap:
         for r in values:
             for k, name in enumerate(self.indexes):
                 self.grid[name][yi[r[1]]][xi[r[0]]] = r[2 + k]
+
+
+def read_kept_index(directory, rows):
+    """DIR/runs/index.json (holotrack sweep --keep-logs): the folder of each sweep.csv row whose log.csv and
+    summary.json are there, else None; None when there is no index."""
+    path = os.path.join(directory, "runs", "index.json")
+    if not os.path.isfile(path):
+        return None
+    try:
+        with open(path) as f:
+            folders = json.load(f).get("runs")
+    except json.JSONDecodeError as e:
+        raise ReportInputError(f"{path}:{e.lineno}: expected JSON: {e.msg}")
+    if not isinstance(folders, list) or len(folders) != rows:
+        raise ReportInputError(f"{path}: expected \"runs\": one folder per row of sweep.csv ({rows}), got "
+                               f"{len(folders) if isinstance(folders, list) else folders!r}")
+
+    def kept(folder):
+        where = os.path.join(directory, folder) if isinstance(folder, str) else None
+        return folder if where and all(os.path.isfile(os.path.join(where, name))
+                                       for name in ("log.csv", "summary.json")) else None
+    return [kept(f) for f in folders]
 
 
 class Directory:
@@ -215,7 +240,7 @@ class Directory:
             if os.path.isfile(pareto_path):
                 pareto_header, prow = read_csv(pareto_path)
                 pareto = [SweepRun(pareto_header, row, i) for i, row in enumerate(prow)]
-            self.sweep = Sweep(runs, pareto, pareto_header)
+            self.sweep = Sweep(runs, pareto, pareto_header, read_kept_index(directory, len(runs)))
 
     def robot(self):
         return (self.summary or {}).get("robot", {})

@@ -45,20 +45,21 @@ SCRIPT = """
     return lines.join('\\n');
   }
   window.holotrackDescribeRun = describe;
-  function bind(el, r) {
+  function bind(el, r, i) {
     el.addEventListener('mouseenter', function (ev) { tip.textContent = describe(r); tip.style.display = 'block';
       tip.style.left = (ev.clientX + 12) + 'px'; tip.style.top = (ev.clientY + 12) + 'px'; });
     el.addEventListener('mousemove', function (ev) { tip.style.left = (ev.clientX + 12) + 'px'; tip.style.top = (ev.clientY + 12) + 'px'; });
     el.addEventListener('mouseleave', function () { tip.style.display = 'none'; });
-    el.addEventListener('click', function () { panel.textContent = describe(r); panel.setAttribute('data-selected', r.label + ' ' + r.weights); });
+    el.addEventListener('click', function () { panel.textContent = describe(r); panel.setAttribute('data-selected', r.label + ' ' + r.weights);
+      if (i !== null && window.holotrackLoadRun) window.holotrackLoadRun(i); });
   }
   data.sweep.runs.forEach(function (r, i) {
-    var el = document.getElementById('pareto_scatter-run-' + i); if (el) bind(el, r);
+    var el = document.getElementById('pareto_scatter-run-' + i); if (el) bind(el, r, i);
   });
   data.sweep.pareto.forEach(function (p, j) {
     var el = document.getElementById('pareto_scatter-pareto-' + j);
-    var r = p.run !== null && p.run !== undefined ? data.sweep.runs[p.run] : p;
-    if (el) bind(el, r);
+    var known = p.run !== null && p.run !== undefined;
+    if (el) bind(el, known ? data.sweep.runs[p.run] : p, known ? p.run : null);
   });
 })();
 """
@@ -136,7 +137,7 @@ PARETO_COLUMNS = ("label", "weights", "W_b", "W_r", "max_abs_error_m", "max_abs_
                   "max_abs_vc_error", "max_abs_vc_end_error", "pareto_overall")
 
 
-def sweep_section(sweep, figure_html):
+def sweep_section(sweep, figure_html, run_html=""):
     runs = len(sweep.runs)
     feasible = sum(1 for r in sweep.runs if r.get("feasible") == 1.0)
     rows = ""
@@ -146,17 +147,22 @@ def sweep_section(sweep, figure_html):
         rows += f"<tr>{cells}</tr>"
     head = "".join(f"<th>{_e(c)}</th>" for c in PARETO_COLUMNS)
     return (f"<h2>Sweep</h2><p>{runs} runs (sweep.csv), {feasible} feasible, {len(sweep.pareto)} in the Pareto sets "
-            "(pareto.csv). Hover over a point for its metrics; click to keep them below.</p>"
-            f"{figure_html}<div id=\"sweep-selection\"></div>"
+            "(pareto.csv). Hover over a point for its metrics; click to keep them below and, when its log was kept "
+            "(holotrack sweep --keep-logs), to draw its run's curves.</p>"
+            f"{figure_html}<div id=\"sweep-selection\"></div>{run_html}"
             f'<h3>Pareto set</h3><table id="pareto-table"><tr>{head}</tr>{rows}</table>')
 
 
-def sweep_data(sweep):
+def sweep_data(sweep, kept_scripts=None):
+    """kept_scripts: per run, the series.js of its kept log or None (report_series.kept_run_scripts); a run's
+    "log" is that path, or null; absent when the sweep kept no logs."""
     runs = []
     for r in sweep.runs:
         d = dict(r.fields)
         d["weights"] = r.weights_text()
         d["in_pareto"] = r.index in sweep.in_pareto
+        if kept_scripts is not None:
+            d["log"] = kept_scripts[r.index]
         runs.append(d)
     by_key = {r.key(): r.index for r in sweep.runs}
     pareto = []

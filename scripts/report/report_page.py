@@ -60,13 +60,34 @@ def _interactive(data, missing):
                 f'(apt-get install {" ".join(missing)}), then holotrack report DIR.</p>')
     if not data.logged_methods():
         return ""
-    return _read(os.path.join(HERE, "report_page.html")) + _read(os.path.join(HERE, "report_view3d.html"))
+    return PLOTS_HEAD + _plots_html("") + _read(os.path.join(HERE, "report_view3d.html"))
+
+
+PLOTS_HEAD = """<h2>Plots</h2>
+<p class="hint">Drag to zoom, shift-drag to pan, double-click to reset; hover for values. The cursor is shared by the
+plots and the 3D view.</p>
+"""
+
+
+def _plots_html(prefix):
+    """The plots' elements (report_page.html) with every id prefixed: "" for the run's, "sweep-run-" for the curves
+    of a sweep point the page loads (report_app.js draws both with the same code)."""
+    return _read(os.path.join(HERE, "report_page.html")).replace('id="', f'id="{prefix}')
+
+
+def _sweep_run_block(scripts):
+    """Where a clicked sweep point's curves go; scripts: the kept runs' series.js (None: the sweep kept none)."""
+    hint = ("Click a point to draw its run's curves." if scripts and any(scripts) else
+            "Click a point: the curves of its run need its log (holotrack sweep --keep-logs).")
+    return (f'<div id="sweep-run"><p id="sweep-run-status" class="hint">{hint}</p>'
+            f'<div id="sweep-run-plots" hidden>{_plots_html("sweep-run-")}</div></div>')
 
 
 def page(title, data, band_mm, static):
     """static: report_static.Figures, or None without --figures."""
     scripts, styles, missing = _libraries()
     figures = static.figures if static else []
+    kept_scripts = None
     sweep_figure = static.sweep_figure if static else None
     parts = [f"<h1>holotrack report: {report_html._e(title)}</h1>", report_headline.table(data.summary),
              _summary_block(data.summary), _interactive(data, missing)]
@@ -74,13 +95,14 @@ def page(title, data, band_mm, static):
         scatter = "" if missing else '<div class="plot" id="plot-sweep"></div>'
         if sweep_figure:
             scatter += report_html.figure_block(*sweep_figure)
-        parts.append(report_html.sweep_section(data.sweep, scatter))
+        kept_scripts = report_series.kept_run_scripts(data)
+        parts.append(report_html.sweep_section(data.sweep, scatter, "" if missing else _sweep_run_block(kept_scripts)))
     parts.append(report_html.scenario_section(data.summary))
     if figures:
         parts.append("<h2>Figures</h2>")
         parts.extend(report_html.figure_block(*f) for f in figures)
     embedded = {"figures": static.names() if static else [], "methods": [m.label for m in data.methods],
-                "band_mm": band_mm, "sweep": report_html.sweep_data(data.sweep) if data.sweep is not None else None}
+                "band_mm": band_mm, "sweep": report_html.sweep_data(data.sweep, kept_scripts) if data.sweep is not None else None}
     series = report_series.browser_json(data).replace("</", "<\\/")
     embedded_json = '{"series":' + series + "," + report_html.embed_json(embedded)[1:]
     code = report_html.SCRIPT

@@ -44,7 +44,7 @@ std::vector<control::MethodSpec> qp_weight_grid(const control::MethodSpec& qp_bl
 std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const control::MethodSpec> jobs, int threads,
                                    const FeasibilityRule& rule, const sim::ControllerFactory& factory,
                                    const SweepProgress& progress, const std::atomic<bool>* stop,
-                                   const SweepDone& on_done) {
+                                   const SweepDone& on_done, const SweepLogDone& log_done) {
   const int total = static_cast<int>(jobs.size());
   std::vector<SweepResult> results(jobs.size());
   std::vector<std::exception_ptr> errors(jobs.size());
@@ -62,6 +62,7 @@ std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const
         result.metrics = compute_metrics(log);
         result.rejection =
             judge(result.metrics, window_maxima(log, rule.window_start_s, rule.window_end_s), jobs[index].kind, rule);
+        if (log_done) log_done(index, result, log);
         if (on_done) on_done(index, result);
       } catch (...) {
         errors[index] = std::current_exception();

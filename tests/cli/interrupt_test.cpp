@@ -2,7 +2,8 @@
 // child process, the signal sent once its handlers are installed (read from /proc/<pid>/status), then the files:
 // a valid partial log.csv and summary.json marked partial, exit code 128 + signal; an interrupted sweep resumed
 // with --resume gives sweep.csv and pareto.csv byte-identical to an uninterrupted sweep, without recomputing the
-// runs it had finished.
+// runs it had finished; with --keep-logs every run the journal holds has its kept log, and the resumed sweep a log
+// for every row.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "support/cli_process.hpp"
+#include "support/csv_table.hpp"
 #include "support/thesis_scenario.hpp"
 
 namespace {
@@ -157,6 +159,63 @@ TEST_F(Interrupt, SweepResumesWithoutRecomputingAndMatchesAnUninterruptedSweep) 
   EXPECT_EQ(cli(other), 2);
   EXPECT_NE(test::read_file(dir_ / "stderr.txt").find("sweep.journal"), std::string::npos)
       << test::read_file(dir_ / "stderr.txt");
+}
+
+// --keep-logs through an interruption: every run of the journal has its kept log.csv and summary.json (written
+// before its journal line), the journal refuses a resume without the flag (it enters the fingerprint), and the
+// resumed sweep keeps a log for every row of sweep.csv, each the run of that row (its metrics are the row's).
+TEST_F(Interrupt, AResumedSweepWithKeptLogsHasTheLogOfEveryRun) {
+  // 11 runs of 200 s (4001 rows, about 4 MB of log each): a few finish before the 100 ms signal.
+  std::vector<std::string> sweep{
+      "sweep",  "long.yaml", "--method",    "sqp",         "--alpha", "0:0.1:1", "--set", "task.duration_s=200",
+      "--jobs", "2",         "--keep-logs", "--no-report", "--out",   "kept"};
+  ASSERT_EQ(cli(sweep, SIGINT, std::chrono::milliseconds(100)), 130) << test::read_file(dir_ / "stderr.txt");
+  const auto status = nlohmann::json::parse(test::read_file(dir_ / "kept" / "sweep_status.json"));
+  ASSERT_EQ(status["partial"], true);
+  const int done = status["runs_done"];
+  ASSERT_LT(done, 11);
+  // The journal's jobs (line 1 is its header; then "<job> ..."), each with both kept files.
+  std::ifstream journal(dir_ / "kept" / "sweep.journal");
+  std::string line;
+  std::getline(journal, line);
+  int journaled = 0;
+  while (std::getline(journal, line)) {
+    const int job = std::stoi(line.substr(0, line.find(' ')));
+    const std::string alpha = job == 0 ? "0" : job == 10 ? "1" : "0." + std::to_string(job);  // i / 10, shortest
+    const fs::path kept = dir_ / "kept" / "runs" / "sqp" / ("alpha_" + alpha);
+    EXPECT_TRUE(fs::exists(kept / "log.csv") && fs::exists(kept / "summary.json")) << kept;
+    ++journaled;
+  }
+  EXPECT_EQ(journaled, done);
+  EXPECT_EQ(nlohmann::json::parse(test::read_file(dir_ / "kept" / "runs" / "index.json"))["runs"].size(),
+            static_cast<std::size_t>(done));
+
+  auto without = sweep;
+  without.erase(without.begin() + 10);  // --keep-logs
+  without.push_back("--resume");
+  EXPECT_EQ(cli(without), 2);
+  EXPECT_NE(test::read_file(dir_ / "stderr.txt").find("sweep.journal"), std::string::npos);
+
+  sweep.push_back("--resume");
+  ASSERT_EQ(cli(sweep), 0) << test::read_file(dir_ / "stderr.txt");
+  const auto resumed = nlohmann::json::parse(test::read_file(dir_ / "kept" / "sweep_status.json"));
+  EXPECT_EQ(resumed["partial"], false);
+  EXPECT_EQ(resumed["runs_resumed"], done);
+  const test::Csv rows = test::read_csv(dir_ / "kept" / "sweep.csv");
+  const auto index = nlohmann::json::parse(test::read_file(dir_ / "kept" / "runs" / "index.json"))["runs"];
+  ASSERT_EQ(rows.rows.size(), 11u);
+  ASSERT_EQ(index.size(), 11u);
+  for (std::size_t i = 0; i < 11; ++i) {
+    const fs::path kept = dir_ / "kept" / index[i].get<std::string>();
+    const std::string folder = kept.filename().string();
+    ASSERT_EQ(folder.rfind("alpha_", 0), 0u) << folder;
+    EXPECT_EQ(std::stod(folder.substr(6)), std::stod(rows.rows[i][rows.col("alpha")])) << folder;
+    const auto summary = nlohmann::json::parse(test::read_file(kept / "summary.json"))["methods"][0];
+    // sweep.csv prints the metrics with %.17g: the same doubles as the kept summary's.
+    EXPECT_EQ(summary["W_b"].get<double>(), std::stod(rows.rows[i][rows.col("W_b")])) << kept;
+    EXPECT_EQ(summary["W_r"].get<double>(), std::stod(rows.rows[i][rows.col("W_r")])) << kept;
+    EXPECT_EQ(test::read_csv(kept / "log.csv").rows.size(), 4001u) << kept;
+  }
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // the report of every thesis scenario (examples/thesis/*.yaml, shortened) and `holotrack view`'s page. No console
 // errors and nothing fetched; the headline table equal to summary.json with the best of each row marked; a
 // method's toggle removing its lines; the 3D view moving with the slider and drawing the tip where the logged tip
-// projects; the cursor shared by the slider and the plots. Chromium missing is a failure, not a skip.
+// projects; the cursor shared by the slider and the plots; on the page of a sweep with its logs kept, a click on a
+// point drawing that run's curves (equal to its log.csv) and a point whose log is gone saying so. Chromium missing is
+// a failure, not a skip.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -62,6 +64,17 @@ json pages_in_chromium(const fs::path& dir) {
       test::run_cli(dir, "view '" HOLOTRACK_SOURCE_DIR "/examples/rcm_trocar.yaml' --out view");
   EXPECT_EQ(v.code, 0) << v.err;
   pages += " '" + (dir / "view" / "view.html").string() + "'";
+  // The default scenario's sweep with the logs kept (3 weights of 6 s), then one point's log removed and the page
+  // drawn again: a point with a log and a point without.
+  const test::ProcessResult s =
+      test::run_cli(dir, "sweep '" HOLOTRACK_SOURCE_DIR
+                         "/examples/thesis/scleronomic_experiment.yaml' --method sqp_a090 "
+                         "--alpha 0:0.5:1 --set task.duration_s=6 --keep-logs --jobs 2 --no-report --out sweep");
+  EXPECT_EQ(s.code, 0) << s.err;
+  fs::remove_all(dir / "sweep" / "runs" / "sqp_a090" / "alpha_1");
+  const test::ProcessResult report = test::run_cli(dir, "report sweep");
+  EXPECT_EQ(report.code, 0) << report.err;
+  pages += " '" + (dir / "sweep" / "report.html").string() + "'";
   const test::ProcessResult b = test::run_shell(
       dir, "'" + test::report_python() + "' '" HOLOTRACK_SOURCE_DIR "/tests/report/report_interactive.py'" + pages);
   EXPECT_EQ(b.code, 0) << "the browser harness failed (chromium, chromium-driver, python3-selenium, python3-pil):\n"
@@ -181,7 +194,7 @@ void expect_shared_cursor(const json& pages) {
 // holotrack view of the RCM scenario: the pose drawn with its tip where the start tip projects, the trocar and the
 // shaft drawn, and the slider moving the desired point.
 void expect_view_page_draws_start_pose(const json& pages, const fs::path& root) {
-  const json& page = pages.back();
+  const json& page = pages[std::size(kThesisScenarios)];
   const json& view = page["view"];
   EXPECT_GT(view["changed"].get<int>(), 20) << view["changed"];  // the desired point, ~8 px across, moved
   ASSERT_FALSE(view["tip_drawn"].is_null());
@@ -202,19 +215,81 @@ void expect_view_page_draws_start_pose(const json& pages, const fs::path& root) 
   EXPECT_EQ(frames["constraints"].size(), objects["constraint_points"].get<std::size_t>());
 }
 
+// The sweep page: clicking the point of alpha = 0 draws its run's curves, every drawn value that of the kept
+// log.csv read here (the page holds 6 significant digits, report_series.py: |drawn - logged| <= 5e-6 |logged|, and
+// the error plot's mm are 1e3 m, one more rounding); the page loaded one script, that run's series.js, from disk.
+// Clicking the point whose log was removed (alpha = 1) says there is none and draws nothing.
+void expect_sweep_click_loads_the_kept_log(const json& page, const fs::path& root) {
+  ASSERT_TRUE(page.contains("clicks")) << page;
+  const test::Csv sweep = test::read_csv(root / "sweep" / "sweep.csv");
+  ASSERT_EQ(sweep.rows.size(), 3u);
+  ASSERT_EQ(page["logs"].size(), 3u);
+  EXPECT_EQ(page["logs"][0], "runs/sqp_a090/alpha_0/series.js");
+  EXPECT_EQ(page["logs"][1], "runs/sqp_a090/alpha_0.5/series.js");
+  EXPECT_TRUE(page["logs"][2].is_null()) << page["logs"];
+  ASSERT_EQ(page["clicks"].size(), 2u) << page["clicks"];
+
+  const json& loaded = page["clicks"][0];
+  ASSERT_EQ(loaded["clicked"], 0);
+  ASSERT_EQ(loaded["run"], 0) << "the click selected another point";
+  ASSERT_EQ(loaded["state"], "loaded") << loaded["status"];
+  EXPECT_FALSE(loaded["hidden"].get<bool>());
+  ASSERT_EQ(loaded["scripts"].size(), 1u) << loaded["scripts"];
+  const std::string resource = loaded["scripts"][0];
+  EXPECT_EQ(resource.rfind("file://", 0), 0u) << resource;
+  EXPECT_NE(resource.find("/sweep/runs/sqp_a090/alpha_0/series.js"), std::string::npos) << resource;
+  // The log the test reads: the folder of the row's label and alpha, as docs/outputs.md names it.
+  const std::string alpha = sweep.rows[0][sweep.col("alpha")];
+  const test::Csv log = test::read_csv(root / "sweep" / "runs" / "sqp_a090" / ("alpha_" + alpha) / "log.csv");
+  auto expect_plot = [&](const std::string& id, const std::vector<std::string>& columns, double scale) {
+    SCOPED_TRACE(id);
+    ASSERT_TRUE(loaded["plots"].contains(id)) << loaded["plots"].size();
+    const json& plot = loaded["plots"][id];
+    ASSERT_EQ(plot["labels"].size(), columns.size() + 1);
+    ASSERT_EQ(plot["rows"].size(), log.rows.size());
+    const std::vector<double> t = log.column("t");
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const std::vector<double> v = log.column(columns[c]);
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        const json& row = plot["rows"][k];
+        ASSERT_NEAR(row[0].get<double>(), t[k], 5e-6 * t[k] + 1e-300) << k;
+        ASSERT_NEAR(row[c + 1].get<double>(), scale * v[k], 5e-6 * std::abs(scale * v[k]) + 1e-15) << columns[c];
+      }
+    }
+  };
+  expect_plot("sweep-run-plot-error", {"e_x", "e_y", "e_z"}, 1e3);
+  expect_plot("sweep-run-plot-manipulability", {"w_b", "w_r"}, 1.0);
+  std::vector<std::string> theta, u;
+  for (int j = 1; j <= 7; ++j) {
+    theta.push_back("theta_" + std::to_string(j));
+    u.push_back("u_" + std::to_string(j));
+  }
+  expect_plot("sweep-run-plot-theta", theta, 1.0);
+  expect_plot("sweep-run-plot-u", u, 1.0);
+
+  const json& missing = page["clicks"][1];
+  EXPECT_EQ(missing["clicked"], 2);
+  EXPECT_EQ(missing["run"], 2);
+  EXPECT_EQ(missing["state"], "no log");
+  EXPECT_TRUE(missing["hidden"].get<bool>());
+  EXPECT_TRUE(missing["plots"].empty());
+  EXPECT_NE(missing["status"].get<std::string>().find("alpha=1: no log kept"), std::string::npos) << missing;
+}
+
 // One harness run for all checks (a ctest process per test: a browser session costs tens of seconds). Without
 // Chromium there is nothing to judge the pages by: a failure (the package chromium), never a skip.
 TEST(ReportBrowser, ThesisReportsAndTheViewPageWorkOfflineInChromium) {
   ASSERT_TRUE(fs::exists(test::chromium_path())) << test::chromium_path() << " is not installed (Debian: chromium)";
   test::TempDirectory temp("holotrack_report_browser_test");
   const json pages = pages_in_chromium(temp.root());
-  ASSERT_EQ(pages.size(), std::size(kThesisScenarios) + 1) << "the harness did not run";
+  ASSERT_EQ(pages.size(), std::size(kThesisScenarios) + 2) << "the harness did not run";
   expect_offline_without_errors(pages);
   expect_headline_is_summary(pages, temp.root());
   expect_toggle_removes_series(pages);
   expect_arm_moves_to_logged_tip(pages, temp.root());
   expect_shared_cursor(pages);
   expect_view_page_draws_start_pose(pages, temp.root());
+  expect_sweep_click_loads_the_kept_log(pages.back(), temp.root());
 }
 
 // The README's picture (docs/images/report_3d.png), regenerated from the default run's report at t = 20 s: the

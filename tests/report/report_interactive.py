@@ -6,7 +6,9 @@ with only that method shown, and with it switched off too; how many pixels of th
 slider positions, and where the drawn tip (magenta) is at the last frame together with the view's camera, so
 tests/report/report_page_test.cpp can project the logged tip itself; the cursor after moving the slider (the
 plots' selected times) and after hovering the tracking-error plot (the view's time and slider); the objects the 3D
-view holds by name. A view page has no plots: only the console, resources, the 3D view and its objects.
+view holds by name. A view page has no plots: only the console, resources, the 3D view and its objects. A sweep
+page (holotrack sweep --keep-logs): a click on the scatter point of the first run with a kept log and of the first
+without, each with what the page then shows (the loaded curves' values, the status line) and what it fetched.
 
 Usage: report_interactive.py PAGE.html...
 """
@@ -18,7 +20,9 @@ import sys
 
 from PIL import Image
 from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.actions.action_builder import ActionBuilder
 from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import WebDriverWait
 
 import chromium_session
 
@@ -77,6 +81,52 @@ for (const id of Object.keys(r.graphs)) {
 }
 return out;
 """
+
+
+# Where sweep run i's point of the W_b-W_r scatter is drawn, in the viewport (CSS pixels): the canvas position of
+# the point dygraphs drew for its row (graph.holotrackRunOfRow, report_app.js), from the canvas it listens on.
+SWEEP_POINT = """
+const g = window.holotrackReport.graphs['plot-sweep'], row = g.holotrackRunOfRow.indexOf(arguments[0]);
+const p = g.layout_.points[0].find(q => q.idx === row), box = g.canvas_.getBoundingClientRect();
+return [box.left + p.canvasx, box.top + p.canvasy];
+"""
+
+# What the click loaded: per plot of the point's run, its labels and every row's values as drawn.
+SWEEP_RUN = """
+const r = window.holotrackReport.sweepRun, out = {run: r.run, state: r.state, plots: {},
+  status: document.getElementById('sweep-run-status').textContent,
+  hidden: document.getElementById('sweep-run-plots').hidden};
+for (const id of Object.keys(r.graphs || {})) {
+  const g = r.graphs[id], labels = g.getLabels(), rows = [];
+  for (let k = 0; k < g.numRows(); ++k) rows.push(labels.map((_, c) => g.getValue(k, c)));
+  out.plots[id] = {labels: labels, rows: rows};
+}
+return out;
+"""
+
+
+def sweep_clicks(driver, out):
+    """Clicks the point of the first run whose log was kept and of the first whose was not."""
+    logs = driver.execute_script(
+        "return JSON.parse(document.getElementById('holotrack-data').textContent).sweep.runs.map(r => r.log);")
+    out["logs"] = logs
+    driver.execute_script("arguments[0].scrollIntoView(true);", driver.find_element(By.ID, "plot-sweep"))
+    out["clicks"] = []
+    for run in [next((i for i, log in enumerate(logs) if log), None),
+                next((i for i, log in enumerate(logs) if not log), None)]:
+        if run is None:
+            continue
+        x, y = driver.execute_script(SWEEP_POINT, run)
+        action = ActionBuilder(driver)
+        action.pointer_action.move_to_location(int(round(x)), int(round(y))).click()
+        action.perform()
+        WebDriverWait(driver, 20).until(lambda d: d.execute_script(
+            "const r = window.holotrackReport.sweepRun; return r !== null && r.state !== 'loading';"))
+        click = driver.execute_script(SWEEP_RUN)
+        click["clicked"] = run
+        # What the page loaded (a file:// script is not in the resource timing entries): the src of its scripts.
+        click["scripts"] = driver.execute_script("return [...document.scripts].map(e => e.src).filter(Boolean);")
+        out["clicks"].append(click)
 
 
 def image(element):
@@ -168,6 +218,11 @@ def main(paths):
             out["resources"] = driver.execute_script(
                 "return performance.getEntriesByType('resource').map(e => e.name);")
             is_report = driver.execute_script("return !!document.getElementById('plot-error');")
+            if driver.execute_script("return !!document.getElementById('plot-sweep');") and not is_report:
+                sweep_clicks(driver, out)
+                out["console"] = [e for e in driver.get_log("browser") if e.get("level") in ("SEVERE", "ERROR")]
+                pages.append(out)
+                continue
             if is_report:
                 out["headline"] = driver.execute_script(HEADLINE)
                 toggles(driver, out)

@@ -46,15 +46,19 @@ using SweepProgress = std::function<void(int, int)>;
 // (job index, its result), called from the worker that finished the job, before progress; calls may be concurrent.
 using SweepDone = std::function<void(std::size_t, const SweepResult&)>;
 
+// (job index, its result, its log), called from the worker that finished the job, before done; calls may be
+// concurrent. For keeping the logs (`holotrack sweep --keep-logs`).
+using SweepLogDone = std::function<void(std::size_t, const SweepResult&, const sim::Log&)>;
+
 // Runs every job (sim::run of the scenario with that method) on `threads` worker threads (std::thread, an
 // atomic job index); each job builds its own controller and plant. Results are in job order and do not depend
 // on `threads` (only solve times do). The first exception of a job (in job order) is rethrown after all workers
 // stop. When `stop` becomes true, no further job starts (the ones running finish): the jobs that never ran keep
-// a default SweepResult, and only the jobs reported to `done` have results.
+// a default SweepResult, and only the jobs reported to `done` have results. `log_done` sees each job's log.
 std::vector<SweepResult> run_sweep(const io::Scenario& scenario, std::span<const control::MethodSpec> jobs, int threads,
                                    const FeasibilityRule& rule, const sim::ControllerFactory& factory,
                                    const SweepProgress& progress = {}, const std::atomic<bool>* stop = nullptr,
-                                   const SweepDone& done = {});
+                                   const SweepDone& done = {}, const SweepLogDone& log_done = {});
 
 // For each block label, the indices (into results) of its feasible non-dominated runs in (W_b, W_r); and over
 // all labels together. Ascending.
