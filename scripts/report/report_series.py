@@ -40,6 +40,16 @@ def wanted(name):
     return any(name.startswith(p) and name[len(p):].isdigit() for p in PREFIXES)
 
 
+# What the plots alone draw (report_app.js drawPlots): a kept sweep run has no 3D view, so no pd_, pe_ (its paths).
+PLOTTED_COLUMNS = ("t", "e_x", "e_y", "e_z", "w_b", "w_r", "solve_us")
+PLOTTED_PREFIXES = ("vc_", "vd_", "theta_", "u_")
+
+
+def plotted(name):
+    """The log columns the plots draw."""
+    return name in PLOTTED_COLUMNS or any(name.startswith(p) and name[len(p):].isdigit() for p in PLOTTED_PREFIXES)
+
+
 def _method_json(method):
     texts = method.log.texts
     columns = [f'"{name}":[{_numbers(values)}]' for name, values in texts.items()
@@ -86,7 +96,7 @@ def kept_run_script(directory, folder):
             current = f.readline() == KEPT_FORMAT
         if current and _mtime_ns(script) >= newest:
             return relative
-    run = report_data.Directory(where, keep=wanted)
+    run = report_data.Directory(where, keep=plotted)
     text = (KEPT_FORMAT + f"holotrackKeptRun({json.dumps(relative)},"
             + browser_json(run) + ");\n")
     report_data.write_atomically(script, text.encode("utf-8"))
