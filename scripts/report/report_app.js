@@ -54,7 +54,11 @@
     function plot(id, series, options) {
       var el = document.getElementById(prefix + id);
       if (!el || !series.length) return null;
-      var rows = times.map(function (t) { var r = [t]; for (var j = 0; j < series.length; ++j) r.push(null); return r; });
+      var rows = times.map(function (t) {
+        var r = [t];
+        for (var j = 0; j < series.length; ++j) r.push(null);
+        return r;
+      });
       series.forEach(function (s, j) {
         var m = methods[Math.max(s.method, 0)];
         m.columns.t.forEach(function (t, k) { rows[rowOfTime[t]][j + 1] = s.values[k]; });
@@ -114,7 +118,8 @@
     } else {
       document.getElementById(prefix + 'plot-vc-block').style.display = 'none';
     }
-    plot('plot-manipulability', perMethod(function () { return ['w_b', 'w_r']; }, undefined, function (n) { return n; }),
+    plot('plot-manipulability',
+         perMethod(function () { return ['w_b', 'w_r']; }, undefined, function (n) { return n; }),
          {ylabel: 'w'});
     var robot = S.robot || {};
     plot('plot-theta', perMethod(function (m) { return indexed(m, 'theta_'); }, undefined, strip('theta_')),

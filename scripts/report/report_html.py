@@ -50,8 +50,10 @@ SCRIPT = """
       tip.style.left = (ev.clientX + 12) + 'px'; tip.style.top = (ev.clientY + 12) + 'px'; });
     el.addEventListener('mousemove', function (ev) { tip.style.left = (ev.clientX + 12) + 'px'; tip.style.top = (ev.clientY + 12) + 'px'; });
     el.addEventListener('mouseleave', function () { tip.style.display = 'none'; });
-    el.addEventListener('click', function () { panel.textContent = describe(r); panel.setAttribute('data-selected', r.label + ' ' + r.weights);
-      if (i !== null && window.holotrackLoadRun) window.holotrackLoadRun(i); });
+    el.addEventListener('click', function () {
+      panel.textContent = describe(r); panel.setAttribute('data-selected', r.label + ' ' + r.weights);
+      if (i !== null && window.holotrackLoadRun) window.holotrackLoadRun(i);
+    });
   }
   data.sweep.runs.forEach(function (r, i) {
     var el = document.getElementById('pareto_scatter-run-' + i); if (el) bind(el, r, i);

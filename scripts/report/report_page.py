@@ -96,13 +96,15 @@ def page(title, data, band_mm, static):
         if sweep_figure:
             scatter += report_html.figure_block(*sweep_figure)
         kept_scripts = report_series.kept_run_scripts(data)
-        parts.append(report_html.sweep_section(data.sweep, scatter, "" if missing else _sweep_run_block(kept_scripts)))
+        run_block = "" if missing else _sweep_run_block(kept_scripts)
+        parts.append(report_html.sweep_section(data.sweep, scatter, run_block))
     parts.append(report_html.scenario_section(data.summary))
     if figures:
         parts.append("<h2>Figures</h2>")
         parts.extend(report_html.figure_block(*f) for f in figures)
     embedded = {"figures": static.names() if static else [], "methods": [m.label for m in data.methods],
-                "band_mm": band_mm, "sweep": report_html.sweep_data(data.sweep, kept_scripts) if data.sweep is not None else None}
+                "band_mm": band_mm,
+                "sweep": report_html.sweep_data(data.sweep, kept_scripts) if data.sweep is not None else None}
     series = report_series.browser_json(data).replace("</", "<\\/")
     embedded_json = '{"series":' + series + "," + report_html.embed_json(embedded)[1:]
     code = report_html.SCRIPT

@@ -1,7 +1,8 @@
 // The arm in 3D (three.js): every method's tip path p_e, the desired path p_d with the desired point at the cursor,
 // and the selected method's chain from its frames.json: cylinders between consecutive joint frames, every
 // constraint in place (a plane through the point for a displacement row, an axis for a rotation row), the remote
-// centre and tool shaft, the body capsules, the obstacles and, on request, the tip's manipulability ellipsoid.
+// centre and tool shaft, the body capsules, the obstacles and, on request, the tip's manipulability ellipsoid and
+// the other methods' arms ghosted (translucent) at the same time.
 window.holotrackView = function (methods, times, onTime, nearest) {
   'use strict';
   var container = document.getElementById('view3d');
@@ -29,7 +30,7 @@ window.holotrackView = function (methods, times, onTime, nearest) {
   sun.position.set(1, -1, 2);
   scene.add(sun);
   // Semi-axes of the drawn ellipsoid: J_v u for |u| = ELLIPSOID_RADPS (m/s), so that it fits beside the arm.
-  var ELLIPSOID_RADPS = 0.1, PLANE_SIDE_M = 0.3, AXIS_HALF_M = 0.2;
+  var ELLIPSOID_RADPS = 0.1, PLANE_SIDE_M = 0.3, AXIS_HALF_M = 0.2, GHOST_OPACITY = 0.3;
   var vec = function (a, i) { i = i || 0; return new THREE.Vector3(a[i], a[i + 1], a[i + 2]); };
 
   function line(points, color, dashed) {
@@ -173,8 +174,22 @@ window.holotrackView = function (methods, times, onTime, nearest) {
       group.add(ellipsoid);
     }
     scene.add(group);
-    return {group: group, links: links, balls: balls, tip: tip, constraints: constraints, shaft: shaft,
-            bodies: bodies, ellipsoid: ellipsoid};
+    var c = {group: group, links: links, balls: balls, tip: tip, constraints: constraints, shaft: shaft,
+             bodies: bodies, ellipsoid: ellipsoid, ghost: false};
+    // Ghosted (another method beside the selected one): its links and joints translucent, nothing else.
+    c.setGhost = function (on) {
+      c.ghost = on;
+      [link, joint].forEach(function (material) {
+        material.transparent = on; material.opacity = on ? GHOST_OPACITY : 1; material.depthWrite = !on;
+        material.needsUpdate = true;
+      });
+      tip.visible = !on;
+      constraints.forEach(function (k) { k.point.visible = !on; k.rows.forEach(function (r) { r.visible = !on; }); });
+      if (shaft) shaft.visible = !on;
+      bodies.forEach(function (b) { b.capsule.group.visible = !on; });
+      if (ellipsoid && on) ellipsoid.visible = false;
+    };
+    return c;
   }
   var zAxis = new THREE.Vector3(0, 0, 1);
   function pose(m, k) {
@@ -221,6 +236,11 @@ window.holotrackView = function (methods, times, onTime, nearest) {
   select.addEventListener('change', function () { shown = Number(select.value); refresh(); });
   var showEllipsoid = document.getElementById('view3d-ellipsoid');
   showEllipsoid.addEventListener('change', function () { refresh(); });
+  var showGhosts = document.getElementById('view3d-ghosts');
+  if (showGhosts) {
+    showGhosts.addEventListener('change', function () { refresh(); });
+    if (withFrames.length < 2) showGhosts.parentNode.style.display = 'none';
+  }
   var slider = document.getElementById('view3d-time'), clock = document.getElementById('view3d-clock');
   var play = document.getElementById('view3d-play'), speed = document.getElementById('view3d-speed');
   var t0 = times[0], t1 = times[times.length - 1], state = {time: t0, playing: false};
@@ -243,9 +263,12 @@ window.holotrackView = function (methods, times, onTime, nearest) {
   }
   function frameAt(m, t) { return nearest(m.frames.t_s, t); }
   function refresh() {
+    var ghosts = !!(showGhosts && showGhosts.checked);
     withFrames.forEach(function (m, i) {
-      m.chain.group.visible = i === shown && m.visible;
-      if (m.chain.group.visible) pose(m, frameAt(m, state.time));
+      m.chain.group.visible = m.visible && (i === shown || ghosts);
+      if (!m.chain.group.visible) return;
+      pose(m, frameAt(m, state.time));
+      m.chain.setGhost(i !== shown);
     });
     methods.forEach(function (m) { if (m.tipLine) m.tipLine.visible = m.visible; });
     if (desired.length) desiredPoint.position.copy(desired[nearest(methods[0].columns.t, state.time)]);

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <utility>
 
 #include "support/cli_process.hpp"
 #include "support/csv_table.hpp"
@@ -215,6 +217,37 @@ void expect_view_page_draws_start_pose(const json& pages, const fs::path& root) 
   EXPECT_EQ(frames["constraints"].size(), objects["constraint_points"].get<std::size_t>());
 }
 
+// "other methods ghosted" on the first report with two arms, the selected one switched off: at the last time every
+// joint of every other method, projected here from its frames.json, is drawn (within 2 px of a pixel the check box
+// changed: the joint balls are 70 mm across, about 20 px); a joint hidden behind another ghost's counts as well.
+void expect_ghosts_drawn_where_their_frames_are(const json& pages, const fs::path& root) {
+  std::size_t p = 0;
+  while (p < std::size(kThesisScenarios) && !pages[p].contains("ghosts")) ++p;
+  ASSERT_LT(p, std::size(kThesisScenarios)) << "no report with two arms";
+  SCOPED_TRACE(kThesisScenarios[p]);
+  const json& ghosts = pages[p]["ghosts"];
+  ASSERT_GE(ghosts["methods"].size(), 2u);
+  std::set<std::pair<int, int>> changed;
+  for (const auto& xy : ghosts["changed"]) changed.insert({xy[0].get<int>(), xy[1].get<int>()});
+  EXPECT_GT(changed.size(), 300u);
+  for (std::size_t m = 1; m < ghosts["methods"].size(); ++m) {
+    const std::string label = ghosts["methods"][m];
+    const json frames = json::parse(test::read_file(root / kThesisScenarios[p] / label / "frames.json"));
+    const json& joints = frames["joints_m"].back();
+    ASSERT_GE(joints.size(), 9u) << label;
+    for (std::size_t j = 0; j + 2 < joints.size(); j += 3) {
+      const Eigen::Vector2d at = project(
+          ghosts["camera"], {joints[j].get<double>(), joints[j + 1].get<double>(), joints[j + 2].get<double>()});
+      bool drawn = false;
+      for (int dx = -2; dx <= 2 && !drawn; ++dx)
+        for (int dy = -2; dy <= 2 && !drawn; ++dy)
+          drawn =
+              changed.count({static_cast<int>(std::lround(at.x())) + dx, static_cast<int>(std::lround(at.y())) + dy});
+      EXPECT_TRUE(drawn) << label << " joint frame " << j / 3 << " at " << at.transpose();
+    }
+  }
+}
+
 // The sweep page: clicking the point of alpha = 0 draws its run's curves, every drawn value that of the kept
 // log.csv read here (the page holds 6 significant digits, report_series.py: |drawn - logged| <= 5e-6 |logged|, and
 // the error plot's mm are 1e3 m, one more rounding); the page loaded one script, that run's series.js, from disk.
@@ -289,6 +322,7 @@ TEST(ReportBrowser, ThesisReportsAndTheViewPageWorkOfflineInChromium) {
   expect_arm_moves_to_logged_tip(pages, temp.root());
   expect_shared_cursor(pages);
   expect_view_page_draws_start_pose(pages, temp.root());
+  expect_ghosts_drawn_where_their_frames_are(pages, temp.root());
   expect_sweep_click_loads_the_kept_log(pages.back(), temp.root());
 }
 

@@ -6,7 +6,8 @@ with only that method shown, and with it switched off too; how many pixels of th
 slider positions, and where the drawn tip (magenta) is at the last frame together with the view's camera, so
 tests/report/report_page_test.cpp can project the logged tip itself; the cursor after moving the slider (the
 plots' selected times) and after hovering the tracking-error plot (the view's time and slider); the objects the 3D
-view holds by name. A view page has no plots: only the console, resources, the 3D view and its objects. A sweep
+view holds by name; on the first report with two arms, the pixels that ticking "other methods ghosted" changes. A
+view page has no plots: only the console, resources, the 3D view and its objects. A sweep
 page (holotrack sweep --keep-logs): a click on the scatter point of the first run with a kept log and of the first
 without, each with what the page then shows (the loaded curves' values, the status line) and what it fetched.
 
@@ -207,6 +208,25 @@ def view(driver, out, second):
                    "objects": driver.execute_script(OBJECTS)}
 
 
+def ghosts(driver, out):
+    """The other methods ghosted, at the last time: the selected method (the first) switched off, so that only the
+    ghosts differ between the check box off and on; the changed pixels of the canvas and the camera."""
+    labels = driver.execute_script("return window.holotrackReport.view.methods.map(m => m.label);")
+    if len(labels) < 2:
+        return
+    canvas = driver.find_element(By.ID, "view3d").find_element(By.TAG_NAME, "canvas")
+    driver.execute_script("window.holotrackReport.showMethod(0, false);")
+    off = canvas_image(driver, canvas)
+    box = driver.find_element(By.ID, "view3d-ghosts")
+    box.click()
+    on = canvas_image(driver, canvas)
+    w = on.width
+    changed = [[i % w, i // w] for i, (a, b) in enumerate(zip(off.getdata(), on.getdata())) if a != b]
+    box.click()
+    driver.execute_script("window.holotrackReport.showMethod(0, true);")
+    out["ghosts"] = {"methods": labels, "changed": changed, "camera": driver.execute_script(CAMERA)}
+
+
 def main(paths):
     swiftshader = ["--enable-unsafe-swiftshader"]  # WebGL without a GPU
     pages = []
@@ -229,6 +249,8 @@ def main(paths):
             # A report's arm moves over the run; a view page's desired point, which may end where it started.
             view(driver, out, -1 if is_report else None)
             if is_report:
+                if not any("ghosts" in p for p in pages):  # the first page with two arms is enough
+                    ghosts(driver, out)
                 cursor(driver, out)
             out["console"] = [e for e in driver.get_log("browser") if e.get("level") in ("SEVERE", "ERROR")]
             pages.append(out)
