@@ -73,13 +73,15 @@ control::MethodSpec kc(const std::string& label, double k_b, double k_r, control
   return m;
 }
 
-control::MethodSpec qp(const std::string& label, double alpha_b, double alpha_r, control::QpDerivatives derivatives) {
+control::MethodSpec qp(const std::string& label, double alpha_b, double alpha_r, control::QpDerivatives derivatives,
+                       double velocity_weight = 0.0) {
   control::MethodSpec m;
   m.label = label;
   m.kind = control::MethodKind::Qp;
   m.qp.alpha_b = alpha_b;
   m.qp.alpha_r = alpha_r;
   m.qp.derivatives = derivatives;
+  m.qp.velocity_weight = velocity_weight;
   return m;
 }
 
@@ -126,6 +128,7 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       qp("qp minimum norm", 0.0, 0.0, control::QpDerivatives::FiniteDifference),
       qp("qp finite differences", 1.0, 1.0, control::QpDerivatives::FiniteDifference),
       qp("qp exact gradient", 1.0, 1.0, control::QpDerivatives::Exact),
+      qp("qp velocity weight", 2.0, 0.2, control::QpDerivatives::FiniteDifference, 0.01),
       sqp("sqp", 0.9),
       sqp_horizon("sqp horizon 5, smoothing", 5, {.thesis = 1.0}, 0.1),
       sqp_horizon("sqp one step, every objective term", 1,
