@@ -7,17 +7,11 @@
 
 #include "holotrack/analysis/study.hpp"
 #include "holotrack/error.hpp"
+#include "holotrack/sim/keyed_uniform.hpp"
 #include "holotrack/sim/run.hpp"
 
 namespace holotrack::analysis {
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // The words a parameter's draws are keyed by (third word of the key).
 enum Stream : std::uint64_t { kLatency = 1, kBandwidth, kEncoder, kNoise, kOffset, kPlantSeed, kStart, kLink, kZero };
@@ -40,11 +34,7 @@ struct RunDraws {
 }  // namespace
 
 double keyed_uniform(std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d) {
-  std::uint64_t h = splitmix64(a);
-  h = splitmix64(h ^ b);
-  h = splitmix64(h ^ c);
-  h = splitmix64(h ^ d);
-  return static_cast<double>(h >> 11) * 0x1.0p-53;
+  return sim::keyed_uniform({a, b, c, d});
 }
 
 std::string study_number(double v) {

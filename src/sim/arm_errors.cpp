@@ -1,6 +1,8 @@
 // The real arm's joint-origin and zero-offset errors (include/holotrack/sim/arm_errors.hpp).
 #include "holotrack/sim/arm_errors.hpp"
 
+#include "holotrack/sim/keyed_uniform.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <Eigen/Geometry>
@@ -8,20 +10,11 @@
 namespace holotrack::sim {
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 // Uniform on [0, 1) keyed by (seed, joint, word): 53 bits of SplitMix64 applied word by word.
-double keyed_uniform(unsigned seed, int joint, int word) {
+double arm_uniform(unsigned seed, int joint, int word) {
   constexpr std::uint64_t kArmStream = 0x61726d;  // "arm": apart from the plant's noise and offset streams
-  std::uint64_t h = splitmix64(kArmStream ^ (static_cast<std::uint64_t>(seed) << 24));
-  h = splitmix64(h ^ static_cast<std::uint64_t>(joint));
-  h = splitmix64(h ^ static_cast<std::uint64_t>(word));
-  return static_cast<double>(h >> 11) * 0x1.0p-53;
+  return keyed_uniform({kArmStream ^ (static_cast<std::uint64_t>(seed) << 24), static_cast<std::uint64_t>(joint),
+                        static_cast<std::uint64_t>(word)});
 }
 
 }  // namespace
@@ -30,7 +23,7 @@ Eigen::Matrix4Xd unit_arm_errors(unsigned seed, int dof) {
   Eigen::Matrix4Xd z(4, dof);
   for (int i = 0; i < dof; ++i)
     for (int k = 0; k < 4; ++k) {  // Box-Muller of two uniforms per value
-      const double u1 = keyed_uniform(seed, i, 2 * k), u2 = keyed_uniform(seed, i, 2 * k + 1);
+      const double u1 = arm_uniform(seed, i, 2 * k), u2 = arm_uniform(seed, i, 2 * k + 1);
       z(k, i) = std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * M_PI * u2);
     }
   return z;

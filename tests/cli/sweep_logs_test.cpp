@@ -20,18 +20,7 @@ using nlohmann::json;
 
 class SweepLogs : public ::testing::Test {
  protected:
-  void SetUp() override {
-    // Thesis 4.5 shortened to 1.5 s on the kinematic arm with the +-5 mm accuracy offset; a kc and an sqp block.
-    std::ofstream(dir_ / "short.yaml") << test::thesis_4_5_scenario_head("short", "1.5", false) +
-                                              "plant:\n"
-                                              "  type: kinematic\n"
-                                              "  position_disturbance_m: 0.005\n"
-                                              "methods:\n"
-                                              "  - name: kc\n"
-                                              "    type: kc\n"
-                                              "  - name: sqp\n"
-                                              "    type: sqp\n";
-  }
+  void SetUp() override { std::ofstream(dir_ / "short.yaml") << test::short_offset_kc_sqp_scenario("short"); }
 
   test::ProcessResult cli(const std::string& args) { return test::run_cli(dir_, args); }
 

@@ -25,16 +25,7 @@ class SweepCommand : public ::testing::Test {
   void SetUp() override {
     // A CLI whose `sweep --help` fails is broken: every test of the fixture fails (a fatal failure in SetUp).
     ASSERT_EQ(cli("sweep --help"), 0) << "`holotrack sweep --help` failed: " << err();
-    // Thesis 4.5 shortened to 1.5 s, on an arm with the Baxter's +-5 mm accuracy offset.
-    std::ofstream(dir_ / "short.yaml") << test::thesis_4_5_scenario_head("short", "1.5", false) +
-                                              "plant:\n"
-                                              "  type: kinematic\n"
-                                              "  position_disturbance_m: 0.005\n"
-                                              "methods:\n"
-                                              "  - name: kc\n"
-                                              "    type: kc\n"
-                                              "  - name: sqp\n"
-                                              "    type: sqp\n";
+    std::ofstream(dir_ / "short.yaml") << test::short_offset_kc_sqp_scenario("short");
   }
 
   int cli(const std::string& args) { return test::run_cli(dir_, args).code; }

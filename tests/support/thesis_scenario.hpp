@@ -58,4 +58,18 @@ inline std::string short_imperfect_scenario(const std::string& name, const std::
          "    alpha: 0.5\n";
 }
 
+// Thesis 4.5 shortened to 1.5 s on an arm with the Baxter's +-5 mm accuracy offset: a kc and an sqp block at their
+// defaults (the sweep tests).
+inline std::string short_offset_kc_sqp_scenario(const std::string& name) {
+  return thesis_4_5_scenario_head(name, "1.5", false) +
+         "plant:\n"
+         "  type: kinematic\n"
+         "  position_disturbance_m: 0.005\n"
+         "methods:\n"
+         "  - name: kc\n"
+         "    type: kc\n"
+         "  - name: sqp\n"
+         "    type: sqp\n";
+}
+
 }  // namespace holotrack::test
