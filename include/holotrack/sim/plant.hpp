@@ -25,8 +25,7 @@ class Plant {
   // The angles the arm is at.
   virtual const Eigen::VectorXd& true_theta() const noexcept = 0;
   // Position accuracy of the arm: base-frame offset (m) of the real tip from the arm's (arm() or the model's) tip
-  // at true_theta(),
-  // at time_s(). The controller never sees it; the tracking error of the log does.
+  // at true_theta(), at time_s(). The controller never sees it; the tracking error of the log does.
   virtual Eigen::Vector3d tip_offset_m() const noexcept { return Eigen::Vector3d::Zero(); }
   // The arm's own kinematics when they are not the controller's model (link-length and zero-offset errors,
   // sim/arm_errors.hpp), or nullptr: the model is the arm. The closed loop computes what the arm is (its tip,
