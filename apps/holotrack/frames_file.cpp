@@ -8,6 +8,7 @@
 
 #include "holotrack/error.hpp"
 #include "holotrack/io/csv_log.hpp"
+#include "holotrack/sim/run.hpp"
 #include "scene_json.hpp"
 
 namespace holotrack::cli {
@@ -63,7 +64,10 @@ void write_frames_json(const io::Scenario& scenario, const std::string& label, c
     if (found == header.end()) throw Error({log_csv, 1, name}, "expected the column in the header");
     columns.push_back(static_cast<std::size_t>(found - header.begin()));
   }
-  SceneSampler sampler(scenario.problem);
+  // The chain drawn is the arm the plant moved (its link errors included), whose tip log.csv records.
+  task::TrackingProblem arm_problem = scenario.problem;
+  arm_problem.robot = sim::plant_arm(scenario.plant, scenario.problem.robot);
+  SceneSampler sampler(arm_problem);
   std::vector<double> values(names.size());
   Eigen::VectorXd theta(n);
   std::size_t next = 0;

@@ -58,14 +58,22 @@ std::unique_ptr<Plant> make_drive(const io::PlantSpec& spec, const model::Robot&
   return std::make_unique<IdealPlant>(robot.dof());
 }
 
+ArmErrors arm_errors(const io::PlantSpec& spec) { return {spec.link_error_m, spec.joint_offset_rad, spec.seed}; }
+
 }  // namespace
 
 // The drive, and the arm's kinematics when they have errors (drawn from the plant's seed).
 std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s) {
   std::unique_ptr<Plant> plant = make_drive(spec, robot, period_s);
-  const ArmErrors errors{spec.link_error_m, spec.joint_offset_rad, spec.seed};
+  const ArmErrors errors = arm_errors(spec);
   if (errors.any()) plant->set_arm(std::make_shared<const model::Robot>(perturbed_arm(robot, errors)));
   return plant;
+}
+
+std::shared_ptr<const model::Robot> plant_arm(const io::PlantSpec& spec,
+                                              const std::shared_ptr<const model::Robot>& robot) {
+  const ArmErrors errors = arm_errors(spec);
+  return errors.any() ? std::make_shared<const model::Robot>(perturbed_arm(*robot, errors)) : robot;
 }
 
 int run(const io::Scenario& scenario, const control::MethodSpec& method, const ControllerFactory& factory,

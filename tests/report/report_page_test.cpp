@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "support/cli_process.hpp"
 #include "support/csv_table.hpp"
@@ -73,6 +75,34 @@ TEST_F(ReportPage, RunWritesThePageAndFramesWithoutFigures) {
         ASSERT_NEAR(frames["tip_m"][s][a].get<double>(), pe[k] - d[k], kRounding) << a << " row " << k;
       }
     }
+  }
+}
+
+// With link-length and zero-offset errors the chain drawn is the plant's arm, not the model: the tool after the last
+// joint is the model's on both (sim/arm_errors.hpp), so the drawn tip (log.csv's p_e - d, the arm's) keeps the
+// distance to F_n it has without errors. Tolerance: two points rounded to 10 um per coordinate move the distance
+// by at most 2 x 8.7e-6 m; drawn with the model's chain, at 2 mm and 0.5 deg the distance is off by up to 3-10 mm.
+TEST_F(ReportPage, FramesDrawTheArmWithItsLinkErrors) {
+  temp_->write("short.yaml", test::short_imperfect_scenario("page_arm"));
+  const auto tool_distances = [&](const std::string& out, const std::string& settings) {
+    const test::ProcessResult r =
+        test::run_cli(root(), "run short.yaml --method kc --no-report --out " + out + settings);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const json frames = json::parse(test::read_file(root() / out / "kc" / "frames.json"));
+    const std::size_t last = 3 * (frames["frames"].get<std::size_t>() - 1);
+    std::vector<double> out_m;
+    for (std::size_t s = 0; s < frames["row"].size(); ++s)
+      out_m.push_back((vec(frames["joints_m"][s], last) - vec(frames["tip_m"][s])).norm());
+    return out_m;
+  };
+  const std::vector<double> exact = tool_distances("exact", "");
+  const std::vector<double> errors =
+      tool_distances("errors", " --set plant.link_error_mm=2 --set plant.joint_offset_deg=0.5");
+  ASSERT_FALSE(exact.empty());
+  ASSERT_EQ(errors.size(), exact.size());
+  for (std::size_t s = 0; s < exact.size(); ++s) {
+    ASSERT_NEAR(exact[s], exact[0], 2e-5) << "sample " << s;  // a rigid tool
+    ASSERT_NEAR(errors[s], exact[0], 2e-5) << "sample " << s;
   }
 }
 

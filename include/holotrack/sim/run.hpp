@@ -108,6 +108,10 @@ ControllerFactory default_controller_factory();
 
 // The plant of a scenario, for control period period_s (allocates; throws holotrack::Error on bad settings).
 std::unique_ptr<Plant> make_plant(const io::PlantSpec& spec, const model::Robot& robot, double period_s);
+// The arm a plant of spec moves: robot with the plant's link-length and zero-offset errors (arm_errors.hpp) drawn
+// from its seed, or robot itself when it has none: the arm make_plant gives its plant, which the report draws.
+std::shared_ptr<const model::Robot> plant_arm(const io::PlantSpec& spec,
+                                              const std::shared_ptr<const model::Robot>& robot);
 
 // Indices of the scenario's method blocks that `names` select: a name is a method type ("kc", "qp", "sqp") or a
 // block label; no names select every block. Throws holotrack::Error({"", 0, key}, ...) naming the labels when a
