@@ -61,6 +61,8 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
       suffix_(Eigen::VectorXd::Zero(n_)),
       residual_(Eigen::VectorXd::Zero(max_constraint_rows(problem))),
       work_n_(Eigen::VectorXd::Zero(n_)),
+      guard_lower_(Eigen::VectorXd::Zero(n_)),
+      guard_upper_(Eigen::VectorXd::Zero(n_)),
       stage_block_(Eigen::MatrixXd::Zero(rows_track_ + rows_constraints_ + rows_rcm_, n_)),
       rows_derivative_(Eigen::MatrixXd::Zero(max_constraint_rows(problem), n_)),
       distances_(problem, problem.obstacles.constrains()),
@@ -188,6 +190,22 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
       row_lower[2 * trust + i] = std::min(limits.position_lower[i] - theta[i], 0.0);
       row_upper[2 * trust + i] = std::max(limits.position_upper[i] - theta[i], 0.0);
     }
+}
+
+void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta,
+                              const Eigen::Ref<const Eigen::VectorXd>& measured_theta, double t_s,
+                              const Eigen::Ref<const Eigen::VectorXd>& u_prev, Eigen::Ref<Eigen::VectorXd> lower,
+                              Eigen::Ref<Eigen::VectorXd> upper) {
+  set_step(theta, t_s, u_prev, lower, upper);
+  command_box(problem_.robot->limits(), measured_theta, period_s_, guard_lower_, guard_upper_);
+  for (int i = 0; i < n_; ++i) {
+    const double lo = std::max(lower[i], guard_lower_[i]), hi = std::min(upper[i], guard_upper_[i]);
+    if (lo <= hi) {
+      lower[i] = lo, upper[i] = hi;
+    } else {
+      lower[i] = upper[i] = std::clamp(lower[i], guard_lower_[i], guard_upper_[i]);
+    }
+  }
 }
 
 void HorizonProblem::stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& theta_next, bool gradients) {

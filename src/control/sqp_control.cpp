@@ -55,8 +55,6 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
       upper_(Eigen::VectorXd::Zero(nlp_.variables())),
       u_safe_(Eigen::VectorXd::Zero(problem_.dof())),
       theta_plan_(Eigen::VectorXd::Zero(problem_.dof())),
-      guard_lower_(Eigen::VectorXd::Zero(problem_.dof())),
-      guard_upper_(Eigen::VectorXd::Zero(problem_.dof())),
       last_command_(Eigen::VectorXd::Zero(problem_.dof())) {
   own_.set_initial_hessian(nlp_.quadratic_hessian());  // B_0 = mu I + the exact Hessian of the quadratic terms
   if (settings_.backend == SqpBackend::NloptSlsqp) {
@@ -113,23 +111,6 @@ void SqpController::solve() noexcept {
   result_.iterations += nlopt_iterations;
 }
 
-// With latency compensation the program's one-period box is the one at the predicted theta_plan, the command
-// guard's the one at the measured theta: stage 0 keeps to both, so the guard does not clip a command the solver
-// chose (where the trust box and the guard's box do not meet, the guard's wins, as the physical box does in
-// set_step).
-void SqpController::keep_within_guard(const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept {
-  const int n = problem_.dof();
-  command_box(problem_.robot->limits(), theta, problem_.period_s, guard_lower_, guard_upper_);
-  for (int i = 0; i < n; ++i) {
-    const double lo = std::max(lower_[i], guard_lower_[i]), hi = std::min(upper_[i], guard_upper_[i]);
-    if (lo <= hi) {
-      lower_[i] = lo, upper_[i] = hi;
-    } else {
-      lower_[i] = upper_[i] = std::clamp(lower_[i], guard_lower_[i], guard_upper_[i]);
-    }
-  }
-}
-
 void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                          const Eigen::Ref<const Eigen::VectorXd>& u_prev, Command& command) noexcept {
   const auto start = std::chrono::steady_clock::now();
@@ -147,8 +128,10 @@ void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double 
     // Latency compensation: u_prev still acts for latency_s, then the command from theta_plan at t + latency_s.
     theta_plan_ = theta;
     theta_plan_.noalias() += settings_.latency_s * u_safe_;
-    nlp_.set_step(theta_plan_, t_s + settings_.latency_s, u_safe_, lower_, upper_);
-    if (settings_.latency_s > 0.0) keep_within_guard(theta);
+    if (settings_.latency_s > 0.0)
+      nlp_.set_step(theta_plan_, theta, t_s + settings_.latency_s, u_safe_, lower_, upper_);
+    else
+      nlp_.set_step(theta, t_s, u_safe_, lower_, upper_);
     shifted_ = have_plan_ && (u_safe_ - last_command_).lpNorm<Eigen::Infinity>() <=
                                  1e-9 * (1.0 + last_command_.lpNorm<Eigen::Infinity>());
     if (shifted_) {

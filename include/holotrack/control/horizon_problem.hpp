@@ -77,6 +77,13 @@ class HorizonProblem final : public solvers::SmoothProblem {
   void set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, double t_s,
                 const Eigen::Ref<const Eigen::VectorXd>& u_prev, Eigen::Ref<Eigen::VectorXd> lower,
                 Eigen::Ref<Eigen::VectorXd> upper);
+  // The same for a plan that starts at theta, predicted from the measured angles (latency compensation,
+  // sqp_control.hpp): stage 0 also keeps to the command guard's one-period box at measured_theta
+  // (control::command_box), so the guard never clips a command the solver chose; where that box and stage 0's do
+  // not meet, the guard's wins, as the physical box does over the trust box.
+  void set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, const Eigen::Ref<const Eigen::VectorXd>& measured_theta,
+                double t_s, const Eigen::Ref<const Eigen::VectorXd>& u_prev, Eigen::Ref<Eigen::VectorXd> lower,
+                Eigen::Ref<Eigen::VectorXd> upper);
   // The constant row matrix (rows() x variables()): u_k - u_k-1 and T (u_0 + ... + u_k), k = 1..N-1, then the
   // terminal braking rows; the trust rows may be dropped (SmoothProblem::linear_rows).
   const Eigen::MatrixXd& row_matrix() const { return rows_; }
@@ -143,6 +150,7 @@ class HorizonProblem final : public solvers::SmoothProblem {
   Eigen::VectorXd vd_integral_, drift_ahead_;
   Eigen::MatrixXd angle_grad_;  // n x N: T df_k/dtheta_k+1
   Eigen::VectorXd theta_, u_prev_, theta_next_, grad_theta_, grad_u_, suffix_, residual_, work_n_;
+  Eigen::VectorXd guard_lower_, guard_upper_;  // the command guard's box at the measured angles
   Eigen::MatrixXd stage_block_, rows_derivative_;
   DistanceConstraints distances_;  // the enforced (body, obstacle) pairs, none without enforced obstacles
   Eigen::VectorXd row_lower_, row_upper_;

@@ -42,8 +42,7 @@ class SqpController final : public Controller {
   HorizonProblem& program() { return nlp_; }
 
  private:
-  void solve() noexcept;  // x_ from the warm start, by the configured backend
-  void keep_within_guard(const Eigen::Ref<const Eigen::VectorXd>& theta) noexcept;  // stage 0 inside the guard's box
+  void solve() noexcept;                          // x_ from the warm start, by the configured backend
   double solve_tolerance() const;                 // the tolerance the backend solves to (pyopt_slsqp: its ACC)
   static constexpr double kPyoptAccuracy = 1e-6;  // pyOpt SLSQP's default ACC
   static constexpr int kPyoptIterations = 50;     // and MAXIT
@@ -56,7 +55,7 @@ class SqpController final : public Controller {
   HorizonProblem nlp_;
   solvers::SqpSolver own_;
   std::unique_ptr<solvers::NloptSlsqp> nlopt_;
-  Eigen::VectorXd x_, start_, lower_, upper_, u_safe_, theta_plan_, guard_lower_, guard_upper_, last_command_;
+  Eigen::VectorXd x_, start_, lower_, upper_, u_safe_, theta_plan_, last_command_;
   bool have_plan_ = false, shifted_ = false, own_result_ = false;
   solvers::SqpResult result_;
 };
