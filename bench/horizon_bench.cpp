@@ -7,21 +7,14 @@
 // Hz velocity loop, 10 ms latency, 14-bit encoders): the measured angles are not where the plan put them, so the
 // shifted start misses the equalities by ~1e-4 m and a step takes more SQP iterations.
 // horizon_floor: on the kinematic states at N = 10 and 20, the least work of any SQP with exact first derivatives
-// (docs/performance.md, "The floor of a step"): the program evaluated at the controller's own warm start (its plan of
-// the state before, shifted), one QP subproblem there (B = mu I + the constant Hessian through its inverse factor,
-// the rows and bounds of the step) and the program evaluated at the QP's point, which a solver must see before it
-// may stop. No warm start meets the new state's equalities (counter start_feasible_fraction).
+// (support/step_floor.hpp; docs/performance.md, "The floor of a step"): two evaluations of the program and one QP
+// subproblem, from the controller's own warm starts.
 //   build/bench/horizon_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
-#include <chrono>
-
 #include "holotrack/control/method.hpp"
-#include "holotrack/control/sqp_control.hpp"
-#include "holotrack/solvers/dense_qp.hpp"
-#include "holotrack/solvers/lower_inverse_factor.hpp"
 #include "support/loop_timing.hpp"
-#include "support/step_timing.hpp"
+#include "support/step_floor.hpp"
 #include "support/thesis_states.hpp"
 
 namespace holotrack::bench {
@@ -42,66 +35,12 @@ void horizon_step(benchmark::State& state, int horizon, double tolerance, bool k
   time_loop_steps(state, *controller, states, 1 << 18);
 }
 
-// Two evaluations and one QP subproblem per state (header). The warm starts are the plans a controller stepped
-// through the same states left, shifted by one stage (its last stage repeated), as SqpController starts.
+// The floor of a step (header), from the warm starts the controller takes on these states.
 void horizon_floor(benchmark::State& state, int horizon, double tolerance) {
   const auto problem = thesis_4_5_problem(0.05);
   const auto method = horizon_example_method(horizon, tolerance);
   const auto states = loop_states(problem, method, true);
-  control::SqpController sqp(problem, method.sqp);
-  const int n = problem.dof(), nu = horizon * n;
-  std::vector<Eigen::VectorXd> starts(states.size(), Eigen::VectorXd(nu));
-  control::Command cmd(n);
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    if (k == 0)
-      starts[k] = states[k].u_prev.replicate(horizon, 1);
-    else
-      starts[k] << sqp.plan().tail(nu - n), sqp.plan().tail(n);
-    sqp.step(states[k].theta, states[k].t_s, states[k].u_prev, cmd);
-  }
-  control::HorizonProblem nlp(problem, method.sqp);
-  const int m = nlp.equalities(), r = nlp.rows(), p = nlp.inequalities();
-  solvers::DenseQp qp(nu, m, r + p);
-  qp.settings().check_finite = false;
-  qp.settings().compute_residuals = false;
-  Eigen::MatrixXd B = method.sqp.horizon_metric * Eigen::MatrixXd::Identity(nu, nu), jac(m, nu), hjac(p, nu);
-  nlp.add_constant_hessian(B);
-  solvers::LowerInverseFactor factor(nu);
-  factor.factorise(B);
-  Eigen::VectorXd lower(nu), upper(nu), u(nu), grad(nu), c(m), h(p), neg_c(m), d(nu), d_lower(nu), d_upper(nu);
-  Eigen::VectorXd row_x(r), row_lower(r), row_upper(r);
-  StepTimer timer;
-  std::size_t k = 0;
-  long start_feasible = 0, steps = 0;
-  double qp_us = 0.0;
-  for (auto _ : state) {
-    const LoopState& s = states[k];
-    timer.time([&] {
-      nlp.set_step(s.theta, s.t_s, s.u_prev, lower, upper);
-      u = starts[k].cwiseMax(lower).cwiseMin(upper);
-      double f = nlp.evaluate_all(u, grad, c, jac, h, hjac);
-      start_feasible += c.lpNorm<Eigen::Infinity>() <= tolerance;
-      neg_c = -c;
-      d_lower = lower - u;
-      d_upper = upper - u;
-      row_x.noalias() = nlp.row_matrix() * u;
-      row_lower = nlp.row_lower() - row_x;
-      row_upper = nlp.row_upper() - row_x;
-      const auto qp_start = std::chrono::steady_clock::now();
-      qp.solve_with_inverse_factor(factor.matrix(), B, grad, jac, neg_c, nlp.row_matrix(), row_lower, row_upper,
-                                   d_lower, d_upper, d);
-      qp_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - qp_start).count();
-      u += d;
-      f += nlp.evaluate_all(u, grad, c, jac, h, hjac);
-      benchmark::DoNotOptimize(f);
-    });
-    benchmark::DoNotOptimize(u.data());
-    ++steps;
-    k = (k + 1) % states.size();
-  }
-  timer.report(state);
-  state.counters["start_feasible_fraction"] = double(start_feasible) / double(steps);
-  state.counters["qp_mean_us"] = qp_us / double(steps);
+  time_step_floor(state, problem, method.sqp, states, controller_warm_starts(problem, method.sqp, states));
 }
 
 // The names are benchmark names (tol1e-10), not expressions for clang-format to space out.

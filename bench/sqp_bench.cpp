@@ -7,24 +7,17 @@
 //              exact gradients stopping on ftol_abs = tolerance (nlopt_ftol: the configuration a user would pick),
 //              and NLopt SLSQP (and own SQP) with central-difference gradients (solvers::FiniteDifferenceProblem),
 //              which is how the thesis ran pyOpt's SLSQP.
-//   sqp_floor  the least work of any SQP with exact first derivatives on these states (docs/performance.md, "The
-//              floor of an N = 1 step"): the program evaluated at the warm start, one QP subproblem there, and the
-//              program evaluated at the QP's point to see whether it is a KKT point. The warm start never meets a
-//              new state's equalities to 1e-10 (counter start_feasible_fraction), so no solver confirms a solution
-//              with fewer than two evaluations.
+//   sqp_floor  the least work of any SQP with exact first derivatives on these states (support/step_floor.hpp;
+//              docs/performance.md, "The floor of a step"): two evaluations of the program and one QP subproblem.
 //   build/bench/sqp_bench --benchmark_filter=sqp_solve
 // Each pass over the 800 states starts from a reset controller, so every pass replays the recorded loop
 // exactly (warm starts included); 10 passes give 8000 timed steps.
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <chrono>
-#include <vector>
-
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/control/horizon_problem.hpp"
-#include "holotrack/solvers/dense_qp.hpp"
 #include "holotrack/solvers/finite_difference_problem.hpp"
+#include "support/step_floor.hpp"
 #include "support/step_timing.hpp"
 #include "support/thesis_states.hpp"
 
@@ -118,57 +111,12 @@ void sqp_solve(benchmark::State& state, Peer peer, double tolerance) {
   state.counters["converged_fraction"] = double(converged) / double(steps);
 }
 
-// Two evaluations and one QP subproblem (header) on each state, timed like sqp_solve. The QP is the own solver's
-// (DenseQp on B = I + the constant Hessian, the equalities linearised, the bounds); its point is evaluated whatever
-// it is, as every SQP must before it may stop.
+// The floor of a step (header) on the states of sqp_solve, from the controller's warm starts (at N = 1: u_prev).
 void sqp_floor(benchmark::State& state, double tolerance) {
   const auto problem = thesis_4_5_problem();
   const auto& states = recorded_states(tolerance);
-  control::HorizonProblem nlp(problem, thesis_settings(tolerance));
-  const int n = problem.dof(), m = nlp.equalities();
-  solvers::DenseQp qp(n, m, 0);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Identity(n, n), jac(m, n), no_rows(0, n);
-  nlp.add_constant_hessian(B);
-  Eigen::VectorXd lower(n), upper(n), u(n), grad(n), c(m), neg_c(m), d(n), d_lower(n), d_upper(n), no_sides(0);
-  StepTimer timer;
-  std::size_t k = 0;
-  long start_feasible = 0, steps = 0;
-  double qp_us = 0.0;
-  std::vector<double> start_violation(states.size(), 0.0), first_step(states.size(), 0.0);
-  for (auto _ : state) {
-    const LoopState& s = states[k];
-    timer.time([&] {
-      nlp.set_step(s.theta, s.t_s, s.u_prev, lower, upper);
-      u = s.u_prev.cwiseMax(lower).cwiseMin(upper);
-      double f = nlp.evaluate(u, grad, c, jac);
-      start_feasible += c.lpNorm<Eigen::Infinity>() <= tolerance;
-      start_violation[k] = c.lpNorm<Eigen::Infinity>();
-      neg_c = -c;
-      d_lower = lower - u;
-      d_upper = upper - u;
-      const auto qp_start = std::chrono::steady_clock::now();
-      qp.solve(B, grad, jac, neg_c, no_rows, no_sides, no_sides, d_lower, d_upper, d);
-      qp_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - qp_start).count();
-      first_step[k] = d.lpNorm<Eigen::Infinity>();
-      u += d;
-      f += nlp.evaluate(u, grad, c, jac);
-      benchmark::DoNotOptimize(f);
-    });
-    benchmark::DoNotOptimize(u.data());
-    ++steps;
-    k = (k + 1) % states.size();
-  }
-  timer.report(state);
-  state.counters["start_feasible_fraction"] = double(start_feasible) / double(steps);
-  state.counters["qp_mean_us"] = qp_us / double(steps);
-  // |c|_inf at the warm start and |d|_inf of the first QP step (rad/s): how far the start is from the new solution.
-  const auto median = [](std::vector<double>& v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
-  state.counters["start_violation_median"] = median(start_violation);
-  state.counters["first_step_median"] = median(first_step);
-  state.counters["first_step_min"] = first_step.front();
+  const control::SqpSettings settings = thesis_settings(tolerance);
+  time_step_floor(state, problem, settings, states, controller_warm_starts(problem, settings, states));
 }
 
 // The names are benchmark names (tol1e-10), not expressions for clang-format to space out.

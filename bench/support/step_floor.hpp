@@ -1,0 +1,31 @@
+#pragma once
+// The floor of an SQP step (docs/performance.md, "The floor of a step"): the least work of any SQP with exact first
+// derivatives on a step's program (control::HorizonProblem, any N) is to evaluate it at the warm start, solve one
+// QP subproblem there, and evaluate it at the QP's point, which a solver must see before it may stop. Timed per
+// state like the step benchmarks: median_us, p99_us, max_us (StepTimer) and the counters qp_mean_us (the QP's
+// share), start_feasible_fraction (warm starts that already meet the equalities to the tolerance),
+// start_violation_median (|c|_inf there, m) and first_step_median / first_step_min (|d|_inf of the QP step, rad/s).
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "holotrack/control/settings.hpp"
+#include "holotrack/task/problem.hpp"
+#include "support/thesis_states.hpp"
+
+namespace holotrack::bench {
+
+// The warm start SqpController takes at each state when stepped through `states` in order: the plan it left at the
+// state before, shifted by one stage (its last stage repeated); u_prev at every stage for the first.
+std::vector<Eigen::VectorXd> controller_warm_starts(const task::TrackingProblem& problem,
+                                                    const control::SqpSettings& settings,
+                                                    const std::vector<LoopState>& states);
+
+// The floor's work at states[k] from starts[k], cycling through the states. The QP is the own solver's (DenseQp
+// through the inverse factor of B = mu I + the program's constant Hessian, the step's rows and bounds).
+void time_step_floor(benchmark::State& state, const task::TrackingProblem& problem,
+                     const control::SqpSettings& settings, const std::vector<LoopState>& states,
+                     const std::vector<Eigen::VectorXd>& starts);
+
+}  // namespace holotrack::bench
