@@ -58,10 +58,12 @@ SCRIPT = """
   data.sweep.runs.forEach(function (r, i) {
     var el = document.getElementById('pareto_scatter-run-' + i); if (el) bind(el, r, i);
   });
-  data.sweep.pareto.forEach(function (p, j) {
-    var el = document.getElementById('pareto_scatter-pareto-' + j);
+  data.sweep.pareto.forEach(function (p, j) {  // its point in the scatter and its row of the table
     var known = p.run !== null && p.run !== undefined;
-    if (el) bind(el, known ? data.sweep.runs[p.run] : p, known ? p.run : null);
+    ['pareto_scatter-pareto-', 'pareto_table-pareto-'].forEach(function (prefix) {
+      var el = document.getElementById(prefix + j);
+      if (el) bind(el, known ? data.sweep.runs[p.run] : p, known ? p.run : null);
+    });
   });
 })();
 """
@@ -143,14 +145,14 @@ def sweep_section(sweep, figure_html, run_html=""):
     runs = len(sweep.runs)
     feasible = sum(1 for r in sweep.runs if r.get("feasible") == 1.0)
     rows = ""
-    for p in sweep.pareto:
+    for j, p in enumerate(sweep.pareto):
         cells = "".join(
             f"<td>{_e(p.weights_text() if c == 'weights' else fmt(p.get(c)))}</td>" for c in PARETO_COLUMNS)
-        rows += f"<tr>{cells}</tr>"
+        rows += f'<tr id="pareto_table-pareto-{j}">{cells}</tr>'
     head = "".join(f"<th>{_e(c)}</th>" for c in PARETO_COLUMNS)
     return (f"<h2>Sweep</h2><p>{runs} runs (sweep.csv), {feasible} feasible, {len(sweep.pareto)} in the Pareto sets "
-            "(pareto.csv). Hover over a point for its metrics; click to keep them below and, when its log was kept "
-            "(holotrack sweep --keep-logs), to draw its run's curves.</p>"
+            "(pareto.csv). Hover over a point or a row of the Pareto table for its metrics; click to keep them below "
+            "and, when its log was kept (holotrack sweep --keep-logs), to draw its run's curves.</p>"
             f"{figure_html}<div id=\"sweep-selection\"></div>{run_html}"
             f'<h3>Pareto set</h3><table id="pareto-table"><tr>{head}</tr>{rows}</table>')
 

@@ -251,7 +251,8 @@ void expect_ghosts_drawn_where_their_frames_are(const json& pages, const fs::pat
 // The sweep page: clicking the point of alpha = 0 draws its run's curves, every drawn value that of the kept
 // log.csv read here (the page holds 6 significant digits, report_series.py: |drawn - logged| <= 5e-6 |logged|, and
 // the error plot's mm are 1e3 m, one more rounding); the page loaded one script, that run's series.js, from disk.
-// Clicking the point whose log was removed (alpha = 1) says there is none and draws nothing.
+// Clicking the point whose log was removed (alpha = 1) says there is none and draws nothing; a row of the Pareto
+// table selects its run as its point does.
 void expect_sweep_click_loads_the_kept_log(const json& page, const fs::path& root) {
   ASSERT_TRUE(page.contains("clicks")) << page;
   const test::Csv sweep = test::read_csv(root / "sweep" / "sweep.csv");
@@ -307,6 +308,18 @@ void expect_sweep_click_loads_the_kept_log(const json& page, const fs::path& roo
   EXPECT_TRUE(missing["hidden"].get<bool>());
   EXPECT_TRUE(missing["plots"].empty());
   EXPECT_NE(missing["status"].get<std::string>().find("alpha=1: no log kept"), std::string::npos) << missing;
+
+  // Then a row of the Pareto table, whose run kept its log: it selects that run as its point does, and draws its
+  // curves (the point clicked before it had none).
+  ASSERT_TRUE(page.contains("table_click")) << "no Pareto row with a kept log: " << page["pareto_runs"];
+  const json& row = page["table_click"];
+  const json& run = page["pareto_runs"][row["pareto"].get<std::size_t>()];
+  ASSERT_TRUE(run.is_number()) << page["pareto_runs"];
+  EXPECT_EQ(row["run"], run) << row;
+  EXPECT_EQ(row["state"], "loaded") << row;
+  EXPECT_EQ(row["plots"].size(), loaded["plots"].size()) << row;
+  const std::size_t r = run.get<std::size_t>();
+  EXPECT_EQ(row["selected"], sweep.rows[r][sweep.col("label")] + " alpha=" + sweep.rows[r][sweep.col("alpha")]) << row;
 }
 
 // One harness run for all checks (a ctest process per test: a browser session costs tens of seconds). Without

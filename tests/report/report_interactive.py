@@ -107,7 +107,8 @@ return out;
 
 
 def sweep_clicks(driver, out):
-    """Clicks the point of the first run whose log was kept and of the first whose was not."""
+    """Clicks the point of the first run whose log was kept and of the first whose was not, then the Pareto table's
+    row of a run whose log was kept."""
     logs = driver.execute_script(
         "return JSON.parse(document.getElementById('holotrack-data').textContent).sweep.runs.map(r => r.log);")
     out["logs"] = logs
@@ -128,6 +129,20 @@ def sweep_clicks(driver, out):
         # What the page loaded (a file:// script is not in the resource timing entries): the src of its scripts.
         click["scripts"] = driver.execute_script("return [...document.scripts].map(e => e.src).filter(Boolean);")
         out["clicks"].append(click)
+    # A row of the Pareto table: the first whose run kept its log, clicked after the point without one.
+    out["pareto_runs"] = driver.execute_script(
+        "return JSON.parse(document.getElementById('holotrack-data').textContent).sweep.pareto.map(p => p.run);")
+    row = next((j for j, run in enumerate(out["pareto_runs"]) if run is not None and logs[run]), None)
+    if row is not None:
+        element = driver.find_element(By.ID, "pareto_table-pareto-%d" % row)
+        driver.execute_script("arguments[0].scrollIntoView(true);", element)
+        element.click()
+        WebDriverWait(driver, 20).until(lambda d: d.execute_script(
+            "const r = window.holotrackReport.sweepRun; return r !== null && r.state !== 'loading';"))
+        click = driver.execute_script(SWEEP_RUN)
+        out["table_click"] = {"pareto": row, "run": click["run"], "state": click["state"],
+                              "plots": sorted(click["plots"]), "selected": driver.execute_script(
+                                  "return document.getElementById('sweep-selection').getAttribute('data-selected');")}
 
 
 def image(element):
