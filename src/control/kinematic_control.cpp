@@ -73,41 +73,49 @@ task::HolonomicConstraint stack_constraints(const task::TrackingProblem& problem
 
 }  // namespace
 
-void KinematicControl::check_supported(const task::TrackingProblem& problem, const KcSettings& settings) {
+std::optional<task::RuleProblem> KinematicControl::support_problem(const task::TrackingProblem& problem,
+                                                                   const KcSettings& settings) {
+  auto at = [](task::FieldPath path, std::string message) {
+    return task::RuleProblem{std::move(path), std::move(message)};
+  };
   if (problem.obstacles.constrains())  // docs/obstacles.md: KC's pseudo-inverse solution has no place for inequalities
-    throw Error({"", 0, "obstacles"}, "expected qp or sqp with obstacles: kc has no inequality constraints");
+    return at({{"obstacles"}}, "expected qp or sqp with obstacles: kc has no inequality constraints");
   if (problem.remote_centre) {
     if (!problem.constraints.empty())
-      throw Error({"", 0, "constraints." + problem.constraints.front().name},
-                  "KC takes one constrained link: a remote centre (frame " +
-                      std::to_string(problem.remote_centre->frame()) +
-                      ") together with holonomic constraints needs qp or sqp");
+      return at({{"constraints", 0}}, "KC takes one constrained link: a remote centre (frame " +
+                                          std::to_string(problem.remote_centre->frame()) +
+                                          ") together with holonomic constraints needs qp or sqp");
     if (settings.k_b != 0.0 || settings.k_r != 0.0)
-      throw Error(
-          {"", 0, "remote_centre"},
-          "KC with a remote centre does not climb w_b or w_r (their gradients for that constraint are not derived): "
-          "set k_b and k_r to 0, or use qp or sqp");
-    return;
+      return at({{"remote_centre"}},
+                "KC with a remote centre does not climb w_b or w_r (their gradients for that constraint are not "
+                "derived): set k_b and k_r to 0, or use qp or sqp");
+    return std::nullopt;
   }
   if (settings.gradients == KcGradients::ThesisFit &&
       (problem.dof() != 7 || problem.constraints.empty() || problem.constraints.front().frame() != 4))
-    throw Error(
-        {"", 0, "gradients"},
-        "expected the thesis' arm and constraint for gradients: thesis_fit (7 joints, a constraint on frame 4: the "
-        "fits of eqs 4.11-4.12 hold for Baxter with b = 4 only), got " +
-            std::to_string(problem.dof()) + " joints" +
-            (problem.constraints.empty()
-                 ? std::string(" and no constraint")
-                 : " and a constraint on frame " + std::to_string(problem.constraints.front().frame())));
-  for (const auto& c : problem.constraints)
+    return at({{"gradients"}},
+              "expected the thesis' arm and constraint for gradients: thesis_fit (7 joints, a constraint on frame 4: "
+              "the fits of eqs 4.11-4.12 hold for Baxter with b = 4 only), got " +
+                  std::to_string(problem.dof()) + " joints" +
+                  (problem.constraints.empty()
+                       ? std::string(" and no constraint")
+                       : " and a constraint on frame " + std::to_string(problem.constraints.front().frame())));
+  for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
+    const auto& c = problem.constraints[i];
     if (c.frame() != problem.constraints.front().frame())
-      throw Error(
-          {"", 0, "constraints." + c.name},
-          "KC supports constraints on one link only; use qp or sqp (the constrained Jacobian of thesis 2.5 has one "
-          "link b; constraint '" +
-              problem.constraints.front().name + "' is on frame " +
-              std::to_string(problem.constraints.front().frame()) + ", '" + c.name + "' on frame " +
-              std::to_string(c.frame()) + ")");
+      return at({{"constraints", static_cast<int>(i)}},
+                "KC supports constraints on one link only; use qp or sqp (the constrained Jacobian of thesis 2.5 has "
+                "one link b; constraint '" +
+                    problem.constraints.front().name + "' is on frame " +
+                    std::to_string(problem.constraints.front().frame()) + ", '" + c.name + "' on frame " +
+                    std::to_string(c.frame()) + ")");
+  }
+  return std::nullopt;
+}
+
+void KinematicControl::check_supported(const task::TrackingProblem& problem, const KcSettings& settings) {
+  if (const auto bad = support_problem(problem, settings))
+    throw Error({"", 0, problem.key_of(bad->path)}, bad->message);
 }
 
 KinematicControl::KinematicControl(const task::TrackingProblem& problem, const KcSettings& settings)

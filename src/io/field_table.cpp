@@ -34,6 +34,11 @@ std::string Range::text() const {
   return "";
 }
 
+std::optional<std::string> Range::problem(double x) const {
+  if (contains(x)) return std::nullopt;
+  return "expected " + expected + ", got " + format_field_number(x);
+}
+
 Range any_finite(std::string expected) { return Range{-HUGE_VAL, HUGE_VAL, false, false, std::move(expected)}; }
 Range positive(std::string expected) { return Range{0.0, HUGE_VAL, true, false, std::move(expected)}; }
 Range non_negative(std::string expected) { return Range{0.0, HUGE_VAL, false, false, std::move(expected)}; }

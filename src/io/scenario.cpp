@@ -50,14 +50,13 @@ void check_method_support(const Scenario& s, const YamlNode& root) {
   for (std::size_t i = 0; i < s.methods.size() && i < items.size(); ++i) {
     const auto& method = s.methods[i];
     if (method.kind != control::MethodKind::Kc) continue;
-    try {
-      control::KinematicControl::check_supported(s.problem, method.kc);
-    } catch (const Error& e) {
-      const std::string& key = e.where().key;  // a task key, or the top-level obstacles
+    if (const auto bad = control::KinematicControl::support_problem(s.problem, method.kc)) {
+      const std::string key = s.problem.key_of(bad->path);  // a task key, or the top-level obstacles section
+      const bool top_level = bad->path.front().member == "obstacles";
       items[i]
           .renamed("methods." + method.label)
           .child("type")
-          .fail(e.message() + " (" + (key == "obstacles" ? key : "task." + key) + ")");
+          .fail(bad->message + " (" + (top_level ? key : "task." + key) + ")");
     }
   }
 }

@@ -55,21 +55,39 @@ void read_fields(const YamlNode& block, const FieldTable<S>& table, const FieldC
   }
 }
 
-// The first field that breaks its rule fails at its node (at the item, for a list's); a field the block does not
-// name fails at "<block>.<key>" on the block's line, as "(the default value)".
+// Field `f`'s problem fails at its node (at the item, for a list's); a field the block does not name fails at
+// "<block>.<key>" on the block's line, as "(the default value)".
 template <class S>
-void validate_fields_at(const YamlNode& block, const FieldTable<S>& table, const S& s, const FieldContext& context) {
-  const auto problem = first_problem(table, s, context);
-  if (!problem) return;
-  const auto& [field, p] = *problem;
-  if (const auto found = find_field(block, *field)) {
+[[noreturn]] void fail_field_at(const YamlNode& block, const Field<S>& f, const FieldProblem& p) {
+  if (const auto found = find_field(block, f)) {
     if (p.item >= 0 && found->node.is_sequence()) {
       const auto items = found->node.items();
       if (p.item < static_cast<int>(items.size())) items[static_cast<std::size_t>(p.item)].fail(p.message);
     }
     found->node.fail(p.message);
   }
-  block.renamed(block.key() + "." + field->si_key()).fail(p.message + " (the default value)");
+  block.renamed(block.key() + "." + f.si_key()).fail(p.message + " (the default value)");
+}
+
+// The first field that breaks its rule fails at its node (fail_field_at).
+template <class S>
+void validate_fields_at(const YamlNode& block, const FieldTable<S>& table, const S& s, const FieldContext& context) {
+  if (const auto problem = first_problem(table, s, context)) fail_field_at(block, *problem->first, problem->second);
+}
+
+// Field by field in table order: a required one missing fails as "missing key"; each is read, then checked, so the
+// first error is the first field's in the table whether it is unreadable or out of range.
+template <class S>
+void read_checked_fields(const YamlNode& block, const FieldTable<S>& table, const FieldContext& context, S& s) {
+  for (const auto& f : table) {
+    if (f.required && !find_field(block, f)) {  // throws: missing key
+      if (f.units.empty()) block.child(f.key);
+      block.child_unit(f.spellings());
+    }
+    if (!f.set) continue;
+    read_fields(block, FieldTable<S>{f}, context, s);
+    if (const auto problem = field_problem(f, s, context)) fail_field_at(block, f, *problem);
+  }
 }
 
 }  // namespace holotrack::io::detail

@@ -4,6 +4,7 @@
 
 #include "holotrack/control/settings_fields.hpp"
 #include "holotrack/task/problem_rules.hpp"
+#include "holotrack/task/task_fields.hpp"
 
 #include "scenario_fields.hpp"
 #include "scenario_sections.hpp"
@@ -86,7 +87,7 @@ void read_index_parameters(const YamlNode& o, const model::Robot& robot, control
     w.avoidance_link = link.as_string();
     if (const auto offset = point->find_unit(length_keys("offset")))
       w.avoidance_offset_m = offset->node.as_vector(3, offset->to_si);
-    at_node(link, [&] { (void)robot.point_on_link("avoidance_point", w.avoidance_link, w.avoidance_offset_m); });
+    if (const auto bad = robot.link_problem(w.avoidance_link)) link.fail(*bad);
   }
 }
 
@@ -151,7 +152,7 @@ std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_
 
     if (const auto period = block.find("period_s")) {
       spec.period_s = period->as_number();
-      if (const auto bad = task::period_problem(*spec.period_s)) period->fail(*bad);
+      if (const auto bad = task::period_range().problem(*spec.period_s)) period->fail(*bad);
     }
     read_settings(block, robot, task_rows, spec);
     out.push_back(std::move(spec));

@@ -107,17 +107,6 @@ void require_revolute(const YamlNode& node, const model::Robot& robot, const std
                 what + " do not apply");
 }
 
-void at_node(const YamlNode& node, const std::function<void()>& check) {
-  try {
-    check();
-  } catch (const Error& e) {
-    if (e.where().line > 0) throw;
-    const std::string& inner = e.where().key;
-    const bool below = !inner.empty() && inner.rfind(node.key(), 0) == 0;
-    node.renamed(below ? inner : node.key()).fail(e.message());
-  }
-}
-
 ModelSection read_model(const YamlNode& model, const std::string& folder, FieldMarks& marks) {
   model.check_keys({"urdf", "base_link", "tip_link", "tool_offset_m", "tool_offset_mm", "limits"});
   std::filesystem::path path = model.child("urdf").as_string();
@@ -131,7 +120,8 @@ ModelSection read_model(const YamlNode& model, const std::string& folder, FieldM
     if (const auto v = limits->find_unit({{"velocity_max_radps", 1.0}, {"velocity_max_degps", 1.0}}))
       marks.mark({{"limits"}, {"velocity_max"}}, v->node);
     const model::JointLimits overridden = read_limits(*limits, robot);
-    at_node(*limits, [&] { robot = robot.with_limits(overridden); });
+    if (const auto bad = model::limits_problem(overridden, robot.dof())) limits->fail(bad->message);
+    robot = robot.with_limits(overridden);
   }
   Eigen::Vector3d tool = Eigen::Vector3d::Zero();
   if (const auto offset = model.find_unit(length_keys("tool_offset"))) tool = offset->node.as_vector(3, offset->to_si);

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "holotrack/task/obstacle_fields.hpp"
+#include "field_marks.hpp"
 #include "scenario_fields.hpp"
 #include "scenario_sections.hpp"
 
@@ -19,28 +20,38 @@ Eigen::Vector3d point(const YamlNode& node, const std::string& base) {
   return value.node.as_vector(3, value.to_si);
 }
 
+// A written normal this short is not normalised: kept ~0, task::shape_problem refuses it.
+constexpr double kZeroNormal = 1e-9;
+
+// One shape, its rule (task::shape_problem) applied at the node of the path it reports as soon as the values it
+// needs are read: a plane's normal before its point.
 geometry::Shape read_shape(const YamlNode& item) {
   const auto sphere = item.find("sphere"), capsule = item.find("capsule"), plane = item.find("plane");
   if ((sphere ? 1 : 0) + (capsule ? 1 : 0) + (plane ? 1 : 0) != 1)
     item.fail("expected exactly one of sphere, capsule, plane");
+  FieldMarks marks;
+  auto checked = [&](geometry::Shape shape) {
+    if (const auto problem = task::shape_problem(shape)) marks.fail(*problem, item);
+    return shape;
+  };
   if (sphere) {
     sphere->check_keys({"center_m", "center_mm", "radius_m", "radius_mm"});
-    geometry::Sphere s{point(*sphere, "center"), length(*sphere, "radius")};
-    if (!(s.radius_m >= 0.0)) sphere->fail("expected a radius >= 0");
-    return s;
+    marks.mark({{"sphere"}}, *sphere);
+    return checked(geometry::Sphere{point(*sphere, "center"), length(*sphere, "radius")});
   }
   if (capsule) {
     capsule->check_keys({"a_m", "a_mm", "b_m", "b_mm", "radius_m", "radius_mm"});
-    geometry::Capsule c{point(*capsule, "a"), point(*capsule, "b"), length(*capsule, "radius")};
-    if (!(c.radius_m >= 0.0)) capsule->fail("expected a radius >= 0");
-    return c;
+    marks.mark({{"capsule"}}, *capsule);
+    return checked(geometry::Capsule{point(*capsule, "a"), point(*capsule, "b"), length(*capsule, "radius")});
   }
   plane->check_keys({"normal", "point_m", "point_mm"});
+  marks.mark({{"plane"}}, *plane);
   const YamlNode normal_node = plane->child("normal");
+  marks.mark({{"plane"}, {"normal"}}, normal_node);
   const Eigen::Vector3d normal = normal_node.as_vector(3);
-  if (!(normal.norm() > 1e-9)) normal_node.fail("expected a non-zero normal (pointing to the free side)");
-  const Eigen::Vector3d unit = normal.normalized();
-  return geometry::Plane{unit, unit.dot(point(*plane, "point"))};
+  const Eigen::Vector3d unit = normal.norm() > kZeroNormal ? normal.normalized() : normal;
+  checked(geometry::Plane{unit, 0.0});  // the normal, before the point is read
+  return checked(geometry::Plane{unit, unit.dot(point(*plane, "point"))});
 }
 
 model::PointOnLink read_body_point(const YamlNode& node, const model::Robot& robot, const std::string& name) {
@@ -52,7 +63,8 @@ model::PointOnLink read_body_point(const YamlNode& node, const model::Robot& rob
   model::PointOnLink out;
   if (link) {
     const std::string link_name = link->as_string();
-    at_node(*link, [&] { out = robot.point_on_link(name, link_name, offset); });
+    if (const auto bad = robot.link_problem(link_name)) link->fail(*bad);
+    out = robot.point_on_link(name, link_name, offset);
   } else if (frame) {
     out = robot.point_on_frame(name, static_cast<int>(frame->as_integer(0, robot.dof())), offset);
   } else {
@@ -92,8 +104,13 @@ task::ObstacleSet read_obstacles(const YamlNode& node, const model::Robot& robot
     unique(item, b.name);
     b.from = read_body_point(item.child("from"), robot, b.name + ".from");
     b.to = item.find("to") ? read_body_point(item.child("to"), robot, b.name + ".to") : b.from;
-    b.radius_m = length(item, "radius");
-    if (!(b.radius_m >= 0.0)) item.child_unit(length_keys("radius")).node.fail("expected a radius >= 0");
+    const auto radius = item.child_unit(length_keys("radius"));
+    b.radius_m = radius.node.as_number() * radius.to_si;
+    if (const auto problem = task::body_problem(b)) {
+      FieldMarks marks;
+      marks.mark({{"radius"}}, radius.node);
+      marks.fail(*problem, item);
+    }
     out.bodies.push_back(std::move(b));
   }
   return out;

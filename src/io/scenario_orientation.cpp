@@ -16,44 +16,18 @@ enum class OrientationType { Hold, Constant, Sinusoids, Waypoints };
 constexpr double kPitchMargin_rad = 0.1;
 
 std::shared_ptr<const task::Trajectory> read_rpy_sinusoids(const YamlNode& node, const Eigen::Vector3d& start_rpy) {
-  node.check_keys({"type", "offset_rad", "offset_deg", "roll", "pitch", "yaw"});
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  if (const auto o = node.find_unit(angle_keys("offset"))) offset = o->node.as_vector(3, o->to_si);
-  std::array<std::vector<task::SinusoidTerm>, 3> terms;
-  const char* axes[3] = {"roll", "pitch", "yaw"};
-  for (std::size_t axis = 0; axis < 3; ++axis) {
-    const auto list = node.find(axes[axis]);
-    if (!list) continue;
-    for (const auto& item : list->items()) {
-      item.check_keys({"amplitude_rad", "amplitude_deg", "omega_radps", "phase_rad", "phase_deg"});
-      task::SinusoidTerm term;
-      const auto amplitude = item.child_unit(angle_keys("amplitude"));
-      term.amplitude_m = amplitude.node.as_number() * amplitude.to_si;  // rad: the Trajectory carries angles here
-      term.omega_radps = item.child("omega_radps").as_number();
-      if (const auto phase = item.find_unit(angle_keys("phase")))
-        term.phase_rad = phase->node.as_number() * phase->to_si;
-      terms[axis].push_back(term);
-    }
-  }
-  return std::make_shared<task::SinusoidTrajectory>(start_rpy, offset, std::move(terms));
+  SinusoidSpec spec = read_sinusoid_spec(node, "rad", {"roll", "pitch", "yaw"});  // the Trajectory carries angles
+  return std::make_shared<task::SinusoidTrajectory>(start_rpy, spec.offset, std::move(spec.terms));
 }
 
 std::shared_ptr<const task::Trajectory> read_rpy_waypoints(const YamlNode& node, const Eigen::Vector3d& start_rpy) {
   node.check_keys({"type", "points_rad", "points_deg", "relative"});
   const auto points = node.child_unit(angle_keys("points"));
   const bool relative = node.find("relative") ? node.child("relative").as_bool() : true;
-  std::vector<task::Waypoint> waypoints;
-  const auto items = points.node.items();
-  for (const auto& item : items) {
-    const Eigen::VectorXd row = item.as_vector(4);  // [t_s, roll, pitch, yaw]
-    waypoints.push_back({row[0], points.to_si * row.tail<3>()});
-  }
-  if (waypoints.empty()) points.node.fail("expected at least one waypoint [t_s, roll, pitch, yaw], got none");
-  if (const auto bad = task::waypoint_times_problem(waypoints)) items[bad->first].fail(bad->second);
-  std::shared_ptr<const task::Trajectory> out;
-  at_node(points.node, [&] {
-    out = std::make_shared<task::WaypointTrajectory>(waypoints, relative ? start_rpy : Eigen::Vector3d::Zero());
-  });
+  const std::vector<task::Waypoint> waypoints =
+      read_waypoint_rows(points.node, points.to_si, "[t_s, roll, pitch, yaw]");
+  const auto out =
+      std::make_shared<task::WaypointTrajectory>(waypoints, relative ? start_rpy : Eigen::Vector3d::Zero());
   return out;
 }
 

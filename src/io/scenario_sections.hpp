@@ -1,12 +1,13 @@
 #pragma once
 // The scenario loader's sections, one file each (scenario_model.cpp, scenario_task.cpp, scenario_methods.cpp).
 // Private to src/io: docs/scenario.md is the schema they implement.
-#include <functional>
+#include <array>
 #include <memory>
 #include <string>
 
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/io/yaml_reader.hpp"
+#include "holotrack/task/trajectory.hpp"
 
 namespace holotrack::io::detail {
 
@@ -37,9 +38,18 @@ std::shared_ptr<const task::Trajectory> read_orientation(const YamlNode& orienta
 task::ObstacleSet read_obstacles(const YamlNode& obstacles, const model::Robot& robot);
 std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows, const model::Robot& robot);
 
-// Runs `check`; a holotrack::Error it throws without a line is thrown again at `node` (its key kept when it is
-// `node`'s key or below, otherwise `node`'s), and a `located` one is passed through.
-void at_node(const YamlNode& node, const std::function<void()>& check);
+// A sinusoid path's offset and terms per axis (the keys `axes`), amplitudes and offset in metres (`unit_base` "m":
+// _m / _mm) or radians ("rad": _rad / _deg); phases _rad / _deg.
+struct SinusoidSpec {
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  std::array<std::vector<task::SinusoidTerm>, 3> terms;
+};
+SinusoidSpec read_sinusoid_spec(const YamlNode& node, const std::string& unit_base,
+                                const std::array<std::string, 3>& axes);
+// A list of waypoint rows [[t_s, a, b, c], ...], a, b, c scaled by to_si: at least one (else the error writes a
+// row as `form`, "[t_s, x, y, z]"), times increasing strictly (task::waypoint_times_problem), errors at the row.
+// What it returns meets task::WaypointTrajectory's rules.
+std::vector<task::Waypoint> read_waypoint_rows(const YamlNode& points, double to_si, const std::string& form);
 
 // Radians and degrees are refused for prismatic joints (their values are metres); key names the offender.
 void require_revolute(const YamlNode& node, const model::Robot& robot, const std::string& what);

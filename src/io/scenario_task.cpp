@@ -8,6 +8,8 @@
 #include "holotrack/manipulability/constrained.hpp"
 #include "holotrack/task/constraint_fields.hpp"
 #include "holotrack/task/problem_rules.hpp"
+#include "holotrack/task/remote_centre_fields.hpp"
+#include "holotrack/task/task_fields.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
 #include "field_marks.hpp"
 #include "scenario_fields.hpp"
@@ -33,38 +35,8 @@ std::string millimetres(const Eigen::Vector3d& p_m) {
 }
 
 std::shared_ptr<const task::Trajectory> read_sinusoids(const YamlNode& node, const Eigen::Vector3d& start_m) {
-  node.check_keys({"type", "offset_m", "offset_mm", "x", "y", "z"});
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  if (const auto o = node.find_unit(length_keys("offset"))) offset = o->node.as_vector(3, o->to_si);
-  std::array<std::vector<task::SinusoidTerm>, 3> terms;
-  const char* axes[3] = {"x", "y", "z"};
-  for (std::size_t axis = 0; axis < 3; ++axis) {
-    const auto list = node.find(axes[axis]);
-    if (!list) continue;
-    for (const auto& item : list->items()) {
-      item.check_keys({"amplitude_m", "amplitude_mm", "omega_radps", "phase_rad", "phase_deg"});
-      task::SinusoidTerm term;
-      const auto amplitude = item.child_unit(length_keys("amplitude"));
-      term.amplitude_m = amplitude.node.as_number() * amplitude.to_si;
-      term.omega_radps = item.child("omega_radps").as_number();
-      if (const auto phase = item.find_unit(angle_keys("phase")))
-        term.phase_rad = phase->node.as_number() * phase->to_si;
-      terms[axis].push_back(term);
-    }
-  }
-  return std::make_shared<task::SinusoidTrajectory>(start_m, offset, std::move(terms));
-}
-
-std::vector<task::Waypoint> read_points(const YamlNode& points, double to_si) {
-  std::vector<task::Waypoint> out;
-  const auto items = points.items();
-  for (const auto& item : items) {
-    const Eigen::VectorXd row = item.as_vector(4);  // [t_s, x, y, z]
-    out.push_back({row[0], to_si * row.tail<3>()});
-  }
-  if (out.empty()) points.fail("expected at least one waypoint [t_s, x, y, z], got none");
-  if (const auto bad = task::waypoint_times_problem(out)) items[bad->first].fail(bad->second);
-  return out;
+  SinusoidSpec spec = read_sinusoid_spec(node, "m", {"x", "y", "z"});
+  return std::make_shared<task::SinusoidTrajectory>(start_m, spec.offset, std::move(spec.terms));
 }
 
 std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, const std::string& folder,
@@ -79,7 +51,7 @@ std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, con
 
   std::vector<task::Waypoint> waypoints;
   if (points) {
-    waypoints = read_points(points->node, points->to_si);
+    waypoints = read_waypoint_rows(points->node, points->to_si, "[t_s, x, y, z]");
   } else {
     std::filesystem::path path = file->as_string();
     if (path.is_relative()) path = std::filesystem::path(folder) / path;
@@ -88,9 +60,8 @@ std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, con
     waypoints = read_waypoints_csv(csv);  // its errors name the CSV file and line
   }
   const Eigen::Vector3d origin = relative ? start_m : Eigen::Vector3d::Zero();
-  std::shared_ptr<const task::WaypointTrajectory> trajectory;
-  at_node(points ? points->node : *file,
-          [&] { trajectory = std::make_shared<task::WaypointTrajectory>(waypoints, origin); });
+  // Both readers checked the trajectory's rules (at least one point, times increasing) at the row or CSV line.
+  const auto trajectory = std::make_shared<task::WaypointTrajectory>(waypoints, origin);
 
   const Eigen::Vector3d gap = trajectory->position_m(0.0) - start_m;
   if (gap.norm() > kStartGapWarning_m)
@@ -138,7 +109,8 @@ task::HolonomicConstraint read_constraint(const YamlNode& item, const model::Rob
   if (link && frame) frame->fail("expected either link or frame, got both");
   if (link) {
     const std::string link_name = link->as_string();
-    at_node(*link, [&] { c.point = robot.point_on_link(c.name, link_name, offset); });
+    if (const auto bad = robot.link_problem(link_name)) link->fail(*bad);
+    c.point = robot.point_on_link(c.name, link_name, offset);
   } else if (frame) {
     const int f = static_cast<int>(frame->as_integer(0, robot.dof()));
     c.point = robot.point_on_frame(c.name, f, offset);
@@ -193,8 +165,7 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
                                       FieldMarks& marks) {
   node.expect_map();
   marks.mark({{"remote_centre"}}, node);
-  node.check_keys({"name", "link", "frame", "shaft_start_m", "shaft_start_mm", "shaft_end_m", "shaft_end_mm",
-                   "trocar_m", "trocar_mm", "trocar_along_shaft_m", "trocar_along_shaft_mm"});
+  node.check_keys(keys_of(task::remote_centre_fields()));
   task::RemoteCentre rcm;
   if (const auto name = node.find("name")) rcm.name = name->as_string();
   const auto start_unit = node.child_unit(length_keys("shaft_start"));
@@ -206,10 +177,9 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
   const auto link = node.find("link"), frame = node.find("frame");
   if (link && frame) frame->fail("expected either link or frame, got both");
   if (link) {
-    at_node(*link, [&] {
-      rcm.shaft_start = robot.point_on_link(rcm.name + "_shaft_start", link->as_string(), p1);
-      rcm.shaft_end = robot.point_on_link(rcm.name + "_shaft_end", link->as_string(), p2);
-    });
+    if (const auto bad = robot.link_problem(link->as_string())) link->fail(*bad);
+    rcm.shaft_start = robot.point_on_link(rcm.name + "_shaft_start", link->as_string(), p1);
+    rcm.shaft_end = robot.point_on_link(rcm.name + "_shaft_end", link->as_string(), p2);
   } else if (frame) {
     const int f = static_cast<int>(frame->as_integer(0, robot.dof()));
     rcm.shaft_start = robot.point_on_frame(rcm.name + "_shaft_start", f, p1);
@@ -249,27 +219,18 @@ task::RemoteCentre read_remote_centre(const YamlNode& node, const model::Robot& 
 }  // namespace
 
 void read_task(const YamlNode& task_node, const std::string& folder, Scenario& out, FieldMarks& marks) {
-  task_node.check_keys({"period_s", "duration_s", "position_only", "trajectory", "orientation", "constraints",
-                        "constraint_feedback_per_s", "remote_centre"});
+  task_node.check_keys(keys_of(task::task_fields()));
   task::TrackingProblem& problem = out.problem;
 
-  const YamlNode period = task_node.child("period_s");
-  problem.period_s = period.as_number();
-  marks.mark({{"period_s"}}, period);
-  if (const auto bad = task::period_problem(problem.period_s)) period.fail(*bad);
-  const YamlNode duration = task_node.child("duration_s");
-  out.duration_s = duration.as_number();
-  if (!(out.duration_s > 0.0)) duration.fail("expected a duration > 0 s, got " + format_number(out.duration_s));
+  task::TaskSettings settings;  // period_s, duration_s, position_only, constraint_feedback_per_s, each checked
+  read_checked_fields(task_node, task::task_fields(), {}, settings);
+  problem.apply(settings);
+  out.duration_s = settings.duration_s;
+  for (const auto& f : task::task_fields())
+    if (const auto found = find_field(task_node, f)) marks.mark({{f.si_key()}}, found->node);
   if (problem.period_s > out.duration_s)
-    out.warnings.push_back(period.key() + ": the period " + format_number(problem.period_s) +
+    out.warnings.push_back(task_node.child("period_s").key() + ": the period " + format_number(problem.period_s) +
                            " s is longer than the duration " + format_number(out.duration_s) + " s");
-  if (const auto p = task_node.find("position_only")) problem.position_only = p->as_bool();
-  problem.constraint_feedback_per_s.reset();  // default: k_c = 0.2 / T of the method that runs
-  if (const auto k = task_node.find("constraint_feedback_per_s")) {
-    problem.constraint_feedback_per_s = k->as_number();
-    marks.mark({{"constraint_feedback_per_s"}}, *k);
-    if (const auto bad = task::feedback_gain_problem(*problem.constraint_feedback_per_s)) k->fail(*bad);
-  }
 
   // p(0) = FK(theta(0)) (eqs 4.9, 4.15): every trajectory is placed relative to the start tip position.
   kinematics::Workspace ws(*problem.robot);
@@ -278,7 +239,7 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   problem.trajectory = read_trajectory(task_node.child("trajectory"), folder, start_m, out.warnings);
   problem.orientation_rpy = nullptr;
   if (const auto orientation = task_node.find("orientation"); orientation && !orientation->is_null()) {
-    marks.mark({{"orientation"}}, *orientation);  // a position-only task refuses it (TrackingProblem's rules)
+    // Marked above: a position-only task refuses it (TrackingProblem's rules).
     const Eigen::Vector3d start_rpy = kinematics::rpy_from_rotation(kinematics::point_rotation(ws, problem.tip));
     problem.orientation_rpy = read_orientation(*orientation, start_rpy, out.duration_s, problem.period_s);
   }
@@ -286,7 +247,6 @@ void read_task(const YamlNode& task_node, const std::string& folder, Scenario& o
   problem.constraints.clear();
   if (const auto constraints = task_node.find("constraints")) {
     if (!constraints->is_null()) {
-      marks.mark({{"constraints"}}, *constraints);
       std::map<std::string, int> lines;
       for (const auto& item : constraints->named_items()) {
         item.expect_map();

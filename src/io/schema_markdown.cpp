@@ -10,6 +10,8 @@
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/task/constraint_fields.hpp"
 #include "holotrack/task/obstacle_fields.hpp"
+#include "holotrack/task/remote_centre_fields.hpp"
+#include "holotrack/task/task_fields.hpp"
 
 namespace holotrack::io {
 namespace {
@@ -67,7 +69,10 @@ std::string table_text(const FieldTable<S>& table) {
   const S defaults{};
   std::string out = "| key | unit | default | meaning |\n|---|---|---|---|\n";
   for (const auto& f : table) {
-    const std::string def = !f.default_text.empty() ? f.default_text : f.get ? value_text(f.get(defaults)) : "";
+    const std::string def = f.required                ? ""
+                            : !f.default_text.empty() ? f.default_text
+                            : f.get                   ? value_text(f.get(defaults))
+                                                      : "";
     out += "| " + key_text(f) + " | " + unit_text(f) + " | " + def + " | " + f.meaning + " |\n";
   }
   return out;
@@ -76,10 +81,12 @@ std::string table_text(const FieldTable<S>& table) {
 }  // namespace
 
 std::vector<std::string> schema_table_names() {
-  return {"constraint_vd", "obstacles", "plant", "kc", "qp", "sqp", "sqp_objective"};
+  return {"task", "remote_centre", "constraint_vd", "obstacles", "plant", "kc", "qp", "sqp", "sqp_objective"};
 }
 
 std::string schema_table(const std::string& name) {
+  if (name == "task") return table_text(task::task_fields());
+  if (name == "remote_centre") return table_text(task::remote_centre_fields());
   if (name == "constraint_vd") return table_text(task::constraint_velocity_fields());
   if (name == "obstacles") return table_text(task::obstacle_fields());
   if (name == "plant") return table_text(PlantSpec::fields());

@@ -14,18 +14,25 @@ const char* to_string(JointType type) {
   return "unknown";
 }
 
-void validate_limits(const JointLimits& limits, int dof, const std::string& source) {
+std::optional<LimitsProblem> limits_problem(const JointLimits& limits, int dof) {
   const auto n = static_cast<Eigen::Index>(dof);
   if (limits.position_lower.size() != n || limits.position_upper.size() != n || limits.velocity_max.size() != n)
-    throw Error({source, 0, "limits"}, "expected " + std::to_string(dof) + " values per limit vector");
+    return LimitsProblem{-1, "expected " + std::to_string(dof) + " values per limit vector"};
   for (Eigen::Index i = 0; i < n; ++i) {
     const double lo = limits.position_lower[i], hi = limits.position_upper[i], v = limits.velocity_max[i];
-    const std::string key = "limits[" + std::to_string(i + 1) + "]";
     if (std::isnan(lo) || std::isnan(hi) || !(lo <= hi))
-      throw Error({source, 0, key}, "expected lower <= upper, got " + std::to_string(lo) + " > " + std::to_string(hi));
+      return LimitsProblem{static_cast<int>(i),
+                           "expected lower <= upper, got " + std::to_string(lo) + " > " + std::to_string(hi)};
     if (std::isnan(v) || !(v > 0.0))
-      throw Error({source, 0, key}, "expected a velocity limit > 0, got " + std::to_string(v));
+      return LimitsProblem{static_cast<int>(i), "expected a velocity limit > 0, got " + std::to_string(v)};
   }
+  return std::nullopt;
+}
+
+void validate_limits(const JointLimits& limits, int dof, const std::string& source) {
+  if (const auto bad = limits_problem(limits, dof))
+    throw Error({source, 0, bad->joint < 0 ? "limits" : "limits[" + std::to_string(bad->joint + 1) + "]"},
+                bad->message);
 }
 
 Robot::Robot(std::string name, std::vector<Joint> joints, std::vector<LinkPlacement> links, JointLimits limits,
@@ -64,9 +71,16 @@ PointOnLink Robot::point_on_link(const std::string& point_name, const std::strin
     p.frame_R_point = placement.frame_T_link.linear() * link_R_point;
     return p;
   }
+  throw Error({source_, 0, point_name}, *link_problem(link));
+}
+
+std::optional<std::string> Robot::link_problem(const std::string& link) const {
   std::string known;
-  for (const auto& placement : links_) known += (known.empty() ? "" : ", ") + placement.link;
-  throw Error({source_, 0, point_name}, "link '" + link + "' is not on the chain (links: " + known + ")");
+  for (const auto& placement : links_) {
+    if (placement.link == link) return std::nullopt;
+    known += (known.empty() ? "" : ", ") + placement.link;
+  }
+  return "link '" + link + "' is not on the chain (links: " + known + ")";
 }
 
 PointOnLink Robot::point_on_frame(const std::string& point_name, int frame,

@@ -6,18 +6,9 @@
 #include "holotrack/error.hpp"
 #include "holotrack/io/field_table.hpp"
 #include "holotrack/task/problem_rules.hpp"
+#include "holotrack/task/task_fields.hpp"
 
 namespace holotrack::task {
-
-std::optional<std::string> period_problem(double period_s) {
-  if (std::isfinite(period_s) && period_s > 0.0) return std::nullopt;
-  return "expected a sampling period T > 0 s, got " + io::format_field_number(period_s);
-}
-
-std::optional<std::string> feedback_gain_problem(double gain_per_s) {
-  if (std::isfinite(gain_per_s) && gain_per_s >= 0.0) return std::nullopt;
-  return "expected a constraint feedback gain k_c >= 0 1/s (0: off), got " + io::format_field_number(gain_per_s);
-}
 
 std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints) {
   for (std::size_t k = 1; k < waypoints.size(); ++k)
@@ -45,7 +36,8 @@ std::optional<RuleProblem> TrackingProblem::first_problem() const {
   auto at = [](FieldPath path, std::string message) { return RuleProblem{std::move(path), std::move(message)}; };
   if (!robot) return at({{"model"}}, "no robot");
   if (!trajectory) return at({{"trajectory"}}, "no trajectory");
-  if (auto problem = period_problem(period_s)) return at({{"period_s"}}, std::move(*problem));
+  if (const auto problem = io::first_problem(task_fields(), settings(), {task_rows(), dof()}))
+    return at({{problem->first->si_key()}}, problem->second.message);
   if (orientation_rpy && position_only)
     return at({{"orientation"}}, "expected position_only: false for a desired orientation (full pose)");
   for (std::size_t i = 0; i < constraints.size(); ++i)
@@ -74,9 +66,6 @@ std::optional<RuleProblem> TrackingProblem::first_problem() const {
     return at({{"constraints"}}, "expected fewer constraint rows than joints (thesis 2.5: m < n), got " +
                                      std::to_string(rows) + " for " + std::to_string(dof()) +
                                      (remote_centre ? " (the remote centre counts 2)" : ""));
-  if (constraint_feedback_per_s)
-    if (auto problem = feedback_gain_problem(*constraint_feedback_per_s))
-      return at({{"constraint_feedback_per_s"}}, std::move(*problem));
   for (int i = 0; i < dof(); ++i)
     if (!std::isfinite(robot->limits().velocity_max[i]))
       return at({{"limits"}, {"velocity_max", i}},
@@ -84,16 +73,16 @@ std::optional<RuleProblem> TrackingProblem::first_problem() const {
   return std::nullopt;
 }
 
-std::string TrackingProblem::key_of(const FieldPath& path) const {
+std::string path_key(const FieldPath& path,
+                     const std::function<std::optional<std::string>(const FieldStep&)>& name_of) {
   std::string key;
   for (const auto& step : path) {
     if (!key.empty()) key += '.';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string
     key += step.member;
     if (step.index < 0) continue;
-    const auto i = static_cast<std::size_t>(step.index);
-    if (step.member == "constraints" && i < constraints.size()) {
+    if (const auto name = name_of(step)) {
       key += '.';
-      key += constraints[i].name;  // named, as the scenario's keys are
+      key += *name;  // named, as the scenario's keys are
     } else {
       key += '[';
       key += std::to_string(step.index + 1);
@@ -101,6 +90,14 @@ std::string TrackingProblem::key_of(const FieldPath& path) const {
     }
   }
   return key;
+}
+
+std::string TrackingProblem::key_of(const FieldPath& path) const {
+  return path_key(path, [this](const FieldStep& step) -> std::optional<std::string> {
+    const auto i = static_cast<std::size_t>(step.index);
+    if (step.member == "constraints" && i < constraints.size()) return constraints[i].name;
+    return std::nullopt;
+  });
 }
 
 void TrackingProblem::validate(const std::string& source) const {

@@ -51,8 +51,11 @@ class KinematicControl final : public Controller {
   // on more than one link ("KC supports constraints on one link only; use qp or sqp") or, stacked, are dependent,
   // and for a remote centre together with holonomic constraints or with k_b, k_r != 0.
   KinematicControl(const task::TrackingProblem& problem, const KcSettings& settings);
-  // The problem-side rules above, without building anything (for scenario checks). Throws holotrack::Error with a
-  // key relative to the task ("constraints.<name>", "remote_centre").
+  // The problem-side rules above, without building anything (for scenario checks): the first one broken, with the
+  // path of what KC cannot take (constraints[i], remote_centre, obstacles; gradients: the setting); nullopt: none.
+  static std::optional<task::RuleProblem> support_problem(const task::TrackingProblem& problem,
+                                                          const KcSettings& settings);
+  // Throws holotrack::Error keyed by problem.key_of (relative to the task: "constraints.<name>", "remote_centre").
   static void check_supported(const task::TrackingProblem& problem, const KcSettings& settings);
 
   std::string name() const override { return "kc"; }

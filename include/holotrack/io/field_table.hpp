@@ -39,6 +39,8 @@ struct Range {
     return std::isfinite(x) && (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
   }
   std::string text() const;  // "> 0", ">= 0", "in [0, 1]", "in (0, 1)", "" (docs)
+  // "expected <expected>, got <x>" when x lies outside; nullopt inside.
+  std::optional<std::string> problem(double x) const;
 };
 Range any_finite(std::string expected);    // (-inf, inf)
 Range positive(std::string expected);      // > 0
@@ -75,6 +77,7 @@ struct Field {
   bool per_joint = false;                   // Gains: one per joint (else one per task row); empty is the default
   std::string meaning;                      // one line, for the docs
   std::string default_text;                 // docs: overrides the default read from S{} (e.g. "from `bandwidth_hz`")
+  bool required = false;                    // the key must be given (docs: no default); S{}'s value is a placeholder
   std::function<FieldValue(const S&)> get;  // null for Custom
   std::function<void(S&, const FieldValue&)> set;                                  // null for Custom
   std::function<std::optional<FieldProblem>(const S&, const FieldContext&)> rule;  // extra or Custom rule
@@ -95,32 +98,34 @@ using FieldTable = std::vector<Field<S>>;
 // The shortest text that reads back to x ("0.05", "1e-10", "2.5").
 std::string format_field_number(double x);
 
+// How field `f` of `s` breaks its rule (range, gains' count, extra rule); nullopt when it does not.
+template <class S>
+std::optional<FieldProblem> field_problem(const Field<S>& f, const S& s, const FieldContext& context) {
+  if (f.get) {
+    const FieldValue v = f.get(s);
+    if (const auto* x = std::get_if<double>(&v))
+      if (auto message = f.range.problem(*x)) return FieldProblem{std::move(*message)};
+    if (const auto* n = std::get_if<long long>(&v); n && !f.range.contains(static_cast<double>(*n)))
+      return FieldProblem{"expected " + f.range.expected + ", got " + std::to_string(*n)};
+    if (const auto* g = std::get_if<std::vector<double>>(&v); g && f.kind == FieldKind::Gains) {
+      const auto size = static_cast<std::size_t>(f.per_joint ? context.dof : context.task_rows);
+      if (g->size() != size && !(f.per_joint && g->empty()))
+        return FieldProblem{"expected " + std::to_string(size) + " gains (one per " +
+                            (f.per_joint ? "joint" : "task row") + "), got " + std::to_string(g->size())};
+      for (std::size_t i = 0; i < g->size(); ++i)
+        if (auto message = f.range.problem((*g)[i])) return FieldProblem{std::move(*message), static_cast<int>(i)};
+    }
+  }
+  if (f.rule) return f.rule(s, context);
+  return std::nullopt;
+}
+
 // The first field of `s` that breaks its rule (in table order), with that field.
 template <class S>
 std::optional<std::pair<const Field<S>*, FieldProblem>> first_problem(const FieldTable<S>& table, const S& s,
                                                                       const FieldContext& context) {
-  for (const auto& f : table) {
-    if (f.get) {
-      const FieldValue v = f.get(s);
-      if (const auto* x = std::get_if<double>(&v); x && !f.range.contains(*x))
-        return std::pair{&f, FieldProblem{"expected " + f.range.expected + ", got " + format_field_number(*x)}};
-      if (const auto* n = std::get_if<long long>(&v); n && !f.range.contains(static_cast<double>(*n)))
-        return std::pair{&f, FieldProblem{"expected " + f.range.expected + ", got " + std::to_string(*n)}};
-      if (const auto* g = std::get_if<std::vector<double>>(&v); g && f.kind == FieldKind::Gains) {
-        const auto size = static_cast<std::size_t>(f.per_joint ? context.dof : context.task_rows);
-        if (g->size() != size && !(f.per_joint && g->empty()))
-          return std::pair{&f,
-                           FieldProblem{"expected " + std::to_string(size) + " gains (one per " +
-                                        (f.per_joint ? "joint" : "task row") + "), got " + std::to_string(g->size())}};
-        for (std::size_t i = 0; i < g->size(); ++i)
-          if (!f.range.contains((*g)[i]))
-            return std::pair{&f, FieldProblem{"expected " + f.range.expected + ", got " + format_field_number((*g)[i]),
-                                              static_cast<int>(i)}};
-      }
-    }
-    if (f.rule)
-      if (auto problem = f.rule(s, context)) return std::pair{&f, std::move(*problem)};
-  }
+  for (const auto& f : table)
+    if (auto problem = field_problem(f, s, context)) return std::pair{&f, std::move(*problem)};
   return std::nullopt;
 }
 

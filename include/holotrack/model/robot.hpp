@@ -2,6 +2,7 @@
 // An immutable serial chain F_0 (base) -> F_1 ... F_n, one frame per moving joint (thesis 2.1.7).
 // F_i is the frame of the child link of joint i; fixed joints are folded into the next transform.
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,10 @@ class Robot {
   // The same chain with other limits (sizes and lower <= upper are checked; throws holotrack::Error).
   Robot with_limits(JointLimits limits) const;
 
+  // "link '<link>' is not on the chain (links: ...)" when it is not; nullopt when it is.
+  std::optional<std::string> link_problem(const std::string& link) const;
   // A point on a named link of the chain, offset and orientation given in that link's frame.
-  // Throws holotrack::Error naming the link when it is not on the chain.
+  // Throws holotrack::Error (key point_name) with link_problem()'s text when the link is not on the chain.
   PointOnLink point_on_link(const std::string& point_name, const std::string& link,
                             const Eigen::Vector3d& offset_in_link_m,
                             const Eigen::Matrix3d& link_R_point = Eigen::Matrix3d::Identity()) const;
@@ -77,6 +80,14 @@ class Robot {
   std::string source_;
 };
 
+// The first limit rule broken (one value per joint in each vector; lower <= upper, velocity > 0 per joint), with the
+// 0-based joint it is about (-1: the sizes); nullopt when the limits hold.
+struct LimitsProblem {
+  int joint = -1;
+  std::string message;
+};
+std::optional<LimitsProblem> limits_problem(const JointLimits& limits, int dof);
+// Throws holotrack::Error (source, key "limits" or "limits[<joint, 1-based>]") for limits_problem().
 void validate_limits(const JointLimits& limits, int dof, const std::string& source);
 
 }  // namespace holotrack::model

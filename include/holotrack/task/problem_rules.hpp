@@ -3,6 +3,7 @@
 // struct the rule is about down to the value. The scenario reader keeps the YAML node it read each path from and
 // fails there (src/io/field_marks.hpp); TrackingProblem::validate spells the path as an Error key.
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -29,8 +30,6 @@ struct RuleProblem {
   std::string message;
 };
 
-std::optional<std::string> period_problem(double period_s);           // every sampling period: T > 0 s
-std::optional<std::string> feedback_gain_problem(double gain_per_s);  // the constraint feedback gain: k_c >= 0 1/s
 // Waypoint times increase strictly: the 0-based index of the first that does not, and the message.
 std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints);
 
@@ -42,6 +41,10 @@ std::optional<RuleProblem> constraint_problem(const HolonomicConstraint& constra
 std::optional<RuleProblem> shaft_problem(const RemoteCentre& rcm);
 // shaft_problem, finite points, and the shaft's frame on a chain of `dof` joints.
 std::optional<RuleProblem> remote_centre_problem(const RemoteCentre& rcm, int dof);
+
+// The path as an Error key: members joined by '.', an item by the name `name_of` gives it ("constraints.elbow")
+// or else 1-based ("velocity_max[3]").
+std::string path_key(const FieldPath& path, const std::function<std::optional<std::string>(const FieldStep&)>& name_of);
 
 // The text of a number as a problem message writes it: 6 significant digits ("0.5", "1e-10").
 std::string format_rule_number(double x);
