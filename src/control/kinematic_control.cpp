@@ -42,13 +42,7 @@ task::HolonomicConstraint stack_constraints(const task::TrackingProblem& problem
     stacked.vd = task::ConstraintVelocity::zero(0);
     return stacked;
   }
-  const auto& first = problem.constraints.front();
-  for (const auto& c : problem.constraints)
-    if (c.frame() != first.frame())
-      throw Error({"", 0, "constraints." + c.name},
-                  "KC supports constraints on one link only; use qp or sqp (constraint '" + first.name +
-                      "' is on frame " + std::to_string(first.frame()) + ", '" + c.name + "' on frame " +
-                      std::to_string(c.frame()) + ")");
+  const auto& first = problem.constraints.front();  // all on its link: support_problem() refused others
   stacked.point = first.point;
   stacked.D = Eigen::MatrixXd::Zero(problem.constraint_rows(), 6);
   const Eigen::Isometry3d first_inv = frame_T_point(first.point).inverse();

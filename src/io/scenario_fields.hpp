@@ -80,11 +80,11 @@ void validate_fields_at(const YamlNode& block, const FieldTable<S>& table, const
 template <class S>
 void read_checked_fields(const YamlNode& block, const FieldTable<S>& table, const FieldContext& context, S& s) {
   for (const auto& f : table) {
+    if (!f.set) continue;                       // Custom: the section's own, with its presence
     if (f.required && !find_field(block, f)) {  // throws: missing key
       if (f.units.empty()) block.child(f.key);
       block.child_unit(f.spellings());
     }
-    if (!f.set) continue;
     read_fields(block, FieldTable<S>{f}, context, s);
     if (const auto problem = field_problem(f, s, context)) fail_field_at(block, f, *problem);
   }

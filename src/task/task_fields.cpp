@@ -39,7 +39,7 @@ const io::FieldTable<TaskSettings>& task_fields() {
       io::flag_field<S>("position_only", &S::position_only,
                         "S of eq 4.1: track (and measure manipulability of) the tip position only; `false` uses all "
                         "6 rows"),
-      required(io::custom_field<S>("trajectory", "mapping", "", "p_d(t), below")),
+      io::custom_field<S>("trajectory", "mapping", "", "p_d(t), below"),
       io::custom_field<S>("orientation", "mapping", "`{type: hold}` when `position_only: false`",
                           "the desired tip orientation (full pose only), below"),
       io::custom_field<S>("constraints", "sequence", "none", "holonomic constraints, below"),
