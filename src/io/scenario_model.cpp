@@ -49,14 +49,8 @@ model::Robot load_robot(const YamlNode& model, const std::string& urdf_path) {
   }
 }
 
-// Refuses a limit vector entry that is not finite and > 0 (velocity) at its own line.
-void check_velocity_limits(const YamlNode& node, const Eigen::VectorXd& v) {
-  const auto items = node.items();
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!(v[i] > 0.0))
-      items[static_cast<std::size_t>(i)].fail("expected a velocity limit > 0, got " + format_number(v[i]));
-}
-
+// The limits with the scenario's overrides, refused (model::limits_problem) at the item of the joint that breaks a
+// rule: only a value given here can, as the URDF's limits passed the same rules when the robot was built.
 model::JointLimits read_limits(const YamlNode& limits, const model::Robot& robot) {
   limits.check_keys({"position_lower_rad", "position_lower_deg", "position_upper_rad", "position_upper_deg",
                      "velocity_max_radps", "velocity_max_degps"});
@@ -71,20 +65,18 @@ model::JointLimits read_limits(const YamlNode& limits, const model::Robot& robot
   }
   if (lower) out.position_lower = lower->node.as_vector(n, lower->to_si);
   if (upper) out.position_upper = upper->node.as_vector(n, upper->to_si);
-  if (velocity) {
-    out.velocity_max = velocity->node.as_vector(n, velocity->to_si);
-    check_velocity_limits(velocity->node, out.velocity_max);
-  }
-  if (lower || upper) {
-    const YamlNode& at = lower ? lower->node : upper->node;
-    const auto items = at.items();
-    for (int i = 0; i < n; ++i)
-      if (!(out.position_lower[i] <= out.position_upper[i]))
-        items[static_cast<std::size_t>(i)].fail("expected lower <= upper for " + joint_label(robot, i) +
-                                                ", got lower " + amount(robot, i, out.position_lower[i]) + " > upper " +
-                                                amount(robot, i, out.position_upper[i]));
-  }
-  return out;
+  if (velocity) out.velocity_max = velocity->node.as_vector(n, velocity->to_si);
+  const auto bad = model::limits_problem(out, n);
+  if (!bad) return out;
+  const int i = bad->joint;
+  auto item = [i](const YamlNode& list) { return list.items()[static_cast<std::size_t>(i)]; };
+  using Rule = model::LimitsProblem::Rule;
+  if (bad->rule == Rule::Velocity && velocity) item(velocity->node).fail(bad->message);
+  if (bad->rule == Rule::Order && (lower || upper))  // the rule's text with the joint's name and units
+    item(lower ? lower->node : upper->node)
+        .fail("expected lower <= upper for " + joint_label(robot, i) + ", got lower " +
+              amount(robot, i, out.position_lower[i]) + " > upper " + amount(robot, i, out.position_upper[i]));
+  limits.fail(bad->message);
 }
 
 }  // namespace
@@ -119,9 +111,7 @@ ModelSection read_model(const YamlNode& model, const std::string& folder, FieldM
   if (const auto limits = model.find("limits")) {
     if (const auto v = limits->find_unit({{"velocity_max_radps", 1.0}, {"velocity_max_degps", 1.0}}))
       marks.mark({{"limits"}, {"velocity_max"}}, v->node);
-    const model::JointLimits overridden = read_limits(*limits, robot);
-    if (const auto bad = model::limits_problem(overridden, robot.dof())) limits->fail(bad->message);
-    robot = robot.with_limits(overridden);
+    robot = robot.with_limits(read_limits(*limits, robot));
   }
   Eigen::Vector3d tool = Eigen::Vector3d::Zero();
   if (const auto offset = model.find_unit(length_keys("tool_offset"))) tool = offset->node.as_vector(3, offset->to_si);

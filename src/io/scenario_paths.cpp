@@ -42,8 +42,7 @@ std::vector<task::Waypoint> read_waypoint_rows(const YamlNode& points, double to
     const Eigen::VectorXd row = item.as_vector(4);  // [t_s, a, b, c], each finite
     out.push_back({row[0], to_si * row.tail<3>()});
   }
-  if (out.empty()) points.fail("expected at least one waypoint " + form + ", got none");
-  if (const auto bad = task::waypoint_times_problem(out)) items[bad->first].fail(bad->second);
+  if (const auto bad = task::waypoints_problem(out, form)) (bad->row ? items[*bad->row] : points).fail(bad->message);
   return out;
 }
 

@@ -47,7 +47,7 @@ struct SinusoidSpec {
 SinusoidSpec read_sinusoid_spec(const YamlNode& node, const std::string& unit_base,
                                 const std::array<std::string, 3>& axes);
 // A list of waypoint rows [[t_s, a, b, c], ...], a, b, c scaled by to_si: at least one (else the error writes a
-// row as `form`, "[t_s, x, y, z]"), times increasing strictly (task::waypoint_times_problem), errors at the row.
+// row as `form`, "[t_s, x, y, z]"), times increasing strictly (task::waypoints_problem), errors at the row.
 // What it returns meets task::WaypointTrajectory's rules.
 std::vector<task::Waypoint> read_waypoint_rows(const YamlNode& points, double to_si, const std::string& form);
 

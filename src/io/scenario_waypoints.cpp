@@ -66,8 +66,8 @@ std::vector<task::Waypoint> read_waypoints_csv(const std::string& path) {
     lines.push_back(number);
   }
   if (header.empty()) throw Error({path, 0, "header"}, "expected the header t_s,x_m,y_m,z_m, got an empty file");
-  if (out.empty()) throw Error({path, number, ""}, "expected at least one waypoint after the header, got none");
-  if (const auto bad = task::waypoint_times_problem(out)) throw Error({path, lines[bad->first], "t_s"}, bad->second);
+  if (const auto bad = task::waypoints_problem(out, "after the header"))
+    throw Error({path, bad->row ? lines[*bad->row] : number, bad->row ? "t_s" : ""}, bad->message);
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "holotrack/model/robot.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "holotrack/error.hpp"
 
@@ -14,17 +15,32 @@ const char* to_string(JointType type) {
   return "unknown";
 }
 
+namespace {
+
+std::string text_of(double x) {  // 6 significant digits, as the scenario reader writes numbers
+  std::ostringstream text;
+  text.precision(6);
+  text << x;
+  return text.str();
+}
+
+}  // namespace
+
 std::optional<LimitsProblem> limits_problem(const JointLimits& limits, int dof) {
+  using Rule = LimitsProblem::Rule;
   const auto n = static_cast<Eigen::Index>(dof);
   if (limits.position_lower.size() != n || limits.position_upper.size() != n || limits.velocity_max.size() != n)
-    return LimitsProblem{-1, "expected " + std::to_string(dof) + " values per limit vector"};
+    return LimitsProblem{Rule::Sizes, -1, "expected " + std::to_string(dof) + " values per limit vector"};
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double lo = limits.position_lower[i], hi = limits.position_upper[i], v = limits.velocity_max[i];
-    if (std::isnan(lo) || std::isnan(hi) || !(lo <= hi))
-      return LimitsProblem{static_cast<int>(i),
-                           "expected lower <= upper, got " + std::to_string(lo) + " > " + std::to_string(hi)};
+    const double v = limits.velocity_max[i];
     if (std::isnan(v) || !(v > 0.0))
-      return LimitsProblem{static_cast<int>(i), "expected a velocity limit > 0, got " + std::to_string(v)};
+      return LimitsProblem{Rule::Velocity, static_cast<int>(i), "expected a velocity limit > 0, got " + text_of(v)};
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double lo = limits.position_lower[i], hi = limits.position_upper[i];
+    if (std::isnan(lo) || std::isnan(hi) || !(lo <= hi))
+      return LimitsProblem{Rule::Order, static_cast<int>(i),
+                           "expected lower <= upper, got " + std::to_string(lo) + " > " + std::to_string(hi)};
   }
   return std::nullopt;
 }

@@ -10,12 +10,15 @@
 
 namespace holotrack::task {
 
-std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints) {
+std::optional<WaypointsProblem> waypoints_problem(const std::vector<Waypoint>& waypoints, const std::string& form) {
+  if (waypoints.empty())
+    return WaypointsProblem{std::nullopt,
+                            "expected at least one waypoint" + (form.empty() ? "" : " " + form) + ", got none"};
   for (std::size_t k = 1; k < waypoints.size(); ++k)
     if (!(waypoints[k].t_s > waypoints[k - 1].t_s))
-      return std::pair{k,
-                       "expected times that increase strictly, got t = " + io::format_field_number(waypoints[k].t_s) +
-                           " s after " + io::format_field_number(waypoints[k - 1].t_s) + " s"};
+      return WaypointsProblem{
+          k, "expected times that increase strictly, got t = " + io::format_field_number(waypoints[k].t_s) +
+                 " s after " + io::format_field_number(waypoints[k - 1].t_s) + " s"};
   return std::nullopt;
 }
 

@@ -9,21 +9,20 @@
 namespace holotrack::task {
 
 WaypointTrajectory::WaypointTrajectory(const std::vector<Waypoint>& waypoints, const Eigen::Vector3d& origin_m) {
+  auto key = [](std::size_t k) { return "waypoints[" + std::to_string(k + 1) + "]"; };
+  for (std::size_t k = 0; k < waypoints.size(); ++k)
+    if (!std::isfinite(waypoints[k].t_s) || !waypoints[k].position_m.allFinite())
+      throw Error({"", 0, key(k)}, "expected finite time and position");
+  if (const auto bad = waypoints_problem(waypoints))
+    throw Error({"", 0, bad->row ? key(*bad->row) : "waypoints"}, bad->message);
   const auto n = static_cast<Eigen::Index>(waypoints.size());
-  if (n == 0) throw Error({"", 0, "waypoints"}, "expected at least one waypoint, got none");
   t_.resize(waypoints.size());
   p_.resize(3, n);
   accel_ = Eigen::Matrix3Xd::Zero(3, n);
   for (Eigen::Index k = 0; k < n; ++k) {
-    const Waypoint& w = waypoints[static_cast<std::size_t>(k)];
-    const std::string key = "waypoints[" + std::to_string(k + 1) + "]";
-    if (!std::isfinite(w.t_s) || !w.position_m.allFinite())
-      throw Error({"", 0, key}, "expected finite time and position");
-    t_[static_cast<std::size_t>(k)] = w.t_s;
-    p_.col(k) = origin_m + w.position_m;
+    t_[static_cast<std::size_t>(k)] = waypoints[static_cast<std::size_t>(k)].t_s;
+    p_.col(k) = origin_m + waypoints[static_cast<std::size_t>(k)].position_m;
   }
-  if (const auto bad = waypoint_times_problem(waypoints))
-    throw Error({"", 0, "waypoints[" + std::to_string(bad->first + 1) + "]"}, bad->second);
   if (n < 2) return;
 
   // Second derivatives M_k of the clamped cubic spline (s'(t_0) = s'(t_{n-1}) = 0): the tridiagonal system

@@ -8,6 +8,8 @@
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/model/robot.hpp"
 #include "holotrack/task/obstacles.hpp"
+#include "holotrack/task/problem_rules.hpp"
+#include "holotrack/task/waypoint_trajectory.hpp"
 #include "scenario_files.hpp"
 
 namespace holotrack {
@@ -151,6 +153,63 @@ TEST(LocatedRules, LimitRulesReportTheJoint) {
   } catch (const Error& e) {
     EXPECT_EQ(e.where().key, "limits[2]");  // 1-based
   }
+}
+
+// model.limits overrides written one item a line: model::limits_problem's joint places the error at that item.
+std::string with_limits(const std::string& key, const std::vector<std::string>& items) {
+  std::string list = "  limits:\n    " + key + ":\n";
+  for (const auto& item : items) list += "      - " + item + "\n";
+  return replace(base_scenario(), "  tip_link: thesis_end_effector\n", "  tip_link: thesis_end_effector\n" + list);
+}
+
+TEST(LocatedRules, LimitOverridesFailAtTheJointsItem) {
+  expect_load_error(with_limits("velocity_max_radps", {"2", "2", "2", "2", "-1.5 # bad", "4", "4"}),
+                    "model.limits.velocity_max_radps[5]", "-1.5 # bad", "expected a velocity limit > 0, got -1.5");
+  // The URDF's lower limit of joint 4 (Table 4.1) is above -1: the upper override crosses it. The expected text
+  // spells that lower limit from the robot the URDF gives, not from the reader.
+  const double lower_4 = test::load_text(base_scenario()).problem.robot->limits().position_lower[3];
+  ASSERT_GT(lower_4, -1.0);
+  std::ostringstream lower_text;
+  lower_text << "got lower " << lower_4 << " rad";
+  const std::vector<std::string> upper{"1.7", "1.04", "3.05", "-1 # crossed", "3.05", "2.09", "3.05"};
+  expect_load_error(with_limits("position_upper_rad", upper), "model.limits.position_upper_rad[4]", "-1 # crossed",
+                    "expected lower <= upper for joint 4 '");
+  expect_load_error(with_limits("position_upper_rad", upper), "model.limits.position_upper_rad[4]", "-1 # crossed",
+                    lower_text.str() + " (");
+  // Rule order: velocity before position order, as the reader checked before the rule moved to the model.
+  std::string both = replace(with_limits("position_upper_rad", upper), "  limits:\n",
+                             "  limits:\n    velocity_max_radps: [2, 2, 2, 2, 2, 0, 4] # zero\n");
+  expect_load_error(both, "model.limits.velocity_max_radps[6]", "# zero", "expected a velocity limit > 0, got 0");
+}
+
+// base_scenario() with its trajectory as the waypoint rows given, one a line.
+std::string with_waypoints(const std::string& rows) {
+  return replace(base_scenario(), "    type: thesis_4_9\n", "    type: waypoints\n    points_m:" + rows);
+}
+
+TEST(LocatedRules, WaypointRulesFailAtTheirRow) {
+  expect_load_error(with_waypoints(" []\n"), "task.trajectory.points_m", "points_m: []",
+                    "expected at least one waypoint [t_s, x, y, z], got none");
+  expect_load_error(with_waypoints("\n      - [0, 0, 0, 0]\n      - [1, 0, 0, 0.01]\n      - [1, 0, 0, 0.02]\n"),
+                    "task.trajectory.points_m[3]", "[1, 0, 0, 0.02]",
+                    "expected times that increase strictly, got t = 1 s after 1 s");
+  // The same rule refuses a path built without a file, keyed by the same list.
+  auto key_of = [](const std::vector<task::Waypoint>& points) {
+    try {
+      task::WaypointTrajectory path(points, Eigen::Vector3d::Zero());
+      ADD_FAILURE() << "built a path that breaks a waypoint rule";
+    } catch (const Error& e) {
+      return e.where().key + ": " + e.message();
+    }
+    return std::string();
+  };
+  EXPECT_EQ(key_of({}), "waypoints: expected at least one waypoint, got none");
+  EXPECT_EQ(key_of({{0.0, Eigen::Vector3d::Zero()}, {2.0, Eigen::Vector3d::Zero()}, {0.5, Eigen::Vector3d::Zero()}}),
+            "waypoints[3]: expected times that increase strictly, got t = 0.5 s after 2 s");
+  const auto none = task::waypoints_problem({}, "after the header");
+  ASSERT_TRUE(none.has_value());
+  EXPECT_FALSE(none->row.has_value());
+  EXPECT_EQ(none->message, "expected at least one waypoint after the header, got none");
 }
 
 }  // namespace

@@ -80,9 +80,12 @@ class Robot {
   std::string source_;
 };
 
-// The first limit rule broken (one value per joint in each vector; lower <= upper, velocity > 0 per joint), with the
-// 0-based joint it is about (-1: the sizes); nullopt when the limits hold.
+// The first limit rule broken, rule by rule over the joints: one value per joint in each vector (Sizes), velocity > 0
+// (Velocity), lower <= upper (Order); with the 0-based joint it is about (-1: the sizes); nullopt when they hold.
+// The scenario reader places a Velocity problem at the velocity item and an Order problem at the position item.
 struct LimitsProblem {
+  enum class Rule { Sizes, Velocity, Order };
+  Rule rule = Rule::Sizes;
   int joint = -1;
   std::string message;
 };

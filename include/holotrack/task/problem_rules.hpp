@@ -30,8 +30,13 @@ struct RuleProblem {
   std::string message;
 };
 
-// Waypoint times increase strictly: the 0-based index of the first that does not, and the message.
-std::optional<std::pair<std::size_t, std::string>> waypoint_times_problem(const std::vector<Waypoint>& waypoints);
+// Waypoints: at least one, times increasing strictly. The first that fails (0-based row; nullopt: none given) and
+// the message; `form` says what a waypoint is where it was written ("[t_s, x, y, z]", "after the header").
+struct WaypointsProblem {
+  std::optional<std::size_t> row;
+  std::string message;
+};
+std::optional<WaypointsProblem> waypoints_problem(const std::vector<Waypoint>& waypoints, const std::string& form = {});
 
 // Thesis 2.5 on one constraint (m < b, m < 6, unit independent rows, each a displacement or a rotation row; no
 // rotation row when position_only) and v_d's size. Paths: D, D[r], vd, point (m >= b: where the point sits).
