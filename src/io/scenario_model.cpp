@@ -35,18 +35,15 @@ model::Robot load_robot(const YamlNode& model, const std::string& urdf_path) {
   const auto base = model.find("base_link"), tip = model.find("tip_link");
   if (base) chain.base_link = base->as_string();
   if (tip) chain.tip_link = tip->as_string();
-  try {
-    return model::load_urdf(urdf_path, chain);
-  } catch (const Error& e) {
-    // A link name the URDF lacks is the scenario's mistake: report it there. Other URDF errors name the URDF.
-    const bool base_error = e.where().key == "base_link" && base, tip_error = e.where().key == "tip_link" && tip;
-    if (e.where().line == 0 && (base_error || tip_error))
-      (base_error ? *base : *tip).fail(e.message() + " '" + urdf_path + "'");
-    if (tip && e.where().key == "link '" + chain.tip_link + "'" &&
-        e.message().find("is not below") != std::string::npos)
-      tip->fail(e.message() + " (" + format_error(e.where(), "see the URDF") + ")");
-    throw;
-  }
+  model::UrdfChain loaded = model::load_urdf_chain(urdf_path, chain);
+  if (!loaded.problem) return std::move(*loaded.robot);
+  // A link name the URDF lacks, or a tip not below the base, is the scenario's mistake: report it there.
+  using Rule = model::ChainProblem::Rule;
+  const model::ChainProblem& bad = *loaded.problem;
+  const auto& given = bad.rule == Rule::NoBaseLink ? base : tip;
+  if (given && bad.rule != Rule::TipNotBelowBase) given->fail(bad.message + " '" + urdf_path + "'");
+  if (given) given->fail(bad.message + " (" + format_error(bad.where, "see the URDF") + ")");
+  throw Error(bad.where, bad.message);
 }
 
 // The limits with the scenario's overrides, refused (model::limits_problem) at the item of the joint that breaks a

@@ -168,13 +168,13 @@ struct ChainWalker {
     return link->name;
   }
 
-  // Joints from base to tip, in chain order.
-  std::vector<urdf::JointConstSharedPtr> joints_between(const std::string& base, const std::string& tip) const {
+  // Joints from base to tip, in chain order; nullopt when tip is not below base.
+  std::optional<std::vector<urdf::JointConstSharedPtr>> joints_between(const std::string& base,
+                                                                       const std::string& tip) const {
     std::vector<urdf::JointConstSharedPtr> path;
     auto link = model.getLink(tip);
     while (link && link->name != base) {
-      if (!link->parent_joint)
-        throw Error(at_link(tip), "tip link '" + tip + "' is not below base link '" + base + "'");
+      if (!link->parent_joint) return std::nullopt;
       path.push_back(link->parent_joint);
       link = model.getLink(link->parent_joint->parent_link_name);
     }
@@ -204,7 +204,7 @@ ErrorLocation locate_rejection(const std::vector<std::string>& messages, const E
 
 }  // namespace
 
-Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std::string& source_name) {
+UrdfChain parse_urdf_chain(const std::string& xml, const ChainSelection& chain, const std::string& source_name) {
   const ElementLines lines = index_elements(xml, source_name);
   std::vector<std::string> messages;
   urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(xml, messages);
@@ -217,16 +217,26 @@ Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std:
   ChainWalker walker{source_name, lines, *model};
 
   const std::string base = chain.base_link.empty() ? model->getRoot()->name : chain.base_link;
-  if (!model->getLink(base)) throw Error({source_name, 0, "base_link"}, "no link named '" + base + "' in the URDF");
+  using Rule = ChainProblem::Rule;
+  auto refused = [](Rule rule, std::string message, ErrorLocation where) {
+    return UrdfChain{std::nullopt, ChainProblem{rule, std::move(message), std::move(where)}};
+  };
+  if (!model->getLink(base))
+    return refused(Rule::NoBaseLink, "no link named '" + base + "' in the URDF", {source_name, 0, "base_link"});
   const std::string tip = chain.tip_link.empty() ? walker.find_tip(base) : chain.tip_link;
-  if (!model->getLink(tip)) throw Error({source_name, 0, "tip_link"}, "no link named '" + tip + "' in the URDF");
+  if (!model->getLink(tip))
+    return refused(Rule::NoTipLink, "no link named '" + tip + "' in the URDF", {source_name, 0, "tip_link"});
+  const auto chain_joints = walker.joints_between(base, tip);
+  if (!chain_joints)
+    return refused(Rule::TipNotBelowBase, "tip link '" + tip + "' is not below base link '" + base + "'",
+                   walker.at_link(tip));
 
   std::vector<Joint> joints;
   std::vector<LinkPlacement> links{{base, 0, Eigen::Isometry3d::Identity()}};
   std::vector<double> lower, upper, velocity;
   Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed transforms since the last moving frame
 
-  for (const auto& uj : walker.joints_between(base, tip)) {
+  for (const auto& uj : *chain_joints) {
     const Eigen::Isometry3d origin = to_isometry(uj->parent_to_joint_origin_transform);
     if (!is_finite(origin)) throw Error(walker.at_joint(uj->name), "origin has a NaN or infinite value");
     pending = pending * origin;
@@ -272,15 +282,30 @@ Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std:
   limits.position_lower = Eigen::Map<Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size()));
   limits.position_upper = Eigen::Map<Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size()));
   limits.velocity_max = Eigen::Map<Eigen::VectorXd>(velocity.data(), static_cast<Eigen::Index>(velocity.size()));
-  return Robot(model->getName(), std::move(joints), std::move(links), std::move(limits), source_name);
+  return UrdfChain{Robot(model->getName(), std::move(joints), std::move(links), std::move(limits), source_name), {}};
 }
 
-Robot load_urdf(const std::string& path, const ChainSelection& chain) {
+UrdfChain load_urdf_chain(const std::string& path, const ChainSelection& chain) {
   std::ifstream in(path);
   if (!in) throw Error({path, 0, ""}, "cannot open the URDF file");
   std::stringstream text;
   text << in.rdbuf();
-  return parse_urdf(text.str(), chain, path);
+  return parse_urdf_chain(text.str(), chain, path);
 }
+
+namespace {
+
+Robot robot_of(UrdfChain loaded) {
+  if (loaded.problem) throw Error(loaded.problem->where, loaded.problem->message);
+  return std::move(*loaded.robot);
+}
+
+}  // namespace
+
+Robot parse_urdf(const std::string& xml, const ChainSelection& chain, const std::string& source_name) {
+  return robot_of(parse_urdf_chain(xml, chain, source_name));
+}
+
+Robot load_urdf(const std::string& path, const ChainSelection& chain) { return robot_of(load_urdf_chain(path, chain)); }
 
 }  // namespace holotrack::model

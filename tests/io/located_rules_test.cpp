@@ -3,6 +3,9 @@
 // the rule's own text; the same rules refuse a struct built without a file, keyed by the same path.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "holotrack/control/kinematic_control.hpp"
 #include "holotrack/error.hpp"
 #include "holotrack/io/scenario.hpp"
@@ -210,6 +213,23 @@ TEST(LocatedRules, WaypointRulesFailAtTheirRow) {
   ASSERT_TRUE(none.has_value());
   EXPECT_FALSE(none->row.has_value());
   EXPECT_EQ(none->message, "expected at least one waypoint after the header, got none");
+}
+
+// A tip link not below the base is the scenario's mistake: the error sits at model.tip_link and cites the tip link's
+// line in the URDF (found here by searching the URDF's text).
+TEST(LocatedRules, ChainSelectionFailsAtTheScenarioKey) {
+  const std::string text = replace(replace(base_scenario(), "base_link: base", "base_link: thesis_end_effector"),
+                                   "tip_link: thesis_end_effector", "tip_link: right_wrist");
+  std::ifstream urdf(test::thesis_urdf());
+  std::stringstream urdf_text;
+  urdf_text << urdf.rdbuf();
+  const int wrist_line = test::line_of(urdf_text.str(), "<link name=\"right_wrist\"");
+  ASSERT_GT(wrist_line, 0);
+  expect_load_error(text, "model.tip_link", "tip_link: right_wrist",
+                    "tip link 'right_wrist' is not below base link 'thesis_end_effector' (" + test::thesis_urdf() +
+                        ":" + std::to_string(wrist_line) + ": link 'right_wrist': see the URDF)");
+  expect_load_error(replace(base_scenario(), "base_link: base", "base_link: nowhere"), "model.base_link",
+                    "base_link: nowhere", "no link named 'nowhere' in the URDF '" + test::thesis_urdf() + "'");
 }
 
 }  // namespace

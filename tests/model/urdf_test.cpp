@@ -88,6 +88,45 @@ TEST(UrdfErrors, TipNotBelowBase) {
   EXPECT_EQ(e.where().line, line_of(xml, "<link name=\"c\""));
 }
 
+// A selection the URDF cannot give comes back as data (which rule, where in the URDF), the same the thrown error says.
+TEST(UrdfChain, SelectionProblemsAreData) {
+  const std::string xml = document(revolute("j1", "a", "b") + revolute("j2", "a", "c"));
+  using Rule = model::ChainProblem::Rule;
+  struct Case {
+    model::ChainSelection chain;
+    Rule rule;
+    int line;
+    std::string key, message;
+  };
+  const std::vector<Case> cases{
+      {{"nowhere", "b"}, Rule::NoBaseLink, 0, "base_link", "no link named 'nowhere' in the URDF"},
+      {{"a", "nowhere"}, Rule::NoTipLink, 0, "tip_link", "no link named 'nowhere' in the URDF"},
+      {{"b", "c"},
+       Rule::TipNotBelowBase,
+       line_of(xml, "<link name=\"c\""),
+       "link 'c'",
+       "tip link 'c' is not below base link 'b'"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.key);
+    const model::UrdfChain loaded = model::parse_urdf_chain(xml, c.chain, kSource);
+    ASSERT_TRUE(loaded.problem.has_value());
+    EXPECT_FALSE(loaded.robot.has_value());
+    EXPECT_EQ(loaded.problem->rule, c.rule);
+    EXPECT_EQ(loaded.problem->message, c.message);
+    EXPECT_EQ(loaded.problem->where.file, kSource);
+    EXPECT_EQ(loaded.problem->where.line, c.line);
+    EXPECT_EQ(loaded.problem->where.key, c.key);
+    const Error e = load_error(xml, c.chain);
+    EXPECT_EQ(e.where().key, c.key);
+    EXPECT_EQ(e.message(), c.message);
+  }
+  const model::UrdfChain good = model::parse_urdf_chain(xml, {"a", "c"}, kSource);
+  EXPECT_FALSE(good.problem.has_value());
+  ASSERT_TRUE(good.robot.has_value());
+  EXPECT_EQ(good.robot->dof(), 1);  // a -> c is j2 alone
+  EXPECT_EQ(good.robot->joint(0).name, "j2");
+}
+
 TEST(UrdfErrors, BranchingTreeWithoutTip) {
   const std::string xml = document(revolute("j1", "a", "b") + revolute("j2", "b", "c") + revolute("j3", "b", "d"));
   const Error e = load_error(xml, {});
