@@ -9,10 +9,10 @@
 
 namespace holotrack::io::detail {
 
-// Every spelling of every field (for check_keys).
+// Every spelling of every field (for check_keys), after the keys `first` (a path's `type`).
 template <class S>
-std::vector<std::string> keys_of(const FieldTable<S>& table) {
-  std::vector<std::string> out;
+std::vector<std::string> keys_of(const FieldTable<S>& table, std::vector<std::string> first = {}) {
+  std::vector<std::string> out = std::move(first);
   for (const auto& f : table)
     for (const auto& [name, to_si] : f.spellings()) out.push_back(name);
   return out;

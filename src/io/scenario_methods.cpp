@@ -16,15 +16,6 @@ using control::MethodKind;
 
 const std::vector<std::string> kCommonKeys{"name", "type", "period_s"};
 
-const char* type_word(MethodKind kind) {
-  switch (kind) {
-    case MethodKind::Kc: return "kc";
-    case MethodKind::Qp: return "qp";
-    case MethodKind::Sqp: return "sqp";
-  }
-  return "?";
-}
-
 std::vector<std::string> method_keys(MethodKind kind) {
   switch (kind) {
     case MethodKind::Kc: return keys_of(control::kc_fields());
@@ -47,8 +38,8 @@ void refuse_foreign_keys(const YamlNode& block, MethodKind kind) {
     if (contains(kCommonKeys, name) || contains(method_keys(kind), name)) continue;
     for (MethodKind other : {MethodKind::Kc, MethodKind::Qp, MethodKind::Sqp})
       if (other != kind && contains(method_keys(other), name))
-        block.child(name).fail("'" + name + "' is a setting of " + type_word(other) + " methods, not of " +
-                               type_word(kind) + " ones");
+        block.child(name).fail("'" + name + "' is a setting of " + control::to_string(other) + " methods, not of " +
+                               control::to_string(kind) + " ones");
   }
 }
 
@@ -141,7 +132,7 @@ std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_
     item.check_keys(known);
 
     const auto name = item.find("name");
-    spec.label = name ? name->as_string() : type_word(spec.kind);
+    spec.label = name ? name->as_string() : control::to_string(spec.kind);
     if (spec.label.empty()) name->fail("expected a non-empty method name");
     const auto [first, inserted] = lines.emplace(spec.label, item.line());
     if (!inserted)

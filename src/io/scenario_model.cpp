@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "holotrack/model/urdf.hpp"
 #include "field_marks.hpp"
@@ -77,13 +76,6 @@ model::JointLimits read_limits(const YamlNode& limits, const model::Robot& robot
 }
 
 }  // namespace
-
-std::string format_number(double value, int precision) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << value;
-  return s.str();
-}
 
 std::string joint_label(const model::Robot& robot, int i) {
   return "joint " + std::to_string(i + 1) + " '" + robot.joint(i).name + "'";

@@ -4,6 +4,7 @@
 
 #include "holotrack/task/problem_rules.hpp"
 #include "holotrack/task/waypoint_trajectory.hpp"
+#include "scenario_fields.hpp"
 #include "scenario_sections.hpp"
 
 namespace holotrack::io::detail {
@@ -16,14 +17,17 @@ enum class OrientationType { Hold, Constant, Sinusoids, Waypoints };
 constexpr double kPitchMargin_rad = 0.1;
 
 std::shared_ptr<const task::Trajectory> read_rpy_sinusoids(const YamlNode& node, const Eigen::Vector3d& start_rpy) {
-  SinusoidSpec spec = read_sinusoid_spec(node, "rad", {"roll", "pitch", "yaw"});  // the Trajectory carries angles
-  return std::make_shared<task::SinusoidTrajectory>(start_rpy, spec.offset, std::move(spec.terms));
+  task::SinusoidPath path = read_sinusoid_path(node, task::PathQuantity::Angles);  // the Trajectory carries angles
+  return std::make_shared<task::SinusoidTrajectory>(start_rpy, path.offset, std::move(path.terms));
 }
 
 std::shared_ptr<const task::Trajectory> read_rpy_waypoints(const YamlNode& node, const Eigen::Vector3d& start_rpy) {
-  node.check_keys({"type", "points_rad", "points_deg", "relative"});
-  const auto points = node.child_unit(angle_keys("points"));
-  const bool relative = node.find("relative") ? node.child("relative").as_bool() : true;
+  const auto& fields = task::waypoint_path_fields(task::PathQuantity::Angles);
+  node.check_keys(keys_of(fields, {"type"}));
+  const auto points = node.child_unit(fields[0].spellings());
+  task::WaypointPath path;
+  read_fields(node, fields, FieldContext{}, path);
+  const bool relative = path.relative;
   const std::vector<task::Waypoint> waypoints =
       read_waypoint_rows(points.node, points.to_si, "[t_s, roll, pitch, yaw]");
   const auto out =

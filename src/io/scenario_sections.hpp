@@ -7,6 +7,8 @@
 
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/io/yaml_reader.hpp"
+#include "holotrack/number_text.hpp"
+#include "holotrack/task/path_fields.hpp"
 #include "holotrack/task/trajectory.hpp"
 
 namespace holotrack::io::detail {
@@ -38,14 +40,8 @@ std::shared_ptr<const task::Trajectory> read_orientation(const YamlNode& orienta
 task::ObstacleSet read_obstacles(const YamlNode& obstacles, const model::Robot& robot);
 std::vector<control::MethodSpec> read_methods(const YamlNode& methods, int task_rows, const model::Robot& robot);
 
-// A sinusoid path's offset and terms per axis (the keys `axes`), amplitudes and offset in metres (`unit_base` "m":
-// _m / _mm) or radians ("rad": _rad / _deg); phases _rad / _deg.
-struct SinusoidSpec {
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  std::array<std::vector<task::SinusoidTerm>, 3> terms;
-};
-SinusoidSpec read_sinusoid_spec(const YamlNode& node, const std::string& unit_base,
-                                const std::array<std::string, 3>& axes);
+// A sinusoid path's offset and terms per axis (task::sinusoid_path_fields, sinusoid_term_fields), in SI units.
+task::SinusoidPath read_sinusoid_path(const YamlNode& node, task::PathQuantity quantity);
 // A list of waypoint rows [[t_s, a, b, c], ...], a, b, c scaled by to_si: at least one (else the error writes a
 // row as `form`, "[t_s, x, y, z]"), times increasing strictly (task::waypoints_problem), errors at the row.
 // What it returns meets task::WaypointTrajectory's rules.
@@ -55,6 +51,5 @@ std::vector<task::Waypoint> read_waypoint_rows(const YamlNode& points, double to
 void require_revolute(const YamlNode& node, const model::Robot& robot, const std::string& what);
 
 std::string joint_label(const model::Robot& robot, int i);  // "joint 3 'right_e0'"
-std::string format_number(double value, int precision = 6);
 
 }  // namespace holotrack::io::detail

@@ -35,19 +35,22 @@ std::string millimetres(const Eigen::Vector3d& p_m) {
 }
 
 std::shared_ptr<const task::Trajectory> read_sinusoids(const YamlNode& node, const Eigen::Vector3d& start_m) {
-  SinusoidSpec spec = read_sinusoid_spec(node, "m", {"x", "y", "z"});
-  return std::make_shared<task::SinusoidTrajectory>(start_m, spec.offset, std::move(spec.terms));
+  task::SinusoidPath path = read_sinusoid_path(node, task::PathQuantity::Position);
+  return std::make_shared<task::SinusoidTrajectory>(start_m, path.offset, std::move(path.terms));
 }
 
 std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, const std::string& folder,
                                                        const Eigen::Vector3d& start_m,
                                                        std::vector<std::string>& warnings) {
-  node.check_keys({"type", "points_m", "points_mm", "file", "relative"});
-  const auto points = node.find_unit(length_keys("points"));
+  const auto& fields = task::waypoint_path_fields(task::PathQuantity::Position);
+  node.check_keys(keys_of(fields, {"type"}));
+  const auto points = find_field(node, fields[0]);
   const auto file = node.find("file");
   if (points && file) file->fail("expected either " + points->node.key() + " or file, got both");
   if (!points && !file) node.fail("missing key: expected points_m, points_mm or file");
-  const bool relative = node.find("relative") ? node.child("relative").as_bool() : true;
+  task::WaypointPath path;
+  read_fields(node, fields, FieldContext{}, path);
+  const bool relative = path.relative;
 
   std::vector<task::Waypoint> waypoints;
   if (points) {

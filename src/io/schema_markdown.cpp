@@ -10,6 +10,7 @@
 #include "holotrack/io/scenario.hpp"
 #include "holotrack/task/constraint_fields.hpp"
 #include "holotrack/task/obstacle_fields.hpp"
+#include "holotrack/task/path_fields.hpp"
 #include "holotrack/task/remote_centre_fields.hpp"
 #include "holotrack/task/task_fields.hpp"
 
@@ -81,11 +82,32 @@ std::string table_text(const FieldTable<S>& table) {
 }  // namespace
 
 std::vector<std::string> schema_table_names() {
-  return {"task", "remote_centre", "constraint_vd", "obstacles", "plant", "kc", "qp", "sqp", "sqp_objective"};
+  return {"task",
+          "trajectory_sinusoids",
+          "trajectory_sinusoid_terms",
+          "trajectory_waypoints",
+          "orientation_sinusoids",
+          "orientation_sinusoid_terms",
+          "orientation_waypoints",
+          "remote_centre",
+          "constraint_vd",
+          "obstacles",
+          "plant",
+          "kc",
+          "qp",
+          "sqp",
+          "sqp_objective"};
 }
 
 std::string schema_table(const std::string& name) {
   if (name == "task") return table_text(task::task_fields());
+  using task::PathQuantity;
+  if (name == "trajectory_sinusoids") return table_text(task::sinusoid_path_fields(PathQuantity::Position));
+  if (name == "trajectory_sinusoid_terms") return table_text(task::sinusoid_term_fields(PathQuantity::Position));
+  if (name == "trajectory_waypoints") return table_text(task::waypoint_path_fields(PathQuantity::Position));
+  if (name == "orientation_sinusoids") return table_text(task::sinusoid_path_fields(PathQuantity::Angles));
+  if (name == "orientation_sinusoid_terms") return table_text(task::sinusoid_term_fields(PathQuantity::Angles));
+  if (name == "orientation_waypoints") return table_text(task::waypoint_path_fields(PathQuantity::Angles));
   if (name == "remote_centre") return table_text(task::remote_centre_fields());
   if (name == "constraint_vd") return table_text(task::constraint_velocity_fields());
   if (name == "obstacles") return table_text(task::obstacle_fields());

@@ -1,9 +1,9 @@
 #include "holotrack/model/robot.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "holotrack/error.hpp"
+#include "holotrack/number_text.hpp"
 
 namespace holotrack::model {
 
@@ -15,17 +15,6 @@ const char* to_string(JointType type) {
   return "unknown";
 }
 
-namespace {
-
-std::string text_of(double x) {  // 6 significant digits, as the scenario reader writes numbers
-  std::ostringstream text;
-  text.precision(6);
-  text << x;
-  return text.str();
-}
-
-}  // namespace
-
 std::optional<LimitsProblem> limits_problem(const JointLimits& limits, int dof) {
   using Rule = LimitsProblem::Rule;
   const auto n = static_cast<Eigen::Index>(dof);
@@ -34,13 +23,14 @@ std::optional<LimitsProblem> limits_problem(const JointLimits& limits, int dof) 
   for (Eigen::Index i = 0; i < n; ++i) {
     const double v = limits.velocity_max[i];
     if (std::isnan(v) || !(v > 0.0))
-      return LimitsProblem{Rule::Velocity, static_cast<int>(i), "expected a velocity limit > 0, got " + text_of(v)};
+      return LimitsProblem{Rule::Velocity, static_cast<int>(i),
+                           "expected a velocity limit > 0, got " + format_number(v)};
   }
   for (Eigen::Index i = 0; i < n; ++i) {
     const double lo = limits.position_lower[i], hi = limits.position_upper[i];
     if (std::isnan(lo) || std::isnan(hi) || !(lo <= hi))
       return LimitsProblem{Rule::Order, static_cast<int>(i),
-                           "expected lower <= upper, got " + std::to_string(lo) + " > " + std::to_string(hi)};
+                           "expected lower <= upper, got " + format_number(lo) + " > " + format_number(hi)};
   }
   return std::nullopt;
 }

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "holotrack/error.hpp"
+#include "holotrack/number_text.hpp"
 
 namespace holotrack::model {
 namespace {
@@ -119,13 +120,6 @@ const char* joint_type_name(int type) {
     case urdf::Joint::FIXED: return "fixed";
     default: return "unknown";
   }
-}
-
-std::string number(double v) {
-  std::ostringstream s;
-  s.precision(12);
-  s << v;
-  return s.str();
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -258,13 +252,15 @@ UrdfChain parse_urdf_chain(const std::string& xml, const ChainSelection& chain, 
     j.parent_T_joint = pending;
     j.axis_in_joint = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
     if (!j.axis_in_joint.allFinite() || j.axis_in_joint.norm() < 1e-12)
-      throw Error(walker.at_joint(uj->name), "expected a finite non-zero axis, got (" + number(uj->axis.x) + " " +
-                                                 number(uj->axis.y) + " " + number(uj->axis.z) + ")");
+      throw Error(walker.at_joint(uj->name), "expected a finite non-zero axis, got (" + format_number(uj->axis.x, 12) +
+                                                 " " + format_number(uj->axis.y, 12) + " " +
+                                                 format_number(uj->axis.z, 12) + ")");
     const double inf = std::numeric_limits<double>::infinity();
     const bool bounded = uj->type != urdf::Joint::CONTINUOUS && uj->limits;
     if (bounded && !(uj->limits->lower <= uj->limits->upper))
-      throw Error(walker.at_joint(uj->name), "expected limit lower <= upper, got lower " + number(uj->limits->lower) +
-                                                 " > upper " + number(uj->limits->upper));
+      throw Error(walker.at_joint(uj->name), "expected limit lower <= upper, got lower " +
+                                                 format_number(uj->limits->lower, 12) + " > upper " +
+                                                 format_number(uj->limits->upper, 12));
     lower.push_back(bounded ? uj->limits->lower : -inf);
     upper.push_back(bounded ? uj->limits->upper : inf);
     velocity.push_back(uj->limits && uj->limits->velocity > 0 ? uj->limits->velocity : inf);

@@ -6,9 +6,8 @@ namespace {
 
 // A point of three lengths, spelled base_m | base_mm.
 io::Field<RemoteCentre> point_field(std::string base, std::string unit, std::string meaning) {
-  auto f = io::custom_field<RemoteCentre>(std::move(base), std::move(unit), "", std::move(meaning));
-  f.units = io::length_units();
-  return f;
+  return io::spelled(io::custom_field<RemoteCentre>(std::move(base), std::move(unit), "", std::move(meaning)),
+                     io::length_units());
 }
 
 }  // namespace

@@ -10,21 +10,14 @@ const io::Range& period_range() {
 
 namespace {
 
-// k_c is optional (unset: 0.2 / T of the method that runs), so its field reads and writes the optional itself.
+// k_c is optional: unset, it is 0.2 / T of the method that runs.
 io::Field<TaskSettings> feedback_field() {
-  auto f = io::number_field("constraint_feedback_per_s", &TaskSettings::period_s,
-                            io::non_negative("a constraint feedback gain k_c >= 0 1/s (0: off)"), "1/s",
-                            "k_c of the constraint feedback `D V_c = v_d + k_c drift` (docs/methods.md); 0 switches "
-                            "it off (the thesis files set 0)");
-  f.default_text = "0.2 / T (T of the method that runs)";
-  f.get = [](const TaskSettings& s) { return io::FieldValue(s.constraint_feedback_per_s.value_or(0.0)); };
-  f.set = [](TaskSettings& s, const io::FieldValue& v) { s.constraint_feedback_per_s = std::get<double>(v); };
-  return f;
-}
-
-io::Field<TaskSettings> required(io::Field<TaskSettings> f) {
-  f.required = true;
-  return f;
+  return io::optional_number_field<TaskSettings>(
+      "constraint_feedback_per_s", &TaskSettings::constraint_feedback_per_s, 0.0,
+      io::non_negative("a constraint feedback gain k_c >= 0 1/s (0: off)"), "1/s",
+      "0.2 / T (T of the method that runs)",
+      "k_c of the constraint feedback `D V_c = v_d + k_c drift` (docs/methods.md); 0 switches it off (the thesis files "
+      "set 0)");
 }
 
 }  // namespace
@@ -32,9 +25,9 @@ io::Field<TaskSettings> required(io::Field<TaskSettings> f) {
 const io::FieldTable<TaskSettings>& task_fields() {
   using S = TaskSettings;
   static const io::FieldTable<S> table{
-      required(io::number_field("period_s", &S::period_s, period_range(), "s",
-                                "the sampling period T (a method block may set its own)")),
-      required(
+      io::required(io::number_field("period_s", &S::period_s, period_range(), "s",
+                                    "the sampling period T (a method block may set its own)")),
+      io::required(
           io::number_field("duration_s", &S::duration_s, io::positive("a duration > 0 s"), "s", "the length of a run")),
       io::flag_field<S>("position_only", &S::position_only,
                         "S of eq 4.1: track (and measure manipulability of) the tip position only; `false` uses all "

@@ -151,6 +151,19 @@ Field<S> number_field(std::string key, T S::*member, Range range, std::string un
   return f;
 }
 
+// An optional number: unset means "derived elsewhere" (default_text says from what); rules and the summary see
+// `unset_value` for it.
+template <class S>
+Field<S> optional_number_field(std::string key, std::optional<double> S::*member, double unset_value, Range range,
+                               std::string unit, std::string default_text, std::string meaning) {
+  Field<S> f;
+  f.key = std::move(key), f.kind = FieldKind::Number, f.unit = std::move(unit), f.range = std::move(range);
+  f.default_text = std::move(default_text), f.meaning = std::move(meaning);
+  f.get = [member, unset_value](const S& s) { return FieldValue((s.*member).value_or(unset_value)); };
+  f.set = [member](S& s, const FieldValue& v) { s.*member = std::get<double>(v); };
+  return f;
+}
+
 template <class S, class T>
 Field<S> integer_field(std::string key, T S::*member, double lo, double hi, std::string expected, std::string meaning) {
   Field<S> f;
@@ -210,6 +223,20 @@ Field<S> custom_field(std::string key, std::string unit, std::string default_tex
   Field<S> f;
   f.key = std::move(key), f.kind = FieldKind::Custom, f.unit = std::move(unit);
   f.default_text = std::move(default_text), f.meaning = std::move(meaning), f.rule = std::move(rule);
+  return f;
+}
+
+// `f` as a key that must be given (the docs show no default).
+template <class S>
+Field<S> required(Field<S> f) {
+  f.required = true;
+  return f;
+}
+
+// `f` spelled key + each unit's suffix (for a Custom field: the key check and the docs).
+template <class S>
+Field<S> spelled(Field<S> f, std::vector<UnitSpelling> units) {
+  f.units = std::move(units);
   return f;
 }
 

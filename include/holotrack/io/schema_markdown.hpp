@@ -6,7 +6,7 @@
 
 namespace holotrack::io {
 
-// The names of the generated tables: plant, kc, qp, sqp, sqp_objective.
+// The names of the generated tables, in docs/scenario.md's order: task, the path forms, remote_centre, ..., sqp.
 std::vector<std::string> schema_table_names();
 // One table, "| key | unit | default | meaning |" and a row per field; throws std::out_of_range for another name.
 std::string schema_table(const std::string& name);
