@@ -15,6 +15,21 @@
 namespace holotrack::control {
 namespace {
 
+// Each interval [lower_i, upper_i] cut to [lo(i), hi(i)]; where the two miss each other, both ends at point(i),
+// which the caller takes from the box that wins.
+template <class Lo, class Hi, class Point>
+void cut_to(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper, Lo lo, Hi hi, Point point) {
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    const double a = std::max(lower[i], lo(i)), b = std::min(upper[i], hi(i));
+    if (a <= b) {
+      lower[i] = a, upper[i] = b;
+    } else {
+      const double p = point(i);
+      lower[i] = upper[i] = p;
+    }
+  }
+}
+
 int max_constraint_rows(const task::TrackingProblem& problem) {
   int rows = 0;
   for (const auto& c : problem.constraints) rows = std::max(rows, c.rows());
@@ -163,14 +178,10 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
   // Stage 0: eqs 3.84c-d and the trust box (the physical box wins where they do not meet).
   command_box(limits, theta, period_s_, lower.head(n_), upper.head(n_));
   const double eps = settings_.epsilon_radps;
-  for (int i = 0; i < n_; ++i) {
-    const double lo = std::max(lower[i], u_prev[i] - eps), hi = std::min(upper[i], u_prev[i] + eps);
-    if (lo <= hi) {
-      lower[i] = lo, upper[i] = hi;
-    } else {
-      lower[i] = upper[i] = std::clamp(u_prev[i], lower[i], upper[i]);
-    }
-  }
+  cut_to(
+      lower.head(n_), upper.head(n_), [&](Eigen::Index i) { return u_prev[i] - eps; },
+      [&](Eigen::Index i) { return u_prev[i] + eps; },
+      [&](Eigen::Index i) { return std::clamp(u_prev[i], lower[i], upper[i]); });
   for (int k = 1; k < N_; ++k) {
     lower.segment(k * n_, n_) = -limits.velocity_max;
     upper.segment(k * n_, n_) = limits.velocity_max;
@@ -198,14 +209,10 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta,
                               Eigen::Ref<Eigen::VectorXd> upper) {
   set_step(theta, t_s, u_prev, lower, upper);
   command_box(problem_.robot->limits(), measured_theta, period_s_, guard_lower_, guard_upper_);
-  for (int i = 0; i < n_; ++i) {
-    const double lo = std::max(lower[i], guard_lower_[i]), hi = std::min(upper[i], guard_upper_[i]);
-    if (lo <= hi) {
-      lower[i] = lo, upper[i] = hi;
-    } else {
-      lower[i] = upper[i] = std::clamp(lower[i], guard_lower_[i], guard_upper_[i]);
-    }
-  }
+  cut_to(
+      lower.head(n_), upper.head(n_), [&](Eigen::Index i) { return guard_lower_[i]; },
+      [&](Eigen::Index i) { return guard_upper_[i]; },
+      [&](Eigen::Index i) { return std::clamp(lower[i], guard_lower_[i], guard_upper_[i]); });
 }
 
 void HorizonProblem::stage_kinematics(const Eigen::Ref<const Eigen::VectorXd>& theta_next, bool gradients) {

@@ -126,12 +126,13 @@ void SqpController::step(const Eigen::Ref<const Eigen::VectorXd>& theta, double 
   } else {
     for (int i = 0; i < n; ++i) u_safe_[i] = std::isfinite(u_prev[i]) ? u_prev[i] : 0.0;  // a NaN command counts as 0
     // Latency compensation: u_prev still acts for latency_s, then the command from theta_plan at t + latency_s.
-    theta_plan_ = theta;
-    theta_plan_.noalias() += settings_.latency_s * u_safe_;
-    if (settings_.latency_s > 0.0)
+    if (settings_.latency_s > 0.0) {
+      theta_plan_ = theta;
+      theta_plan_.noalias() += settings_.latency_s * u_safe_;
       nlp_.set_step(theta_plan_, theta, t_s + settings_.latency_s, u_safe_, lower_, upper_);
-    else
+    } else {
       nlp_.set_step(theta, t_s, u_safe_, lower_, upper_);
+    }
     shifted_ = have_plan_ && (u_safe_ - last_command_).lpNorm<Eigen::Infinity>() <=
                                  1e-9 * (1.0 + last_command_.lpNorm<Eigen::Infinity>());
     if (shifted_) {
