@@ -30,6 +30,11 @@ void cut_to(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper
   }
 }
 
+// The least margin per stage: a plan on the edge of its rows turns infeasible when the measured angles are off the
+// prediction by rounding alone (measured: 3e-7 rad off after 20 periods of a 1 MHz velocity loop made 14 steps of
+// the N = 20 4.5 study fail; 1e-6 made every step solve).
+constexpr double kLimitMarginFloor_rad = 1e-6;
+
 int max_constraint_rows(const task::TrackingProblem& problem) {
   int rows = 0;
   for (const auto& c : problem.constraints) rows = std::max(rows, c.rows());
@@ -189,17 +194,22 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
   // Rows: the trust box between stages, and theta^- <= theta_k+1 <= theta^+ (relaxed to "no further out" for
   // a joint that is already outside its range, which the stage-0 box brings back).
   const int trust = (N_ - 1) * n_;
+  // Constraint tightening: stage k keeps k margin inside the limits, so the shifted plan (stage k -> k - 1) meets
+  // the next period's rows with `margin` to spare for an arm that ends the period that far off the prediction.
+  const double margin = kLimitMarginFloor_rad + eps * settings_.velocity_lag_s;
   for (int k = 1; k < N_; ++k)
     for (int i = 0; i < n_; ++i) {
       const int r = (k - 1) * n_ + i;
+      const double m = margin * k;
       row_lower[r] = -eps, row_upper[r] = eps;
-      row_lower[trust + r] = std::min(limits.position_lower[i] - theta[i], 0.0);
-      row_upper[trust + r] = std::max(limits.position_upper[i] - theta[i], 0.0);
+      row_lower[trust + r] = std::min(limits.position_lower[i] + m - theta[i], 0.0);
+      row_upper[trust + r] = std::max(limits.position_upper[i] - m - theta[i], 0.0);
     }
   if (N_ > 1)
     for (int i = 0; i < n_; ++i) {
-      row_lower[2 * trust + i] = std::min(limits.position_lower[i] - theta[i], 0.0);
-      row_upper[2 * trust + i] = std::max(limits.position_upper[i] - theta[i], 0.0);
+      const double m = margin * N_;
+      row_lower[2 * trust + i] = std::min(limits.position_lower[i] + m - theta[i], 0.0);
+      row_upper[2 * trust + i] = std::max(limits.position_upper[i] - m - theta[i], 0.0);
     }
 }
 

@@ -151,6 +151,10 @@ const FieldTable<SqpSettings>& sqp_fields() {
       io::number_field("latency_s", &S::latency_s, io::closed(0.0, 1.0, "a latency in [0, 1] s"), "s",
                        "the delay between reading the angles and the arm acting on the command: the SQP plans from "
                        "theta + latency_s u_prev at t + latency_s (0 = the thesis' law)"),
+      io::number_field("velocity_lag_s", &S::velocity_lag_s, io::closed(0.0, 1.0, "a lag in [0, 1] s"), "s",
+                       "how long the arm's joint velocity lags the command beyond what the plan models: planned "
+                       "stage k keeps k (1e-6 + epsilon velocity_lag_s) rad inside the joint limits (N > 1; "
+                       "docs/methods.md, \"Receding-horizon SQP\")"),
       io::number_field("tracking_gain_per_s", &S::tracking_gain_per_s, io::non_negative("a gain >= 0 1/s"), "1/s",
                        "k_e: the plan decays the tip's measured error by r = 1 - k_e T a period (stage k asks "
                        "e r^(k+1)) instead of cancelling it in one period (0 = the thesis' law; 1 / T and above: "

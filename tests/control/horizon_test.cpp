@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -223,6 +224,71 @@ TEST(HorizonProblem, EveryObjectiveTermHasItsExactGradient) {
   const double wn = manipulability::relative_manipulability(
       J.topRows<3>(), manipulability::chain_length_m(*problem.robot, problem.tip));
   EXPECT_NEAR(relative.stage_objective(theta, u, gt, gu), -wn, 1e-12 * wn);
+}
+
+// The joint-limit rows of stage k (theta_k+1, k = 1..N-1) and the terminal braking rows keep k margin and N margin
+// inside the limits, margin = 1e-6 + epsilon velocity_lag_s (written out here from the settings' definition); a
+// joint already inside that margin may not move further out (the side is 0).
+TEST(HorizonProblem, JointLimitRowsKeepAMarginThatGrowsWithTheStage) {
+  const auto problem = test::thesis_4_5_problem();
+  const int N = 6, n = 7;
+  auto s = horizon_settings(N, 0.1);
+  s.velocity_lag_s = 0.03;
+  control::HorizonProblem nlp(problem, s);
+  const auto& limits = problem.robot->limits();
+  Eigen::VectorXd theta = test::table_4_2_start(), lower(N * n), upper(N * n);
+  theta[2] = limits.position_upper[2] - 0.004;  // joint 3 inside stage 2's margin (2 x 0.003) but not stage 1's
+  nlp.set_step(theta, 0.0, Eigen::VectorXd::Zero(n), lower, upper);
+  const double margin = 1e-6 + 0.1 * 0.03;
+  const int trust = (N - 1) * n;
+  for (int k = 1; k <= N; ++k)
+    for (int i = 0; i < n; ++i) {
+      const int r = k < N ? trust + (k - 1) * n + i : 2 * trust + i;  // the terminal row for k = N
+      const double m = margin * k;
+      EXPECT_DOUBLE_EQ(nlp.row_upper()[r], std::max(limits.position_upper[i] - m - theta[i], 0.0)) << k << "/" << i;
+      EXPECT_DOUBLE_EQ(nlp.row_lower()[r], std::min(limits.position_lower[i] + m - theta[i], 0.0)) << k << "/" << i;
+    }
+  EXPECT_GT(nlp.row_upper()[trust + 2], 0.0);                          // stage 1: 0.003 of room left
+  EXPECT_EQ(nlp.row_upper()[trust + n + 2], 0.0);                      // stage 2: no further out
+  for (int r = 0; r < trust; ++r) EXPECT_EQ(nlp.row_upper()[r], 0.1);  // the trust rows are not tightened
+}
+
+// An arm whose joint velocity follows the command through a 10 Hz first-order loop (the kinematic plant of
+// examples/horizon_scleronomic.yaml, integrated exactly here) ends each period off the plan's prediction. At N = 20
+// and epsilon = 0.1 the plan brakes joint 3 towards its limit at the trust box's full rate, on the edge of its rows:
+// without the margin the lag makes steps fail (infeasible or inaccurate) from t = 1.05 s; with velocity_lag_s above
+// the loop's time constant (0.016 s) every step of the first 2.5 s solves, and no joint leaves its range.
+TEST(HorizonSqp, StaysFeasibleOnAnArmThatLags) {
+  const auto problem = test::thesis_4_5_problem();
+  const auto& limits = problem.robot->limits();
+  const double T = problem.period_s, tau = 1.0 / (2.0 * std::numbers::pi * 10.0);
+  auto failures = [&](double lag_s, bool& inside) {
+    auto s = horizon_settings(20, 0.1);
+    s.smoothing_weight = 0.01;
+    s.tolerance = 1e-6;  // the example's settings
+    s.velocity_lag_s = lag_s;
+    control::SqpController c(problem, s);
+    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7), v = u;
+    control::Command cmd(7);
+    int failed = 0;
+    inside = true;
+    for (int k = 0; k < 50; ++k) {
+      c.step(theta, k * T, u, cmd);
+      if (cmd.info.status != control::StepStatus::Solved) ++failed;
+      u = cmd.u;
+      // v' = (u - v) / tau with u held for T: the exact solution.
+      const double decay = std::exp(-T / tau);
+      theta += T * u + tau * (1.0 - decay) * (v - u);
+      v = u + decay * (v - u);
+      inside = inside && (theta.array() <= limits.position_upper.array() + 1e-9).all() &&
+               (theta.array() >= limits.position_lower.array() - 1e-9).all();
+    }
+    return failed;
+  };
+  bool inside = true;
+  EXPECT_GT(failures(0.0, inside), 3);  // the failure this guards against
+  EXPECT_EQ(failures(0.03, inside), 0);
+  EXPECT_TRUE(inside);
 }
 
 // The plan of a converged step meets every stage's equalities, bounds and rows (checked here from their definitions,

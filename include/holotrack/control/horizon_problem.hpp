@@ -12,10 +12,13 @@
 //        e_rcm(theta_k+1) = 0                                      the remote centre (remote_centre_rows.hpp)
 //        velocity limits on every u_k; u_0 also in the one-period joint box and the trust box around u_prev
 //        (the physical box wins where they do not meet, as in the one-step SQP)             bounds
-//        |u_k - u_k-1| <= epsilon, theta^- <= theta_k+1 <= theta^+   for k >= 1             linear rows
-//        theta^- <= theta_N + (T v_max / (2 epsilon)) u_N-1 <= theta^+  (N > 1)      terminal braking rows
+//        |u_k - u_k-1| <= epsilon, theta^- + k m <= theta_k+1 <= theta^+ - k m   for k >= 1   linear rows
+//        theta^- + N m <= theta_N + (T v_max / (2 epsilon)) u_N-1 <= theta^+ - N m  (N > 1)  terminal braking
 // The terminal rows keep the horizon recursively feasible: from u_N-1 the trust box brakes a joint within
 // T u^2 / (2 epsilon) <= (T v_max / (2 epsilon)) |u|, so the plan never ends where the next one must break a limit.
+// The margin m = 1e-6 + epsilon velocity_lag_s (settings.hpp) tightens stage k by k m, so the shifted plan meets
+// the next period's rows with m to spare when the arm ends the period up to m off the prediction (a lagging
+// velocity loop, rounding): without it a plan that brakes on the edge of its rows turns infeasible.
 // The stage rows, in order: tracking (3, or 6 with the RPY rows), constraints, remote centre. Constraint feedback
 // (constraint_feedback.hpp) is imposed where the SQP imposes the constraint, at the end of each period: r_k =
 // v_d(t_k+1) without it (k_c = 0); with it, the reference of the constrained point keeps moving with v_d over the

@@ -87,6 +87,11 @@ struct SqpSettings {
   // The arm acts latency_s after the angles were read (messaging, the solve): plan from theta + latency_s u_prev at
   // t + latency_s, where the command will start to act (0: plan from the angles as read, the thesis' law).
   double latency_s = 0.0;
+  // How long the arm's joint velocity lags the command beyond what the plan models (its velocity loop, unmodelled
+  // delay). A plan that brakes at the trust box's full rate rides the edge of its joint-limit rows, and an arm that
+  // lags ends each period beyond the plan's prediction by up to epsilon lag; the planned stage k (N > 1) keeps
+  // k (1e-6 rad + epsilon lag) inside the joint limits, so the shifted plan stays feasible.
+  double velocity_lag_s = 0.03;
   // k_e of the tip's measured error e = p_d(t) - FK(theta): the plan asks e r^(k+1) at stage k, r = 1 - k_e T, instead
   // of 0 at every stage (0: off, the thesis' law, which corrects the whole measured error, encoder steps included, in
   // one period). In (0, 1 / T].
