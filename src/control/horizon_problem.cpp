@@ -35,6 +35,11 @@ void cut_to(Eigen::Ref<Eigen::VectorXd> lower, Eigen::Ref<Eigen::VectorXd> upper
 // the N = 20 4.5 study fail; 1e-6 made every step solve).
 constexpr double kLimitMarginFloor_rad = 1e-6;
 
+// m of the joint-limit rows: stage k keeps k m inside the limits (settings.hpp, velocity_lag_s).
+double limit_margin_rad(const SqpSettings& settings) {
+  return kLimitMarginFloor_rad + settings.epsilon_radps * settings.velocity_lag_s;
+}
+
 int max_constraint_rows(const task::TrackingProblem& problem) {
   int rows = 0;
   for (const auto& c : problem.constraints) rows = std::max(rows, c.rows());
@@ -42,6 +47,16 @@ int max_constraint_rows(const task::TrackingProblem& problem) {
 }
 
 }  // namespace
+
+// Braking by epsilon per period from speed u covers D(u) = T u (u - epsilon) / (2 epsilon) <= T u^2 / (2 epsilon)
+// beyond theta_N, so b u bounds it on [0, v_max] when b >= T v_max / (2 epsilon). The plan shifted by one stage
+// with a braking last stage (u - epsilon) meets the terminal row again, with the margin m to spare for the arm's
+// deviation, when T (u - epsilon) + b (u - epsilon) + m <= b u, i.e. b >= (T (v_max - epsilon) + m) / epsilon.
+// b is the larger of the two.
+double braking_coefficient_s(double period_s, double velocity_max_radps, double epsilon_radps, double margin_rad) {
+  const double T = period_s, v = velocity_max_radps, eps = epsilon_radps;
+  return std::max(T * (v - eps) + margin_rad, T * v / 2.0) / eps;
+}
 
 HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSettings& settings)
     : problem_(problem),
@@ -111,7 +126,8 @@ HorizonProblem::HorizonProblem(const task::TrackingProblem& problem, const SqpSe
     for (int i = 0; i < n_; ++i) {
       const int r = 2 * trust + i;
       for (int j = 0; j < N_; ++j) rows_(r, j * n_ + i) = T;
-      rows_(r, (N_ - 1) * n_ + i) += T * vmax[i] / (2.0 * settings_.epsilon_radps);  // braking distance bound
+      rows_(r, (N_ - 1) * n_ + i) +=
+          braking_coefficient_s(T, vmax[i], settings_.epsilon_radps, limit_margin_rad(settings_));
     }
   }
   // 2 w_v I + 2 w_s D'D, D the differences u_k - u_k-1 (u_-1 = u_prev is data).
@@ -196,7 +212,7 @@ void HorizonProblem::set_step(const Eigen::Ref<const Eigen::VectorXd>& theta, do
   const int trust = (N_ - 1) * n_;
   // Constraint tightening: stage k keeps k margin inside the limits, so the shifted plan (stage k -> k - 1) meets
   // the next period's rows with `margin` to spare for an arm that ends the period that far off the prediction.
-  const double margin = kLimitMarginFloor_rad + eps * settings_.velocity_lag_s;
+  const double margin = limit_margin_rad(settings_);
   for (int k = 1; k < N_; ++k)
     for (int i = 0; i < n_; ++i) {
       const int r = (k - 1) * n_ + i;

@@ -253,6 +253,33 @@ TEST(HorizonProblem, JointLimitRowsKeepAMarginThatGrowsWithTheStage) {
   for (int r = 0; r < trust; ++r) EXPECT_EQ(nlp.row_upper()[r], 0.1);  // the trust rows are not tightened
 }
 
+// The terminal rows' b (braking_coefficient_s) against braking simulated step by step: from every speed u in
+// [0, v_max] the commands u - epsilon, u - 2 epsilon, ... travel at most b u beyond theta_N, and the plan shifted by
+// one stage whose new last stage brakes (u - epsilon) keeps the terminal row with the margin m to spare; at
+// u = v_max that is an equality (b is the least such coefficient) wherever it is the larger of the two bounds.
+TEST(HorizonProblem, BrakingRowsBoundTheBrakingDistanceAndHoldAfterTheShift) {
+  const double T = 0.05;
+  int tight = 0;
+  for (const double v : {2.0, 4.0})
+    for (const double eps : {0.05, 0.1, 0.2, 0.5, 1.0})
+      for (const double m : {0.0, 1e-6, 3e-3}) {
+        const double b = control::braking_coefficient_s(T, v, eps, m);
+        for (int j = 0; j <= 1000; ++j) {
+          const double u = v * j / 1000.0;
+          double distance = 0.0;
+          for (double w = u - eps; w > 0.0; w -= eps) distance += T * w;
+          EXPECT_LE(distance, b * u + 1e-12) << v << " " << eps << " " << u;
+          EXPECT_LE(T * (u - eps) + b * (u - eps) + m, b * u + 1e-12) << v << " " << eps << " " << u;
+        }
+        // b is not larger than it must be: 1e-9 less breaks the shift rule at v_max or the bound somewhere.
+        const double smaller = b - 1e-9;
+        double worst_distance = 0.0;
+        for (double w = v - eps; w > 0.0; w -= eps) worst_distance += T * w;
+        if (T * (v - eps) + smaller * (v - eps) + m > smaller * v || worst_distance > smaller * v) ++tight;
+      }
+  EXPECT_GT(tight, 0);
+}
+
 // An arm whose joint velocity follows the command through a 10 Hz first-order loop (the kinematic plant of
 // examples/horizon_scleronomic.yaml, integrated exactly here) ends each period off the plan's prediction. At N = 20
 // and epsilon = 0.1 the plan brakes joint 3 towards its limit at the trust box's full rate, on the edge of its rows:
@@ -262,8 +289,8 @@ TEST(HorizonSqp, StaysFeasibleOnAnArmThatLags) {
   const auto problem = test::thesis_4_5_problem();
   const auto& limits = problem.robot->limits();
   const double T = problem.period_s, tau = 1.0 / (2.0 * std::numbers::pi * 10.0);
-  auto failures = [&](double lag_s, bool& inside) {
-    auto s = horizon_settings(20, 0.1);
+  auto failures = [&](int N, double lag_s, bool& inside) {
+    auto s = horizon_settings(N, 0.1);
     s.smoothing_weight = 0.01;
     s.tolerance = 1e-6;  // the example's settings
     s.velocity_lag_s = lag_s;
@@ -286,8 +313,10 @@ TEST(HorizonSqp, StaysFeasibleOnAnArmThatLags) {
     return failed;
   };
   bool inside = true;
-  EXPECT_GT(failures(0.0, inside), 3);  // the failure this guards against
-  EXPECT_EQ(failures(0.03, inside), 0);
+  EXPECT_GT(failures(20, 0.0, inside), 3);  // the failure this guards against
+  EXPECT_EQ(failures(20, 0.03, inside), 0);
+  EXPECT_TRUE(inside);
+  EXPECT_EQ(failures(5, 0.03, inside), 0);  // a short horizon: the braking rows' shift rule
   EXPECT_TRUE(inside);
 }
 

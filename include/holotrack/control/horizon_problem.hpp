@@ -13,12 +13,13 @@
 //        velocity limits on every u_k; u_0 also in the one-period joint box and the trust box around u_prev
 //        (the physical box wins where they do not meet, as in the one-step SQP)             bounds
 //        |u_k - u_k-1| <= epsilon, theta^- + k m <= theta_k+1 <= theta^+ - k m   for k >= 1   linear rows
-//        theta^- + N m <= theta_N + (T v_max / (2 epsilon)) u_N-1 <= theta^+ - N m  (N > 1)  terminal braking
+//        theta^- + N m <= theta_N + b u_N-1 <= theta^+ - N m  (N > 1)                  terminal braking rows
 // The terminal rows keep the horizon recursively feasible: from u_N-1 the trust box brakes a joint within
-// T u^2 / (2 epsilon) <= (T v_max / (2 epsilon)) |u|, so the plan never ends where the next one must break a limit.
-// The margin m = 1e-6 + epsilon velocity_lag_s (settings.hpp) tightens stage k by k m, so the shifted plan meets
-// the next period's rows with m to spare when the arm ends the period up to m off the prediction (a lagging
-// velocity loop, rounding): without it a plan that brakes on the edge of its rows turns infeasible.
+// T u^2 / (2 epsilon) <= b |u|, and with b = max(T (v_max - epsilon) + m, T v_max / 2) / epsilon the plan shifted
+// by one stage, its new last stage braking, meets them again (braking_coefficient_s). The margin
+// m = 1e-6 + epsilon velocity_lag_s (settings.hpp) tightens stage k by k m, so the shifted plan meets the next
+// period's rows with m to spare when the arm ends the period up to m off the prediction (a lagging velocity loop,
+// rounding): without it a plan that brakes on the edge of its rows turns infeasible.
 // The stage rows, in order: tracking (3, or 6 with the RPY rows), constraints, remote centre. Constraint feedback
 // (constraint_feedback.hpp) is imposed where the SQP imposes the constraint, at the end of each period: r_k =
 // v_d(t_k+1) without it (k_c = 0); with it, the reference of the constrained point keeps moving with v_d over the
@@ -56,6 +57,10 @@
 #include "holotrack/task/problem.hpp"
 
 namespace holotrack::control {
+
+// b of the terminal braking rows for one joint (s): the least that bounds the braking distance and keeps the
+// shifted plan within the rows with margin_rad to spare (horizon_problem.cpp).
+double braking_coefficient_s(double period_s, double velocity_max_radps, double epsilon_radps, double margin_rad);
 
 class HorizonProblem final : public solvers::SmoothProblem {
  public:
