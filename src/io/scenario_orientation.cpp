@@ -27,11 +27,10 @@ std::shared_ptr<const task::Trajectory> read_rpy_waypoints(const YamlNode& node,
   const auto points = node.child_unit(fields[0].spellings());
   task::WaypointPath path;
   read_fields(node, fields, FieldContext{}, path);
-  const bool relative = path.relative;
   const std::vector<task::Waypoint> waypoints =
       read_waypoint_rows(points.node, points.to_si, "[t_s, roll, pitch, yaw]");
   const auto out =
-      std::make_shared<task::WaypointTrajectory>(waypoints, relative ? start_rpy : Eigen::Vector3d::Zero());
+      std::make_shared<task::WaypointTrajectory>(waypoints, path.relative ? start_rpy : Eigen::Vector3d::Zero());
   return out;
 }
 

@@ -50,19 +50,18 @@ std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, con
   if (!points && !file) node.fail("missing key: expected points_m, points_mm or file");
   task::WaypointPath path;
   read_fields(node, fields, FieldContext{}, path);
-  const bool relative = path.relative;
 
   std::vector<task::Waypoint> waypoints;
   if (points) {
     waypoints = read_waypoint_rows(points->node, points->to_si, "[t_s, x, y, z]");
   } else {
-    std::filesystem::path path = file->as_string();
-    if (path.is_relative()) path = std::filesystem::path(folder) / path;
-    const std::string csv = path.lexically_normal().string();
+    std::filesystem::path csv_path = file->as_string();
+    if (csv_path.is_relative()) csv_path = std::filesystem::path(folder) / csv_path;
+    const std::string csv = csv_path.lexically_normal().string();
     if (!std::ifstream(csv)) file->fail("cannot read the waypoint file '" + csv + "'");
     waypoints = read_waypoints_csv(csv);  // its errors name the CSV file and line
   }
-  const Eigen::Vector3d origin = relative ? start_m : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d origin = path.relative ? start_m : Eigen::Vector3d::Zero();
   // Both readers checked the trajectory's rules (at least one point, times increasing) at the row or CSV line.
   const auto trajectory = std::make_shared<task::WaypointTrajectory>(waypoints, origin);
 
@@ -71,7 +70,7 @@ std::shared_ptr<const task::Trajectory> read_waypoints(const YamlNode& node, con
     warnings.push_back(node.key() + ": the desired position at t = 0, " + millimetres(trajectory->position_m(0.0)) +
                        ", is " + format_number(1e3 * gap.norm(), 4) +
                        " mm from the start tip position FK(theta(0)) = " + millimetres(start_m) +
-                       (relative ? " (relative waypoints: the first should be [t, 0, 0, 0])" : ""));
+                       (path.relative ? " (relative waypoints: the first should be [t, 0, 0, 0])" : ""));
   return trajectory;
 }
 

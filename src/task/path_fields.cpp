@@ -10,6 +10,9 @@ std::vector<io::UnitSpelling> value_units(PathQuantity quantity) {
   return angles(quantity) ? io::angle_units() : io::length_units();
 }
 
+// The start the path is placed from: p(0) = FK(theta(0)) or phi(0) = RPY(theta(0)).
+std::string start_name(PathQuantity quantity) { return angles(quantity) ? "phi(0)" : "p(0)"; }
+
 // "m / mm" or "rad / deg", then what follows.
 std::string unit_words(PathQuantity quantity, const std::string& rest) {
   return (angles(quantity) ? "rad / deg" : "m / mm") + rest;
@@ -17,10 +20,9 @@ std::string unit_words(PathQuantity quantity, const std::string& rest) {
 
 io::FieldTable<SinusoidPath> make_sinusoid_path_fields(PathQuantity quantity) {
   using S = SinusoidPath;
-  const std::string start = angles(quantity) ? "phi(0)" : "p(0)";
-  io::FieldTable<S> table{io::spelled(
-      io::custom_field<S>("offset", unit_words(quantity, ", 3 values"), "`[0, 0, 0]`", "constant offset from " + start),
-      value_units(quantity))};
+  io::FieldTable<S> table{io::spelled(io::custom_field<S>("offset", unit_words(quantity, ", 3 values"), "`[0, 0, 0]`",
+                                                          "constant offset from " + start_name(quantity)),
+                                      value_units(quantity))};
   for (const auto& axis : path_axes(quantity))
     table.push_back(io::custom_field<S>(axis, "sequence of terms", "none", "the terms of " + axis));
   return table;
@@ -50,10 +52,9 @@ io::FieldTable<WaypointPath> make_waypoint_path_fields(PathQuantity quantity) {
         io::custom_field<S>("file", "path", "",
                             "a CSV file: a header line `t_s,x_m,y_m,z_m` (or `t_s,x_mm,y_mm,z_mm`), "
                             "then one point per line; blank lines and lines starting with `#` are skipped"));
-  const std::string start = angles(quantity) ? "phi(0)" : "p(0)";
-  table.push_back(
-      io::flag_field<S>("relative", &S::relative,
-                        "`true`: the points are displacements from " + start + "; `false`: values in the base frame"));
+  table.push_back(io::flag_field<S>(
+      "relative", &S::relative,
+      "`true`: the points are displacements from " + start_name(quantity) + "; `false`: values in the base frame"));
   return table;
 }
 

@@ -255,11 +255,11 @@ TEST(HorizonProblem, JointLimitRowsKeepAMarginThatGrowsWithTheStage) {
 
 // The terminal rows' b (braking_coefficient_s) against braking simulated step by step: from every speed u in
 // [0, v_max] the commands u - epsilon, u - 2 epsilon, ... travel at most b u beyond theta_N, and the plan shifted by
-// one stage whose new last stage brakes (u - epsilon) keeps the terminal row with the margin m to spare; at
-// u = v_max that is an equality (b is the least such coefficient) wherever it is the larger of the two bounds.
+// one stage whose new last stage brakes (u - epsilon) keeps the terminal row with the margin m to spare. b is the
+// least such coefficient: at u = v_max one of the two rules (the shift, or the continuous bound T u^2 / (2 epsilon)
+// of the braking distance) holds with equality, in every case.
 TEST(HorizonProblem, BrakingRowsBoundTheBrakingDistanceAndHoldAfterTheShift) {
   const double T = 0.05;
-  int tight = 0;
   for (const double v : {2.0, 4.0})
     for (const double eps : {0.05, 0.1, 0.2, 0.5, 1.0})
       for (const double m : {0.0, 1e-6, 3e-3}) {
@@ -269,15 +269,15 @@ TEST(HorizonProblem, BrakingRowsBoundTheBrakingDistanceAndHoldAfterTheShift) {
           double distance = 0.0;
           for (double w = u - eps; w > 0.0; w -= eps) distance += T * w;
           EXPECT_LE(distance, b * u + 1e-12) << v << " " << eps << " " << u;
+          EXPECT_LE(T * u * u / (2.0 * eps), b * u + 1e-12) << v << " " << eps << " " << u;  // its continuous bound
           EXPECT_LE(T * (u - eps) + b * (u - eps) + m, b * u + 1e-12) << v << " " << eps << " " << u;
         }
-        // b is not larger than it must be: 1e-9 less breaks the shift rule at v_max or the bound somewhere.
+        // b is not larger than it must be: 1e-9 less breaks, in every case, the shift rule at v_max or the bound
+        // the rows are derived from, T u^2 / (2 epsilon) <= b u, at u = v_max.
         const double smaller = b - 1e-9;
-        double worst_distance = 0.0;
-        for (double w = v - eps; w > 0.0; w -= eps) worst_distance += T * w;
-        if (T * (v - eps) + smaller * (v - eps) + m > smaller * v || worst_distance > smaller * v) ++tight;
+        EXPECT_TRUE(T * (v - eps) + smaller * (v - eps) + m > smaller * v || T * v * v / (2.0 * eps) > smaller * v)
+            << v << " " << eps << " " << m;
       }
-  EXPECT_GT(tight, 0);
 }
 
 // An arm whose joint velocity follows the command through a 10 Hz first-order loop (the kinematic plant of
@@ -289,7 +289,11 @@ TEST(HorizonSqp, StaysFeasibleOnAnArmThatLags) {
   const auto problem = test::thesis_4_5_problem();
   const auto& limits = problem.robot->limits();
   const double T = problem.period_s, tau = 1.0 / (2.0 * std::numbers::pi * 10.0);
-  auto failures = [&](int N, double lag_s, bool& inside) {
+  struct Run {
+    int failed = 0;      // steps not solved
+    bool inside = true;  // every joint within its range at every period's end
+  };
+  auto run = [&](int N, double lag_s) {
     auto s = horizon_settings(N, 0.1);
     s.smoothing_weight = 0.01;
     s.tolerance = 1e-6;  // the example's settings
@@ -297,27 +301,26 @@ TEST(HorizonSqp, StaysFeasibleOnAnArmThatLags) {
     control::SqpController c(problem, s);
     Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7), v = u;
     control::Command cmd(7);
-    int failed = 0;
-    inside = true;
+    Run r;
     for (int k = 0; k < 50; ++k) {
       c.step(theta, k * T, u, cmd);
-      if (cmd.info.status != control::StepStatus::Solved) ++failed;
+      if (cmd.info.status != control::StepStatus::Solved) ++r.failed;
       u = cmd.u;
       // v' = (u - v) / tau with u held for T: the exact solution.
       const double decay = std::exp(-T / tau);
       theta += T * u + tau * (1.0 - decay) * (v - u);
       v = u + decay * (v - u);
-      inside = inside && (theta.array() <= limits.position_upper.array() + 1e-9).all() &&
-               (theta.array() >= limits.position_lower.array() - 1e-9).all();
+      r.inside = r.inside && (theta.array() <= limits.position_upper.array() + 1e-9).all() &&
+                 (theta.array() >= limits.position_lower.array() - 1e-9).all();
     }
-    return failed;
+    return r;
   };
-  bool inside = true;
-  EXPECT_GT(failures(20, 0.0, inside), 3);  // the failure this guards against
-  EXPECT_EQ(failures(20, 0.03, inside), 0);
-  EXPECT_TRUE(inside);
-  EXPECT_EQ(failures(5, 0.03, inside), 0);  // a short horizon: the braking rows' shift rule
-  EXPECT_TRUE(inside);
+  EXPECT_GT(run(20, 0.0).failed, 3);                                     // the failure this guards against
+  const Run long_horizon = run(20, 0.03), short_horizon = run(5, 0.03);  // N = 5: the braking rows' shift rule
+  EXPECT_EQ(long_horizon.failed, 0);
+  EXPECT_TRUE(long_horizon.inside);
+  EXPECT_EQ(short_horizon.failed, 0);
+  EXPECT_TRUE(short_horizon.inside);
 }
 
 // The plan of a converged step meets every stage's equalities, bounds and rows (checked here from their definitions,
