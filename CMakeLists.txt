@@ -67,6 +67,11 @@ target_link_libraries(holotrack
   PRIVATE $<BUILD_INTERFACE:holotrack_warnings> urdfdom::urdfdom_model nlohmann_json::nlohmann_json NLopt::nlopt
           Qhull::qhull_r mujoco::mujoco fcl)
 target_compile_definitions(holotrack PRIVATE HOLOTRACK_VERSION="${PROJECT_VERSION}")
+# A control step allocates nothing (docs/architecture.md): Eigen packs the blocks of a matrix product on the stack
+# up to this many bytes and on the heap beyond. 2 MiB keeps the products of every program of up to 512 variables
+# (N x dof, control::kAllocationFreeVariables; Baxter at N = 50 packs 0.98 MB) on the stack. Public, so that every
+# translation unit that inlines Eigen's products agrees on it.
+target_compile_definitions(holotrack PUBLIC EIGEN_STACK_ALLOCATION_LIMIT=2097152)
 
 file(GLOB HOLOTRACK_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/holotrack/*.cpp)
 add_executable(holotrack_cli ${HOLOTRACK_APP_SOURCES})

@@ -61,6 +61,21 @@ void check_method_support(const Scenario& s, const YamlNode& root) {
   }
 }
 
+// An SQP block whose program is too large for the stack-packed products (control::kAllocationFreeVariables) runs, but
+// its steps may allocate: a warning at its horizon key.
+void warn_allocating_programs(Scenario& s) {
+  for (const auto& method : s.methods) {
+    const int variables = method.sqp.horizon * s.problem.dof();
+    if (method.kind != control::MethodKind::Sqp || method.sqp.backend != control::SqpBackend::Own ||
+        variables <= control::kAllocationFreeVariables)
+      continue;
+    s.warnings.push_back("methods." + method.label + ".horizon: N x dof = " + std::to_string(variables) +
+                         " variables, more than the " + std::to_string(control::kAllocationFreeVariables) +
+                         " for which its matrix products are sure to fit on the stack: its control steps may "
+                         "allocate (docs/architecture.md)");
+  }
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<std::pair<std::string, std::string>>& overrides) {
@@ -92,6 +107,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::pair<std:
 
   validate_problem(s, root, marks);
   check_method_support(s, root);
+  warn_allocating_programs(s);
   return s;
 }
 

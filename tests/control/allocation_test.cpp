@@ -131,6 +131,8 @@ std::vector<control::MethodSpec> method_cases(int rows) {
       qp("qp velocity weight", 2.0, 0.2, control::QpDerivatives::FiniteDifference, 0.01),
       sqp("sqp", 0.9),
       sqp_horizon("sqp horizon 5, smoothing", 5, {.thesis = 1.0}, 0.1),
+      // N = 20: matrix products whose blocks pass Eigen's default stack allowance of 128 KB (CMakeLists.txt).
+      sqp_horizon("sqp horizon 20, smoothing", 20, {.thesis = 1.0}, 0.1),
       sqp_horizon("sqp one step, every objective term", 1,
                   {.thesis = 1.0,
                    .tip_manipulability = 1.0,
@@ -148,10 +150,10 @@ std::vector<control::MethodSpec> method_cases(int rows) {
   };
 }
 
-// A 6-row task on a random 8-joint chain with a rotation and a displacement row on frame 5.
-task::TrackingProblem random_pose_problem(std::mt19937& rng, Eigen::VectorXd& start) {
+// A 6-row task on a random chain (8 joints unless told) with a rotation and a displacement row on frame 5.
+task::TrackingProblem random_pose_problem(std::mt19937& rng, Eigen::VectorXd& start, int joints = 8) {
   task::TrackingProblem p;
-  p.robot = std::make_shared<const model::Robot>(test::random_chain(rng, 8, 0.0));
+  p.robot = std::make_shared<const model::Robot>(test::random_chain(rng, joints, 0.0));
   p.tip = test::tip_point(*p.robot);
   p.position_only = false;
   p.period_s = 0.02;
@@ -229,6 +231,15 @@ std::vector<Case> cases() {
   std::mt19937 rng(5);
   Eigen::VectorXd random_start;
   const auto pose = random_pose_problem(rng, random_start);
+  {
+    // The largest program kept allocation-free (control::kAllocationFreeVariables): 11 joints at N = 46, 506
+    // variables, a full pose with a constraint (6 + 2 rows a stage).
+    std::mt19937 chain_rng(11);
+    Eigen::VectorXd chain_start;
+    auto chain = random_pose_problem(chain_rng, chain_start, 11);
+    all.push_back({"sqp horizon 46, random 11-joint full pose", chain,
+                   sqp_horizon("sqp horizon 46", 46, {.thesis = 1.0}, 0.1), chain_start});
+  }
   for (const auto& m : method_cases(6))  // the index terms name Baxter's links: they run on Baxter only
     if (m.sqp.objective.avoidance_link.empty()) all.push_back({m.label + ", random 6-row", pose, m, random_start});
   // Full pose on Baxter with a desired orientation path (task::TrackingProblem::orientation_rpy), with and without
@@ -242,6 +253,11 @@ std::vector<Case> cases() {
         std::make_shared<task::SinusoidTrajectory>(Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d::Zero(), terms);
     for (const auto& m : method_cases(6))
       all.push_back({m.label + ", Baxter full pose" + (constrained ? ", constraint" : ""), problem, m, start});
+    // The longest horizon the settings allow, N = 50 (350 variables, 350 equalities with the constraint): Eigen's
+    // product blocks (0.98 MB at most here) stay on the stack (EIGEN_STACK_ALLOCATION_LIMIT in CMakeLists.txt).
+    if (constrained)
+      all.push_back({"sqp horizon 50, Baxter full pose, constraint", problem,
+                     sqp_horizon("sqp horizon 50", 50, {.thesis = 1.0}, 0.1), start});
   }
   // Distance constraints (QP velocity dampers, SQP inequalities): a ball in the way of eq 4.9 and a table, tool sphere
   // and forearm capsule.

@@ -56,5 +56,45 @@ TEST(ScenarioHorizon, RefusesBadValues) {
                "horizon_metric: 0", "metric > 0");
 }
 
+// URDF text of a serial chain base -> link<joints> of revolute joints 0.1 m apart, axes z, y, x in turn.
+std::string chain_urdf(int joints) {
+  std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"chain\">\n  <link name=\"base\"/>\n";
+  const char* axes[] = {"0 0 1", "0 1 0", "1 0 0"};
+  for (int j = 1; j <= joints; ++j) {
+    const std::string parent = j == 1 ? "base" : "link" + std::to_string(j - 1), child = "link" + std::to_string(j);
+    xml += "  <link name=\"" + child + "\"/>\n  <joint name=\"joint" + std::to_string(j) + "\" type=\"revolute\">\n" +
+           "    <parent link=\"" + parent + "\"/>\n    <child link=\"" + child + "\"/>\n" +
+           "    <origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/>\n    <axis xyz=\"" + axes[(j - 1) % 3] + "\"/>\n" +
+           "    <limit lower=\"-3\" upper=\"3\" velocity=\"2\" effort=\"10\"/>\n  </joint>\n";
+  }
+  return xml + "</robot>\n";
+}
+
+// A program of more than control::kAllocationFreeVariables (N x dof) variables is kept, with a warning at its
+// horizon key that its steps may allocate; Baxter at the longest horizon (50 x 7 = 350) gets none.
+TEST(ScenarioHorizon, WarnsWhenAProgramIsTooLargeToRunAllocationFree) {
+  const auto baxter = load(replace(base_scenario(), kAlpha, kAlpha + "    horizon: 50\n"));
+  for (const auto& w : baxter.warnings) EXPECT_EQ(w.find("allocate"), std::string::npos) << w;
+
+  test::TempFolder folder;
+  const std::string urdf = folder.write("chain.urdf", chain_urdf(11));
+  auto scenario = [&](int horizon) {
+    return "name: chain\nmodel:\n  urdf: " + urdf +
+           "\n  base_link: base\n  tip_link: link11\n"
+           "start:\n  q_rad: [0.3, 0.4, 0.5, 0.3, 0.4, 0.5, 0.3, 0.4, 0.5, 0.3, 0.4]\n"
+           "task:\n  period_s: 0.05\n  duration_s: 1\n  position_only: true\n  trajectory:\n    type: thesis_4_9\n"
+           "methods:\n  - name: long\n    type: sqp\n    horizon: " +
+           std::to_string(horizon) + "\n";
+  };
+  const auto fits = test::load_text(scenario(46));  // 506 variables
+  for (const auto& w : fits.warnings) EXPECT_EQ(w.find("allocate"), std::string::npos) << w;
+  const auto large = test::load_text(scenario(47));  // 517
+  ASSERT_EQ(large.warnings.size(), 1u);
+  EXPECT_NE(large.warnings[0].find("methods.long.horizon: N x dof = 517 variables, more than the 512"),
+            std::string::npos)
+      << large.warnings[0];
+  EXPECT_EQ(large.methods.back().sqp.horizon, 47);  // the block is kept
+}
+
 }  // namespace
 }  // namespace holotrack

@@ -73,6 +73,13 @@ struct SqpObjectiveWeights {
   }
 };
 
+// The largest SQP program (N x dof variables) whose steps are sure to allocate nothing with the own backend: Eigen
+// packs a product's blocks on the stack up to EIGEN_STACK_ALLOCATION_LIMIT (2 MiB, CMakeLists.txt), and a product of
+// two n x n matrices packs up to n^2 doubles, which fit up to n = 512 (tests/control/allocation_test.cpp runs 506).
+// Past it the scenario reader warns.
+inline constexpr int kAllocationFreeVariables = 512;
+static_assert(EIGEN_STACK_ALLOCATION_LIMIT >= 8 * kAllocationFreeVariables * kAllocationFreeVariables);
+
 // Sequential quadratic programming (thesis 3.3.5, eqs 3.79-3.85, Algorithm 13).
 struct SqpSettings {
   double alpha = 0.5;          // eq 3.83: (1 - alpha)(-w_b) + alpha (-w_r)
