@@ -6,14 +6,19 @@
 // / p99_us from StepTimer. The kinematic_* cases cycle the states of the same loop on the example's kinematic plant (10
 // Hz velocity loop, 10 ms latency, 14-bit encoders): the measured angles are not where the plan put them, so the
 // shifted start misses the equalities by ~1e-4 m and a step takes more SQP iterations.
-// horizon_floor: on the kinematic states at N = 10 and 20, the least work of any SQP with exact first derivatives
+// horizon_floor: on the kinematic states at N = 10, 20 and 50, the least work of any SQP with exact first derivatives
 // (support/step_floor.hpp; docs/performance.md, "The floor of a step"): two evaluations of the program and one QP
-// subproblem, from the controller's own warm starts.
+// subproblem, from the controller's own warm starts. riccati_pass: one Riccati factorisation and solve over 10, 20 and
+// 50 stages with the horizon's dimensions (support/riccati_pass.hpp), what one iteration of a stagewise QP costs at
+// least (docs/performance.md, "A stagewise QP at these sizes").
 //   build/bench/horizon_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include "holotrack/control/method.hpp"
 #include "support/loop_timing.hpp"
+#include "support/riccati_pass.hpp"
 #include "support/step_floor.hpp"
 #include "support/thesis_states.hpp"
 
@@ -43,6 +48,29 @@ void horizon_floor(benchmark::State& state, int horizon, double tolerance) {
   time_step_floor(state, problem, method.sqp, states, controller_warm_starts(problem, method.sqp, states));
 }
 
+// One Riccati pass over N stages (support/riccati_pass.hpp): the least linear algebra of one interior-point iteration
+// of a stagewise QP with the horizon's dimensions, to set beside the dense QP's share of horizon_floor (qp_mean_us).
+// Checked first against the dense KKT solve of the same random instance (kkt_check_error: the largest difference of
+// the inputs relative to their largest entry).
+void riccati_pass(benchmark::State& state, int horizon) {
+  const StagewiseLq lq = random_stagewise_lq(horizon, 7);
+  RiccatiPass pass(horizon);
+  Eigen::VectorXd inputs(7 * horizon);
+  pass.solve(lq, inputs);
+  const Eigen::VectorXd dense = dense_kkt_inputs(lq);
+  const double error = (inputs - dense).lpNorm<Eigen::Infinity>() / std::max(1.0, dense.lpNorm<Eigen::Infinity>());
+  if (!(error < 1e-9)) {  // both are backward stable on this well-conditioned instance
+    state.SkipWithError("the Riccati pass disagrees with the dense KKT solve");
+    return;
+  }
+  for (auto _ : state) {
+    pass.solve(lq, inputs);
+    benchmark::DoNotOptimize(inputs.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["kkt_check_error"] = error;
+}
+
 // The names are benchmark names (tol1e-10), not expressions for clang-format to space out.
 // clang-format off
 BENCHMARK_CAPTURE(horizon_step, one_step_sqp_tol1e-10, 1, 1e-10)->Unit(benchmark::kMicrosecond);
@@ -65,6 +93,10 @@ BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6_metric1e-3, 20, 1e-
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_10_tol1e-6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_10_tol1e-8, 10, 1e-8)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_50_tol1e-6, 50, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(riccati_pass, stages_10, 10)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(riccati_pass, stages_20, 20)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(riccati_pass, stages_50, 50)->Unit(benchmark::kMicrosecond);
 // clang-format on
 
 }  // namespace
