@@ -57,6 +57,7 @@ struct Case {
   task::TrackingProblem problem;
   control::MethodSpec method;
   Eigen::VectorXd start;
+  int steps = 20;  // closed-loop steps counted after the warm-up (scaled by test::scaled_count)
 };
 
 control::MethodSpec kc(const std::string& label, double k_b, double k_r, control::WbPushMode push,
@@ -173,6 +174,10 @@ task::TrackingProblem random_pose_problem(std::mt19937& rng, Eigen::VectorXd& st
   return p;
 }
 
+// The largest programs' steps take 0.5-1.6 s each: 2 after the warm-up cover their paths (N = 50 on Baxter's full
+// pose is elastic at every step; at N = 46 the first step ends at max_iterations and the next ones solve).
+constexpr int kLargeProgramSteps = 2;
+
 std::vector<Case> cases() {
   std::vector<Case> all;
   const Eigen::VectorXd start = test::table_4_2_start();
@@ -238,7 +243,7 @@ std::vector<Case> cases() {
     Eigen::VectorXd chain_start;
     auto chain = random_pose_problem(chain_rng, chain_start, 11);
     all.push_back({"sqp horizon 46, random 11-joint full pose", chain,
-                   sqp_horizon("sqp horizon 46", 46, {.thesis = 1.0}, 0.1), chain_start});
+                   sqp_horizon("sqp horizon 46", 46, {.thesis = 1.0}, 0.1), chain_start, kLargeProgramSteps});
   }
   for (const auto& m : method_cases(6))  // the index terms name Baxter's links: they run on Baxter only
     if (m.sqp.objective.avoidance_link.empty()) all.push_back({m.label + ", random 6-row", pose, m, random_start});
@@ -257,7 +262,7 @@ std::vector<Case> cases() {
     // product blocks (0.98 MB at most here) stay on the stack (EIGEN_STACK_ALLOCATION_LIMIT in CMakeLists.txt).
     if (constrained)
       all.push_back({"sqp horizon 50, Baxter full pose, constraint", problem,
-                     sqp_horizon("sqp horizon 50", 50, {.thesis = 1.0}, 0.1), start});
+                     sqp_horizon("sqp horizon 50", 50, {.thesis = 1.0}, 0.1), start, kLargeProgramSteps});
   }
   // Distance constraints (QP velocity dampers, SQP inequalities): a ball in the way of eq 4.9 and a table, tool sphere
   // and forearm capsule.
@@ -283,9 +288,9 @@ TEST(Allocation, ControlStepsAllocateNothingAfterTheFirstStep) {
 #ifndef HOLOTRACK_COUNT_MALLOC
   GTEST_SKIP() << "malloc counting needs glibc without AddressSanitizer (allocation_counter.hpp)";
 #endif
-  const int steps = test::scaled_count(20);
   for (const auto& c : cases()) {
     SCOPED_TRACE(c.label);
+    const int steps = test::scaled_count(c.steps);
     auto controller = control::make_controller(c.problem, c.method);
     const int n = c.problem.dof();
     control::Command command(n);
