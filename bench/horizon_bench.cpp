@@ -10,7 +10,8 @@
 // (support/step_floor.hpp; docs/performance.md, "The floor of a step"): two evaluations of the program and one QP
 // subproblem, from the controller's own warm starts. riccati_pass: one Riccati factorisation and solve over 10, 20 and
 // 50 stages with the horizon's dimensions (support/riccati_pass.hpp), what one iteration of a stagewise QP costs at
-// least (docs/performance.md, "A stagewise QP at these sizes").
+// least (docs/performance.md, "A stagewise QP at these sizes"). horizon_newton: the iterations an SQP with the exact
+// Hessian takes on the kinematic states (support/newton_bound.hpp; docs/performance.md, "The N = 10 step at 1e-8").
 //   build/bench/horizon_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
@@ -18,6 +19,7 @@
 
 #include "holotrack/control/method.hpp"
 #include "support/loop_timing.hpp"
+#include "support/newton_bound.hpp"
 #include "support/riccati_pass.hpp"
 #include "support/step_floor.hpp"
 #include "support/thesis_states.hpp"
@@ -46,6 +48,15 @@ void horizon_floor(benchmark::State& state, int horizon, double tolerance) {
   const auto method = horizon_example_method(horizon, tolerance);
   const auto states = loop_states(problem, method, true);
   time_step_floor(state, problem, method.sqp, states, controller_warm_starts(problem, method.sqp, states));
+}
+
+// The iterations of an SQP with the exact Hessian on the same states from the same warm starts (support/
+// newton_bound.hpp), beside the controller's quasi-Newton ones: one pass over the 400 states, not timed.
+void horizon_newton(benchmark::State& state, int horizon, double tolerance, double rho) {
+  const auto problem = thesis_4_5_problem(0.05);
+  const auto method = horizon_example_method(horizon, tolerance);
+  const auto states = loop_states(problem, method, true);
+  count_newton_iterations(state, problem, method.sqp, states, controller_warm_starts(problem, method.sqp, states), rho);
 }
 
 // One Riccati pass over N stages (support/riccati_pass.hpp): the least linear algebra of one interior-point iteration
@@ -94,6 +105,9 @@ BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_10_tol1e-6, 10, 1e-6)->Unit(b
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_10_tol1e-8, 10, 1e-8)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_50_tol1e-6, 50, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_newton, kinematic_horizon_10_tol1e-8_rho0, 10, 1e-8, 0.0)->Iterations(400);
+BENCHMARK_CAPTURE(horizon_newton, kinematic_horizon_10_tol1e-8_rho10, 10, 1e-8, 10.0)->Iterations(400);
+BENCHMARK_CAPTURE(horizon_newton, kinematic_horizon_10_tol1e-6_rho10, 10, 1e-6, 10.0)->Iterations(400);
 BENCHMARK_CAPTURE(riccati_pass, stages_10, 10)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(riccati_pass, stages_20, 20)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(riccati_pass, stages_50, 50)->Unit(benchmark::kMicrosecond);

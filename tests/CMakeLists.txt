@@ -36,6 +36,11 @@ foreach(dir ${HOLOTRACK_TEST_DIRS})
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 
+# The stagewise pass of bench/support (docs/performance.md, "A stagewise QP at these sizes") is checked here, so a
+# wrong pass fails the suite rather than waiting for someone to run the benchmark.
+target_sources(holotrack_solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/support/riccati_pass.cpp)
+target_include_directories(holotrack_solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+
 # The house format (tests/format/check_format.py): clang-format as .clang-format says, no line over 120 characters.
 find_program(HOLOTRACK_CLANG_FORMAT NAMES clang-format-14 clang-format REQUIRED)
 add_test(NAME format_check COMMAND ${HOLOTRACK_CHECK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.py

@@ -2,9 +2,13 @@
 // one holotrack::Error naming the file, the line and the dotted key.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "holotrack/error.hpp"
 #include "holotrack/io/scenario.hpp"
 #include "scenario_files.hpp"
+#include "support/kdl_oracle.hpp"
+#include "support/models.hpp"
 
 namespace holotrack {
 namespace {
@@ -56,20 +60,6 @@ TEST(ScenarioHorizon, RefusesBadValues) {
                "horizon_metric: 0", "metric > 0");
 }
 
-// URDF text of a serial chain base -> link<joints> of revolute joints 0.1 m apart, axes z, y, x in turn.
-std::string chain_urdf(int joints) {
-  std::string xml = "<?xml version=\"1.0\"?>\n<robot name=\"chain\">\n  <link name=\"base\"/>\n";
-  const char* axes[] = {"0 0 1", "0 1 0", "1 0 0"};
-  for (int j = 1; j <= joints; ++j) {
-    const std::string parent = j == 1 ? "base" : "link" + std::to_string(j - 1), child = "link" + std::to_string(j);
-    xml += "  <link name=\"" + child + "\"/>\n  <joint name=\"joint" + std::to_string(j) + "\" type=\"revolute\">\n" +
-           "    <parent link=\"" + parent + "\"/>\n    <child link=\"" + child + "\"/>\n" +
-           "    <origin xyz=\"0 0 0.1\" rpy=\"0 0 0\"/>\n    <axis xyz=\"" + axes[(j - 1) % 3] + "\"/>\n" +
-           "    <limit lower=\"-3\" upper=\"3\" velocity=\"2\" effort=\"10\"/>\n  </joint>\n";
-  }
-  return xml + "</robot>\n";
-}
-
 // A program of more than control::kAllocationFreeVariables (N x dof) variables is kept, with a warning at its
 // horizon key that its steps may allocate; Baxter at the longest horizon (50 x 7 = 350) gets none.
 TEST(ScenarioHorizon, WarnsWhenAProgramIsTooLargeToRunAllocationFree) {
@@ -77,10 +67,11 @@ TEST(ScenarioHorizon, WarnsWhenAProgramIsTooLargeToRunAllocationFree) {
   for (const auto& w : baxter.warnings) EXPECT_EQ(w.find("allocate"), std::string::npos) << w;
 
   test::TempFolder folder;
-  const std::string urdf = folder.write("chain.urdf", chain_urdf(11));
+  std::mt19937 rng(11);
+  const std::string urdf = folder.write("chain.urdf", test::urdf_from_robot(test::random_chain(rng, 11, 0.0)));
   auto scenario = [&](int horizon) {
     return "name: chain\nmodel:\n  urdf: " + urdf +
-           "\n  base_link: base\n  tip_link: link11\n"
+           "\n  base_link: link0\n  tip_link: tool\n"
            "start:\n  q_rad: [0.3, 0.4, 0.5, 0.3, 0.4, 0.5, 0.3, 0.4, 0.5, 0.3, 0.4]\n"
            "task:\n  period_s: 0.05\n  duration_s: 1\n  position_only: true\n  trajectory:\n    type: thesis_4_9\n"
            "methods:\n  - name: long\n    type: sqp\n    horizon: " +
