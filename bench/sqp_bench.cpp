@@ -9,6 +9,7 @@
 //              which is how the thesis ran pyOpt's SLSQP.
 //   sqp_floor  the least work of any SQP with exact first derivatives on these states (support/step_floor.hpp;
 //              docs/performance.md, "The floor of a step"): two evaluations of the program and one QP subproblem.
+//   sqp_newton the iterations an SQP with the exact Hessian takes on these states (support/newton_bound.hpp).
 //   build/bench/sqp_bench --benchmark_filter=sqp_solve
 // Each pass over the 800 states starts from a reset controller, so every pass replays the recorded loop
 // exactly (warm starts included); 10 passes give 8000 timed steps.
@@ -17,6 +18,7 @@
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/control/horizon_problem.hpp"
 #include "holotrack/solvers/finite_difference_problem.hpp"
+#include "support/newton_bound.hpp"
 #include "support/step_floor.hpp"
 #include "support/step_timing.hpp"
 #include "support/thesis_states.hpp"
@@ -119,6 +121,15 @@ void sqp_floor(benchmark::State& state, double tolerance) {
   time_step_floor(state, problem, settings, states, controller_warm_starts(problem, settings, states));
 }
 
+// The iterations of an SQP with the exact Hessian on the same states from the same warm starts
+// (support/newton_bound.hpp), beside the controller's: one pass over the 800 states, not timed.
+void sqp_newton(benchmark::State& state, double tolerance, double rho) {
+  const auto problem = thesis_4_5_problem();
+  const auto& states = recorded_states(tolerance);
+  const control::SqpSettings settings = thesis_settings(tolerance);
+  count_newton_iterations(state, problem, settings, states, controller_warm_starts(problem, settings, states), rho);
+}
+
 // The names are benchmark names (tol1e-10), not expressions for clang-format to space out.
 // clang-format off
 BENCHMARK_CAPTURE(sqp_step, own_tol1e-10, control::SqpBackend::Own, 1e-10)
@@ -151,6 +162,8 @@ BENCHMARK_CAPTURE(sqp_solve, nlopt_ftol_tol1e-6, Peer::NloptFtol, 1e-6)
 BENCHMARK_CAPTURE(sqp_solve, nlopt_fd_tol1e-6, Peer::NloptFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_solve, own_fd_tol1e-6, Peer::OwnFd, 1e-6)->Iterations(1600)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(sqp_floor, two_evaluations_one_qp_tol1e-10, 1e-10)->Iterations(8000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(sqp_newton, exact_hessian_tol1e-10_rho0, 1e-10, 0.0)->Iterations(800);
+BENCHMARK_CAPTURE(sqp_newton, exact_hessian_tol1e-10_rho10, 1e-10, 10.0)->Iterations(800);
 // clang-format on
 
 }  // namespace
