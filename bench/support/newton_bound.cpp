@@ -7,11 +7,13 @@
 #include "holotrack/control/sqp_control.hpp"
 #include "holotrack/solvers/dense_qp.hpp"
 #include "holotrack/solvers/lower_inverse_factor.hpp"
+#include "holotrack/solvers/sqp.hpp"
 
 namespace holotrack::bench {
 namespace {
 
 constexpr int kMaxIterations = 30;
+using Sqp = solvers::SqpSolver;  // its stopping test's ratios
 
 // The exact-Hessian SQP on one program (header). Allocates freely: it is a measurement, not a control step.
 class NewtonSqp {
@@ -25,8 +27,7 @@ class NewtonSqp {
         p_(nlp.inequalities()),
         qp_(n_, m_, nlp.rows()),
         factor_(n_),
-        lambda_(Eigen::VectorXd::Zero(m_)),
-        mu_(Eigen::VectorXd::Zero(p_)) {}
+        lambda_(Eigen::VectorXd::Zero(m_)) {}
 
   // The multipliers of the state before, one stage on (the last stage's repeated), as the plan is shifted.
   void shift_multipliers() {
@@ -49,14 +50,14 @@ class NewtonSqp {
       const solvers::QpInfo info = qp_.solve_with_inverse_factor(
           factor_.matrix(), B, grad, jac, neg_c, nlp_.row_matrix(), row_lower, row_upper, d_lower, d_upper, d);
       if (info.status != solvers::QpStatus::Solved) return 0;
-      if (d.lpNorm<Eigen::Infinity>() <= 1e3 * tol_ && c.lpNorm<Eigen::Infinity>() <= tol_) return it;
+      if (d.lpNorm<Eigen::Infinity>() <= Sqp::step_ratio * tol_ && c.lpNorm<Eigen::Infinity>() <= tol_) return it;
       lambda_ = qp_.equality_multipliers();
       u += d;
       nlp_.evaluate_all(u, grad, c, jac, h, hjac);
       // The Lagrangian's gradient at u + d with the QP's multipliers (DenseQp's signs).
       const Eigen::VectorXd kkt = grad - jac.transpose() * lambda_ -
                                   nlp_.row_matrix().transpose() * qp_.row_multipliers() - qp_.bound_multipliers();
-      if (c.lpNorm<Eigen::Infinity>() <= tol_ && kkt.lpNorm<Eigen::Infinity>() <= 50.0 * tol_) return it;
+      if (c.lpNorm<Eigen::Infinity>() <= tol_ && kkt.lpNorm<Eigen::Infinity>() <= Sqp::dual_ratio * tol_) return it;
     }
     return 0;
   }
@@ -66,7 +67,7 @@ class NewtonSqp {
     Eigen::VectorXd grad(n_), c(m_), h(p_);
     Eigen::MatrixXd jac(m_, n_), hjac(p_, n_);
     nlp_.evaluate_all(u, grad, c, jac, h, hjac);
-    return grad - jac.transpose() * lambda_ - hjac.transpose() * mu_;
+    return grad - jac.transpose() * lambda_;  // no inequalities (count_newton_iterations)
   }
 
   // Central differences with a step of 1e-6 rad/s: truncation ~1e-12 and rounding ~1e-10 of the gradient's scale,
@@ -94,7 +95,7 @@ class NewtonSqp {
   int n_, m_, p_;
   solvers::DenseQp qp_;
   solvers::LowerInverseFactor factor_;
-  Eigen::VectorXd lambda_, mu_;
+  Eigen::VectorXd lambda_;
 };
 
 }  // namespace
