@@ -5,7 +5,8 @@
 // controller (ideal plant), so the warm start by shifting sees the states it would see in the loop; per-step median_us
 // / p99_us from StepTimer. The kinematic_* cases cycle the states of the same loop on the example's kinematic plant (10
 // Hz velocity loop, 10 ms latency, 14-bit encoders): the measured angles are not where the plan put them, so the
-// shifted start misses the equalities by ~1e-4 m and a step takes more SQP iterations.
+// shifted start misses the equalities by ~1e-4 m and a step takes more SQP iterations. The *_dense cases run the
+// dense BFGS model of the Hessian in place of the stagewise one.
 // horizon_floor: on the kinematic states at N = 10, 20 and 50, the least work of any SQP with exact first derivatives
 // (support/step_floor.hpp; docs/performance.md, "The floor of a step"): two evaluations of the program and one QP
 // subproblem, from the controller's own warm starts. riccati_pass: one Riccati factorisation and solve over 10, 20 and
@@ -34,9 +35,11 @@ std::vector<LoopState> loop_states(const task::TrackingProblem& problem, const c
                    : record_states(*recorder, problem, 400);
 }
 
-void horizon_step(benchmark::State& state, int horizon, double tolerance, bool kinematic = false, double metric = 1.0) {
+void horizon_step(benchmark::State& state, int horizon, double tolerance, bool kinematic = false, double metric = 1.0,
+                  bool stagewise_hessian = true) {
   const auto problem = thesis_4_5_problem(0.05);
-  const auto method = horizon_example_method(horizon, tolerance, metric);
+  auto method = horizon_example_method(horizon, tolerance, metric);
+  method.sqp.stagewise_hessian = stagewise_hessian;
   const auto states = loop_states(problem, method, kinematic);
   auto controller = control::make_controller(problem, method);
   time_loop_steps(state, *controller, states, 1 << 18);
@@ -96,6 +99,14 @@ BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_5_tol1e-6, 5, 1e-6, true)->Uni
 BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6, 10, 1e-6, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6, 20, 1e-6, true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-8, 10, 1e-8, true)->Unit(benchmark::kMicrosecond);
+// The dense BFGS model in place of the stagewise one (docs/performance.md, "The stagewise Hessian model"), each on
+// its own loop's states.
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6_dense, 10, 1e-6, true, 1.0, false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-8_dense, 10, 1e-8, true, 1.0, false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_20_tol1e-6_dense, 20, 1e-6, true, 1.0, false)
+    ->Unit(benchmark::kMicrosecond);
 // The starting Hessian mu I of the horizon before the merge (horizon_metric 1e-3), for docs/methods.md's choice.
 BENCHMARK_CAPTURE(horizon_step, kinematic_horizon_10_tol1e-6_metric1e-3, 10, 1e-6, true, 1e-3)
     ->Unit(benchmark::kMicrosecond);

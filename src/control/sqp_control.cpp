@@ -21,6 +21,7 @@ solvers::SqpSolverSettings own_settings(const SqpSettings& s) {
   out.max_iterations = s.max_iterations;
   out.time_budget_us = s.time_budget_us;
   out.initial_hessian = s.horizon_metric;
+  out.stagewise_hessian = s.stagewise_hessian;
   return out;
 }
 
@@ -48,7 +49,8 @@ SqpController::SqpController(task::TrackingProblem problem, SqpSettings settings
     : problem_(std::move(problem)),
       settings_(settings),
       nlp_(checked(problem_, settings_), settings_),
-      own_(nlp_.variables(), nlp_.equalities(), own_settings(settings_), nlp_.inequalities(), nlp_.rows()),
+      own_(nlp_.variables(), nlp_.equalities(), own_settings(settings_), nlp_.inequalities(), nlp_.rows(),
+           nlp_.stage_structure()),
       x_(Eigen::VectorXd::Zero(nlp_.variables())),
       start_(Eigen::VectorXd::Zero(nlp_.variables())),
       lower_(Eigen::VectorXd::Zero(nlp_.variables())),
@@ -85,7 +87,7 @@ std::string SqpController::name() const {
 void SqpController::reset() noexcept {
   have_plan_ = false;
   nlp_.reset();
-  own_.reset_hessian();
+  own_.reset();
 }
 
 void SqpController::solve() noexcept {

@@ -20,7 +20,8 @@ const char* to_string(SqpStatus status) noexcept {
   return "unknown";
 }
 
-SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings, int inequalities, int rows)
+SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings, int inequalities, int rows,
+                     const StageStructure& stages)
     : n_(variables),
       m_(equalities),
       p_(std::max(inequalities, 0)),
@@ -40,6 +41,13 @@ SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings, 
       empty_rows_(0, n_),
       identity_(Eigen::MatrixXd::Identity(n_, n_)),
       factor_(std::max(n_, 1)),
+      stagewise_(stages.stages > 1 && stages.stages * stages.block == variables &&
+                         stages.stages * stages.equalities == equalities && stages.stages * stages.inequalities == p_
+                     ? StagewiseHessian(stages)
+                     : StagewiseHessian()),
+      Q_(Eigen::MatrixXd::Zero(n_, n_)),
+      G_(Eigen::MatrixXd::Zero(stagewise_.active() ? stages.block : 0, stagewise_.active() ? stages.stages : 0)),
+      G_trial_(G_),
       x_(n_),
       x_trial_(n_),
       d_(Eigen::VectorXd::Zero(n_)),
@@ -87,9 +95,12 @@ SqpSolver::SqpSolver(int variables, int equalities, SqpSolverSettings settings, 
 }
 
 double SqpSolver::evaluate(SmoothProblem& problem, const Eigen::VectorXd& x, Eigen::VectorXd& grad, Eigen::VectorXd& c,
-                           Eigen::MatrixXd& jac, Eigen::VectorXd& h, Eigen::MatrixXd& hjac) {
+                           Eigen::MatrixXd& jac, Eigen::VectorXd& h, Eigen::MatrixXd& hjac,
+                           Eigen::MatrixXd& stage_grad) {
   ++result_.evaluations;
-  return problem.evaluate_all(x, grad, c, jac, h, hjac);
+  const double f = problem.evaluate_all(x, grad, c, jac, h, hjac);
+  if (stagewise()) problem.stage_objective_gradients(stage_grad);
+  return f;
 }
 
 bool SqpSolver::finite(double f, const Eigen::VectorXd& grad, const Eigen::VectorXd& c, const Eigen::MatrixXd& jac,
@@ -157,14 +168,19 @@ bool SqpSolver::begin(SmoothProblem& problem, const Eigen::Ref<const Eigen::Vect
   c_result_valid_ = false;
   rows_ = problem.linear_rows();
   if (problem.variables() != n_ || problem.equalities() != m_ || problem.inequalities() != p_ || rows_.count() != r_ ||
-      x.size() != n_ || lower.size() != n_ || upper.size() != n_)
+      x.size() != n_ || lower.size() != n_ || upper.size() != n_ ||
+      (stagewise_.active() && !(problem.stage_structure() == stagewise_.structure())))
     return false;
   bounds_lower_ = lower;
   bounds_upper_ = upper;
   if (p_ > 0 && r_ > 0) qp_rows_.topRows(r_) = *rows_.matrix;
   qp_.settings().warm_start = elastic_qp_.settings().warm_start = settings_.qp_warm_start;
   x_ = x.cwiseMax(lower).cwiseMin(upper);
-  f = evaluate(problem, x_, grad_, c_, jac_, h_, hjac_);
+  if (stagewise()) {  // B from the stage models (the dense update carries it through the solve)
+    stagewise_.assemble(Q_, B_);
+    factor_current_ = false;
+  }
+  f = evaluate(problem, x_, grad_, c_, jac_, h_, hjac_, G_);
   penalties_.setZero();
   row_penalties_.setZero();
   ineq_penalties_.setZero();
@@ -208,7 +224,7 @@ SqpSolver::LineSearch SqpSolver::line_search(SmoothProblem& problem, double meri
   LineSearch out;
   for (int ls = 0; ls < 30; ++ls) {
     x_trial_ = x_ + out.length * d_;
-    out.f = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
+    out.f = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_, G_trial_);
     keep_best(x_trial_, c_trial_, out.f, h_trial_);
     const double merit1 = merit(out.f, c_trial_, h_trial_, x_trial_);
     if (acceptable(merit1, out.length)) {
@@ -227,7 +243,7 @@ SqpSolver::LineSearch SqpSolver::line_search(SmoothProblem& problem, double meri
       }
       if (!elastic_ && (m_ > 0 || p_ > 0) && std::isfinite(merit1) && h_trial_.allFinite() &&
           second_order_correction()) {
-        out.f = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_);
+        out.f = evaluate(problem, x_trial_, grad_trial_, c_trial_, jac_trial_, h_trial_, hjac_trial_, G_trial_);
         ++result_.corrections;
         keep_best(x_trial_, c_trial_, out.f, h_trial_);
         if (acceptable(merit(out.f, c_trial_, h_trial_, x_trial_), 1.0)) {
@@ -278,6 +294,7 @@ void SqpSolver::take_trial() noexcept {
   jac_.swap(jac_trial_);
   h_.swap(h_trial_);
   hjac_.swap(hjac_trial_);
+  G_.swap(G_trial_);
 }
 
 SqpResult SqpSolver::solve(SmoothProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& lower,

@@ -2,24 +2,37 @@
 // and Powell's damped BFGS update, kept in the QP's inverse factor too.
 #include <cmath>
 
+#include "holotrack/solvers/damped_bfgs.hpp"
 #include "holotrack/solvers/sqp.hpp"
 
 namespace holotrack::solvers {
 
 void SqpSolver::set_initial_hessian(const Eigen::Ref<const Eigen::MatrixXd>& constant) {
+  Q_ = constant;
   B0_ = constant;
   B0_.diagonal().array() += settings_.initial_hessian;
   reset_hessian();
 }
 
+// The stagewise model's start assembles to B_0 too (stagewise_hessian.hpp).
 void SqpSolver::reset_hessian() noexcept {
   B_ = B0_;
+  stagewise_.reset(settings_.initial_hessian);
   factor_current_ = false;
+}
+
+void SqpSolver::reset() noexcept {
+  reset_hessian();
+  for (DenseQp* qp : {&qp_, &elastic_qp_, &soc_qp_}) qp->forget_active_set();
 }
 
 void SqpSolver::shift_hessian(int block) noexcept {
   if (block <= 0 || block >= n_ || n_ % block != 0) return;
   factor_current_ = false;
+  if (stagewise() && block == stagewise_.structure().block) {
+    stagewise_.shift();  // B follows at the next solve's start
+    return;
+  }
   const int stages = n_ / block;
   for (int j = 0; j + 1 < stages; ++j)
     for (int k = 0; k + 1 < stages; ++k)
@@ -46,20 +59,11 @@ void SqpSolver::lagrangian_change() {
   }
 }
 
-// Powell's damped BFGS (Nocedal & Wright, Procedure 18.2): B stays positive definite.
+// Powell's damped BFGS (damped_bfgs.hpp) of B and its factor; with stages, each stage's matrix with its own pair too
+// (B is assembled from them at the next solve's start).
 void SqpSolver::bfgs_update() {
-  const double sBs = s_.dot(Bs_);
-  // A step too short to carry curvature information (line-search failure) would only add roundoff.
-  if (!(sBs > 1e-14 * B_.diagonal().maxCoeff() * s_.squaredNorm()) || s_.lpNorm<Eigen::Infinity>() < 1e-13) return;
-  double sy = s_.dot(y_);
-  if (sy < 0.2 * sBs) {
-    const double theta = 0.8 * sBs / (sBs - sy);
-    y_ = theta * y_ + (1.0 - theta) * Bs_;
-    sy = s_.dot(y_);
-  }
-  if (!(sy > 1e-300) || !y_.allFinite()) return;
-  const double inv_sy = 1.0 / sy, inv_sBs = 1.0 / sBs;
-  for (int j = 0; j < n_; ++j) B_.col(j) += (y_[j] * inv_sy) * y_ - (Bs_[j] * inv_sBs) * Bs_;  // no temporary
+  if (stagewise()) stagewise_.update(s_, G_, G_trial_, jac_, jac_trial_, lambda_, hjac_, hjac_trial_, mu_);
+  if (!damped_bfgs_update(B_, s_, y_, Bs_, false)) return;
   // Cancellation can still cost definiteness after many updates: a non-positive diagonal restarts.
   if (!(B_.diagonal().minCoeff() > 0.0) || !B_.allFinite()) {
     reset_hessian();

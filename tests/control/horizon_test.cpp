@@ -105,6 +105,42 @@ TEST(HorizonProblem, DerivativesMatchCentralDifferences) {
     }
 }
 
+// The stage structure the SQP's stagewise Hessian model relies on (solvers::StageStructure): the objective's gradient
+// is the quadratic terms' (Q U less 2 w_s u_prev on u_0) plus the suffix sums of the stage gradients G, and stage k's
+// Jacobian blocks left of the diagonal are equal. The gradient itself is checked against central differences above;
+// relative 1e-12 here (the same sums in another order).
+TEST(HorizonProblem, StageGradientsAndJacobianBlocksFollowTheStageStructure) {
+  const auto problem = every_row_problem();
+  for (const int N : {1, 2, 5}) {
+    SCOPED_TRACE(N);
+    auto s = horizon_settings(N, 0.5);
+    s.smoothing_weight = 0.3;
+    s.objective = {.thesis = 1.0, .tip_manipulability = 0.7, .joint_limit_distance = 0.5, .velocity_norm = 0.2};
+    control::HorizonProblem nlp(problem, s);
+    const int n = 7, nv = nlp.variables(), me = nlp.stage_equalities();
+    const solvers::StageStructure expected{N, n, me, 0};
+    EXPECT_TRUE(nlp.stage_structure() == expected);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> uniform(-0.4, 0.4);
+    Eigen::VectorXd u_prev(n), lower(nv), upper(nv), U(nv), grad(nv), c(nlp.equalities());
+    for (int i = 0; i < n; ++i) u_prev[i] = uniform(rng);
+    for (int i = 0; i < nv; ++i) U[i] = uniform(rng);
+    nlp.set_step(test::table_4_2_start(), 0.7, u_prev, lower, upper);
+    Eigen::MatrixXd J(nlp.equalities(), nv), G(n, N);
+    nlp.evaluate(U, grad, c, J);
+    nlp.stage_objective_gradients(G);
+    Eigen::VectorXd expected_grad = nlp.quadratic_hessian() * U;
+    expected_grad.head(n) -= 2.0 * s.smoothing_weight * u_prev;
+    for (int j = 0; j < N; ++j)
+      for (int k = j; k < N; ++k) expected_grad.segment(j * n, n) += G.col(k);
+    EXPECT_LE((grad - expected_grad).lpNorm<Eigen::Infinity>(), 1e-12 * grad.lpNorm<Eigen::Infinity>());
+    EXPECT_GT(G.norm(), 1e-3);  // the stage terms are there to check
+    for (int k = 1; k < N; ++k)
+      for (int j = 1; j < k; ++j)
+        EXPECT_EQ(J.block(k * me, j * n, me, n), J.block(k * me, 0, me, n)) << "stage " << k << " block " << j;
+  }
+}
+
 task::TrackingProblem obstacle_problem() { return test::thesis_4_5_obstacle_problem(); }
 
 // The stage inequalities h_k,i = d_i(theta_k+1) - d_s: values against FCL's distance at theta_k+1 (a second library),
@@ -321,6 +357,37 @@ TEST(HorizonSqp, StaysFeasibleOnAnArmThatLags) {
   EXPECT_TRUE(long_horizon.inside);
   EXPECT_EQ(short_horizon.failed, 0);
   EXPECT_TRUE(short_horizon.inside);
+}
+
+// reset() starts a new run: after a run of its own, a reset controller gives a fresh controller's commands to the last
+// bit (its quasi-Newton model and its QP subproblems' warm starts forgotten), on a loop whose arm lags the command so
+// that each step iterates. A warm start kept from the first run changes the commands by rounding, and a plan kept by
+// the shift makes that grow.
+TEST(HorizonSqp, ResetRepeatsAFreshControllersRun) {
+  const auto problem = test::thesis_4_5_problem();
+  auto s = horizon_settings(10, 0.1);
+  s.smoothing_weight = 0.01;
+  s.tolerance = 1e-8;
+  const auto run = [&](control::SqpController& c, double start_offset_rad) {
+    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7), v = u;
+    theta.array() += start_offset_rad;
+    std::vector<Eigen::VectorXd> commands;
+    control::Command cmd(7);
+    for (int k = 0; k < 30; ++k) {
+      c.step(theta, k * problem.period_s, u, cmd);
+      commands.push_back(cmd.u);
+      u = cmd.u;
+      theta += problem.period_s * (0.5 * (u + v));  // the arm reaches the new command halfway through the period
+      v = u;
+    }
+    return commands;
+  };
+  control::SqpController fresh(problem, s), reused(problem, s);
+  const auto expected = run(fresh, 0.0);
+  run(reused, 0.05);  // another run first
+  reused.reset();
+  const auto commands = run(reused, 0.0);
+  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_EQ(commands[k], expected[k]) << "step " << k;
 }
 
 // The plan of a converged step meets every stage's equalities, bounds and rows (checked here from their definitions,

@@ -101,6 +101,10 @@ class HorizonProblem final : public solvers::SmoothProblem {
   // The exact (constant) Hessian of the quadratic terms: 2 w_v I + 2 w_s D'D (variables() square).
   const Eigen::MatrixXd& quadratic_hessian() const { return quadratic_hessian_; }
   void add_constant_hessian(Eigen::Ref<Eigen::MatrixXd> B) const override { B += quadratic_hessian_; }
+  // Stage k's terms depend on U through theta_k+1 = theta + T v_k and u_k (solvers::StageStructure).
+  solvers::StageStructure stage_structure() const override { return {N_, n_, stage_equalities(), distances_.pairs()}; }
+  // T df_k/dtheta_k+1 of the non-quadratic objective terms (f's u_k terms are the quadratic |u_k|^2).
+  void stage_objective_gradients(Eigen::Ref<Eigen::MatrixXd> G) const override { G = angle_grad_; }
 
   // F(U); fills grad (variables()), c (equalities()) and the Jacobian (equalities() x variables()). No allocation.
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& U, Eigen::Ref<Eigen::VectorXd> grad,

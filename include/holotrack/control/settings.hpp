@@ -103,6 +103,9 @@ struct SqpSettings {
   // of 0 at every stage (0: off, the thesis' law, which corrects the whole measured error, encoder steps included, in
   // one period). In (0, 1 / T].
   double tracking_gain_per_s = 0.0;
+  // The own solver's model of the Hessian for N > 1: stage by stage (solvers::StagewiseHessian) or one dense BFGS
+  // matrix. Not a scenario key: the dense model stays for the benchmarks' comparison (bench/horizon_bench.cpp).
+  bool stagewise_hessian = true;
   SqpObjectiveWeights objective;
   void validate(const std::string& source, const std::string& key) const;
 };

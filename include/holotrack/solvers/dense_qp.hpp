@@ -105,6 +105,8 @@ class DenseQp {
 
   DenseQpSettings& settings() noexcept { return settings_; }
   const DenseQpSettings& settings() const noexcept { return settings_; }
+  // The next solve starts without the previous active set, as a new object's would.
+  void forget_active_set() noexcept { previous_valid_ = false; }
 
   // Results of the last solve that reached the algorithm (sign convention above).
   // A linearly dependent (redundant) equality gets multiplier 0.

@@ -16,6 +16,17 @@ struct LinearRows {
   int count() const { return matrix ? static_cast<int>(matrix->rows()) : 0; }
 };
 
+// The stage structure of a condensed multi-stage program (none by default): x = [x_0; ...; x_N-1] in `stages` blocks
+// of `block` variables, and every non-quadratic term belongs to one stage k and depends on x only through
+// v_k = x_0 + ... + x_k and x_k: the objective's such terms through v_k alone, stage k's `equalities` rows (rows
+// k * equalities ...) and `inequalities` rows (likewise) through both, so that their Jacobian blocks (k, j < k) are
+// equal (d/dv_k) and block (k, k) adds d/dx_k. The SQP then models the Lagrangian's Hessian stage by stage
+// (StagewiseHessian).
+struct StageStructure {
+  int stages = 0, block = 0, equalities = 0, inequalities = 0;
+  bool operator==(const StageStructure&) const = default;
+};
+
 class SmoothProblem {
  public:
   virtual ~SmoothProblem() = default;
@@ -40,6 +51,10 @@ class SmoothProblem {
   virtual LinearRows linear_rows() const { return {}; }
   // Adds the exact Hessian of f's quadratic terms, if any, to B (n x n): the SQP's starting Hessian model.
   virtual void add_constant_hessian(Eigen::Ref<Eigen::MatrixXd> /*B*/) const {}
+  virtual StageStructure stage_structure() const { return {}; }
+  // With a stage structure: the gradient in v_k of stage k's non-quadratic objective terms at the last evaluate_all()
+  // (block x stages, column k). Must not allocate.
+  virtual void stage_objective_gradients(Eigen::Ref<Eigen::MatrixXd> /*G*/) const {}
 };
 
 }  // namespace holotrack::solvers

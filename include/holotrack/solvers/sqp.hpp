@@ -6,7 +6,10 @@
 // - a damped-BFGS model B of the Lagrangian's Hessian, started from mu I + the exact Hessian of the problem's
 //   quadratic terms, kept between calls (a control loop's programs change little from one period to the next) and
 //   shifted by one block when the caller shifts its plan (shift_hessian); the QP takes B through a lower-triangular
-//   inverse factor F (F' B F = I) kept by its O(n^2) BFGS update (LowerInverseFactor);
+//   inverse factor F (F' B F = I) kept by its O(n^2) BFGS update (LowerInverseFactor). A problem with two or more
+//   stages (SmoothProblem::stage_structure) also has the stagewise model (StagewiseHessian): every iteration updates
+//   each stage's matrix with its own pair, the shift moves the stages, and B is assembled from them at the start of
+//   each solve; within a solve the dense update carries B and F on, so no iteration factorises;
 // - an elastic mode when the linearised equalities cannot be met within the bounds, rows and inequalities: they
 //   move into the QP's objective as 0.5 rho |J d + c|^2. The inequalities stay hard; where even they cannot be met
 //   they may only not get worse (h + H d >= min(h, 0)) and the violated ones are pulled back by
@@ -25,6 +28,7 @@
 #include "holotrack/solvers/dense_qp.hpp"
 #include "holotrack/solvers/lower_inverse_factor.hpp"
 #include "holotrack/solvers/smooth_problem.hpp"
+#include "holotrack/solvers/stagewise_hessian.hpp"
 
 namespace holotrack::solvers {
 
@@ -46,6 +50,9 @@ struct SqpSolverSettings {
   double elastic_weight = 1e6;
   double initial_hessian = 1.0;  // mu of B_0 = mu I + the problem's constant Hessian
   bool qp_warm_start = true;     // DenseQpSettings::warm_start of the QP subproblems (previous active set)
+  // With a stage structure of more than one stage, B is the stagewise model (StagewiseHessian) rather than one dense
+  // BFGS matrix (header; false: the dense model, kept for the benchmarks' comparison).
+  bool stagewise_hessian = true;
 };
 
 struct SqpResult {
@@ -64,8 +71,10 @@ struct SqpResult {
 
 class SqpSolver {
  public:
-  // The sizes of the problems it will solve: variables, equalities, inequalities h >= 0 and constant rows.
-  SqpSolver(int variables, int equalities, SqpSolverSettings settings = {}, int inequalities = 0, int rows = 0);
+  // The sizes of the problems it will solve: variables, equalities, inequalities h >= 0, constant rows and the stage
+  // structure (SmoothProblem::stage_structure).
+  SqpSolver(int variables, int equalities, SqpSolverSettings settings = {}, int inequalities = 0, int rows = 0,
+            const StageStructure& stages = {});
 
   // x holds the start on entry (clipped into the bounds) and the result on exit. No allocation, no throw.
   // Failed without iterating when the problem's sizes differ from the solver's.
@@ -74,10 +83,13 @@ class SqpSolver {
 
   // B_0 = mu I + constant (n x n, symmetric positive semidefinite); B is reset to it. Allocates nothing.
   void set_initial_hessian(const Eigen::Ref<const Eigen::MatrixXd>& constant);
-  // Forgets the quasi-Newton model (a new run).
+  // Forgets the quasi-Newton model.
   void reset_hessian() noexcept;
+  // A new run: the quasi-Newton model and the QP subproblems' warm starts forgotten, so that the solves that follow
+  // are those of a new solver.
+  void reset() noexcept;
   // The caller's plan moved one block of `block` variables on: block (k, j) of B <- block (k+1, j+1); the last
-  // block keeps its diagonal and loses its coupling.
+  // block keeps its diagonal and loses its coupling. With the stagewise model its stages move instead.
   void shift_hessian(int block) noexcept;
 
   SqpSolverSettings& settings() noexcept { return settings_; }
@@ -107,7 +119,8 @@ class SqpSolver {
 
  private:
   double evaluate(SmoothProblem& problem, const Eigen::VectorXd& x, Eigen::VectorXd& grad, Eigen::VectorXd& c,
-                  Eigen::MatrixXd& jac, Eigen::VectorXd& h, Eigen::MatrixXd& hjac);
+                  Eigen::MatrixXd& jac, Eigen::VectorXd& h, Eigen::MatrixXd& hjac, Eigen::MatrixXd& stage_grad);
+  bool stagewise() const { return stagewise_.active() && settings_.stagewise_hessian; }
   bool finite(double f, const Eigen::VectorXd& grad, const Eigen::VectorXd& c, const Eigen::MatrixXd& jac,
               const Eigen::VectorXd& h, const Eigen::MatrixXd& hjac) const;
   double inequality_violation(const Eigen::VectorXd& h) const;  // max(0, -min h)
@@ -134,7 +147,7 @@ class SqpSolver {
   bool relax_inequalities();
   bool second_order_correction();
   void lagrangian_change();  // y_ = grad L(x_trial_) - grad L(x_) with lambda_, mu_
-  void bfgs_update();        // from s_, y_ and Bs_ = B s_ (Powell-damped)
+  void bfgs_update();        // from s_, y_ and Bs_ = B s_ (Powell-damped), or the stagewise model's update
   SqpResult finish(SqpStatus status, double f, Eigen::Ref<Eigen::VectorXd> x);
   void keep_best(const Eigen::VectorXd& x, const Eigen::VectorXd& c, double f, const Eigen::VectorXd& h);
 
@@ -145,6 +158,9 @@ class SqpSolver {
   DenseQp qp_, elastic_qp_, soc_qp_;
   Eigen::MatrixXd B_, B0_, H_elastic_, jac_, jac_trial_, hjac_, hjac_trial_, qp_rows_, empty_rows_, identity_;
   LowerInverseFactor factor_;
+  StagewiseHessian stagewise_;   // active with a structure of two or more stages
+  Eigen::MatrixXd Q_;            // the problem's constant Hessian
+  Eigen::MatrixXd G_, G_trial_;  // the stage objective gradients at x_ and x_trial_ (stagewise only)
   bool factor_current_ = false;
   int updates_since_factor_ = 0;
   Eigen::VectorXd x_, x_trial_, d_, grad_, grad_trial_, c_, c_trial_, h_, h_trial_, g_elastic_, neg_c_, jd_, hd_;
