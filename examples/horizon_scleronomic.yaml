@@ -44,7 +44,7 @@ methods:
     epsilon_radps: 0.1
     horizon: 10                  # periods planned ahead; the first command is applied
     smoothing_weight: 0.01       # w_s |u_k - u_k-1|^2 at every stage
-    tolerance: 1.0e-6            # on |c| and the KKT stop: ~110-170 us per step instead of ~1.1 ms at 1e-10 (docs/performance.md)
+    tolerance: 1.0e-6            # on |c| and the KKT stop: ~130 us a step on the kinematic plant; 1e-10 costs ~0.28 ms on the ideal one (docs/performance.md)
   - name: sqp_eps02
     type: sqp
     alpha: 0.90
