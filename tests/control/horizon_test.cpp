@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -388,6 +389,37 @@ TEST(HorizonSqp, ResetRepeatsAFreshControllersRun) {
   reused.reset();
   const auto commands = run(reused, 0.0);
   for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_EQ(commands[k], expected[k]) << "step " << k;
+}
+
+// The stagewise Hessian model is the one the solver runs: on a loop whose arm lags the command (so that each step
+// iterates), N = 10 at 1e-8 takes fewer SQP iterations with it than with the dense model, every step solved by both.
+// Measured 187 against 503 iterations over 59 steps. Without the stage gradients' swap after an accepted step the
+// stagewise count was 1,831 (steps unsolved), without the model's assembly into B 339: the 0.6 threshold catches both.
+TEST(HorizonSqp, StagewiseModelTakesFewerIterationsThanTheDenseOne) {
+  const auto problem = test::thesis_4_5_problem();
+  const auto iterations = [&](bool stagewise) {
+    auto s = horizon_settings(10, 0.1);
+    s.smoothing_weight = 0.01;
+    s.tolerance = 1e-8;
+    s.stagewise_hessian = stagewise;
+    control::SqpController c(problem, s);
+    Eigen::VectorXd theta = test::table_4_2_start(), u = Eigen::VectorXd::Zero(7), v = u;
+    control::Command cmd(7);
+    int total = 0;
+    for (int k = 0; k < 60; ++k) {
+      c.step(theta, k * problem.period_s, u, cmd);
+      EXPECT_EQ(cmd.info.status, control::StepStatus::Solved) << "step " << k << (stagewise ? " stagewise" : " dense");
+      if (k > 0) total += cmd.info.iterations;  // the first step is a cold start
+      u = cmd.u;
+      theta += problem.period_s * (0.5 * (u + v));  // the arm reaches the new command halfway through the period
+      v = u;
+    }
+    return total;
+  };
+  const int stagewise = iterations(true), dense = iterations(false);
+  std::printf("[ measured ] N = 10, 1e-8: %d iterations over 59 steps with the stagewise model, %d with the dense\n",
+              stagewise, dense);
+  EXPECT_LT(stagewise, 0.6 * dense);  // measured 187 against 503
 }
 
 // The plan of a converged step meets every stage's equalities, bounds and rows (checked here from their definitions,
