@@ -56,7 +56,7 @@ void time_step_floor(benchmark::State& state, const task::TrackingProblem& probl
   StepTimer timer;
   std::size_t k = 0;
   long start_feasible = 0, steps = 0;
-  double qp_us = 0.0;
+  double qp_us = 0.0, qp_active = 0.0, qp_changes = 0.0;
   for (auto _ : state) {
     const LoopState& s = states[k];
     timer.time([&] {
@@ -72,9 +72,11 @@ void time_step_floor(benchmark::State& state, const task::TrackingProblem& probl
       row_lower = nlp.row_lower() - row_x;
       row_upper = nlp.row_upper() - row_x;
       const auto qp_start = std::chrono::steady_clock::now();
-      qp.solve_with_inverse_factor(factor.matrix(), B, grad, jac, neg_c, nlp.row_matrix(), row_lower, row_upper,
-                                   d_lower, d_upper, d);
+      const solvers::QpInfo info = qp.solve_with_inverse_factor(factor.matrix(), B, grad, jac, neg_c, nlp.row_matrix(),
+                                                                row_lower, row_upper, d_lower, d_upper, d);
       qp_us += std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - qp_start).count();
+      qp_active += info.active_count;
+      qp_changes += info.iterations;
       first_step[k] = d.lpNorm<Eigen::Infinity>();
       u += d;
       f += nlp.evaluate_all(u, grad, c, jac, h, hjac);
@@ -86,6 +88,8 @@ void time_step_floor(benchmark::State& state, const task::TrackingProblem& probl
   }
   timer.report(state);
   state.counters["qp_mean_us"] = qp_us / double(steps);
+  state.counters["qp_active_mean"] = qp_active / double(steps);
+  state.counters["qp_changes_mean"] = qp_changes / double(steps);
   state.counters["start_feasible_fraction"] = double(start_feasible) / double(steps);
   const std::size_t visited = std::min<std::size_t>(std::size_t(steps), states.size());
   state.counters["start_violation_median"] = median(start_violation, visited);

@@ -3,7 +3,9 @@
 // derivatives on a step's program (control::HorizonProblem, any N) is to evaluate it at the warm start, solve one
 // QP subproblem there, and evaluate it at the QP's point, which a solver must see before it may stop. Timed per
 // state like the step benchmarks: median_us, p99_us, max_us (StepTimer) and the counters qp_mean_us (the QP's
-// share), start_feasible_fraction (warm starts that already meet the equalities to the tolerance),
+// share), qp_active_mean (constraints active at its solution, the equalities among them), qp_changes_mean (its
+// active-set changes from the warm start: constraints added after the equalities and the guesses, or dropped),
+// start_feasible_fraction (warm starts that already meet the equalities to the tolerance),
 // start_violation_median (|c|_inf there, m) and first_step_median / first_step_min (|d|_inf of the QP step, rad/s).
 #include <benchmark/benchmark.h>
 

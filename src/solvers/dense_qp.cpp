@@ -1,6 +1,6 @@
 #include "holotrack/solvers/dense_qp.hpp"
 
-#include <Eigen/Cholesky>
+#include "holotrack/solvers/lower_inverse_factor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -125,25 +125,7 @@ bool DenseQp::factorise(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   const int n = int(H.rows());
   auto L = L_.topLeftCorner(n, n);
   L.triangularView<Eigen::Lower>() = H;
-  Eigen::Ref<Eigen::MatrixXd> L_ref(L);
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L_ref);  // in place, reads the lower triangle
-  if (llt.info() != Eigen::Success) return false;
-  const double singular = 16.0 * n * std::numeric_limits<double>::epsilon() * H.diagonal().maxCoeff();
-  if (L.diagonal().array().square().minCoeff() <= singular) return false;
-  // J = L^-T: invert the upper-triangular L' in place, column sweep as in LINPACK's dtrdi.
-  auto J = J_.topLeftCorner(n, n);
-  J.triangularView<Eigen::StrictlyLower>().setZero();
-  J.triangularView<Eigen::Upper>() = L.transpose();
-  for (int k = 0; k < n; ++k) {
-    J(k, k) = 1.0 / J(k, k);
-    J.col(k).head(k) *= -J(k, k);
-    for (int j = k + 1; j < n; ++j) {
-      const double t = J(k, j);
-      J(k, j) = 0.0;
-      J.col(j).head(k + 1) += t * J.col(k).head(k + 1);
-    }
-  }
-  return true;
+  return cholesky_inverse_transpose(L, J_.topLeftCorner(n, n));
 }
 
 double DenseQp::rhs(const Problem& p, int id) const {

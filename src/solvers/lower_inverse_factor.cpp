@@ -15,19 +15,14 @@ LowerInverseFactor::LowerInverseFactor(int n_max) : n_max_(n_max) {
   z_ = Eigen::VectorXd::Zero(n_max + 1);
 }
 
-bool LowerInverseFactor::factorise(const Eigen::Ref<const Eigen::MatrixXd>& B) noexcept {
-  const int n = int(B.rows());
-  if (n < 1 || n > n_max_ || B.cols() != n) return false;
-  n_ = n;
-  auto L = work_.topLeftCorner(n, n);
-  L = B.reverse();  // P B P
-  Eigen::Ref<Eigen::MatrixXd> L_ref(L);
-  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L_ref);  // in place, reads and writes the lower triangle
-  if (llt.info() != Eigen::Success) return false;
-  const double singular = 16.0 * n * std::numeric_limits<double>::epsilon() * B.diagonal().maxCoeff();
-  if (!(L.diagonal().array().square().minCoeff() > singular)) return false;
-  // W = L^-T (upper triangular) in F's place, the column sweep of LINPACK's dtrdi (n^3 / 3 flops); then F = P W P.
-  auto W = F_.topLeftCorner(n, n);
+bool cholesky_inverse_transpose(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::MatrixXd> W) noexcept {
+  const int n = int(L.rows());
+  const double singular = 16.0 * n * std::numeric_limits<double>::epsilon() * L.diagonal().maxCoeff();
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(L);  // in place, reads and writes the lower triangle
+  // A NaN anywhere in B's lower triangle reaches the diagonal of the rows after it, and minCoeff may skip it.
+  if (llt.info() != Eigen::Success || !L.diagonal().allFinite() ||
+      !(L.diagonal().array().square().minCoeff() > singular))
+    return false;
   W.triangularView<Eigen::StrictlyLower>().setZero();
   W.triangularView<Eigen::Upper>() = L.transpose();
   for (int k = 0; k < n; ++k) {
@@ -39,8 +34,19 @@ bool LowerInverseFactor::factorise(const Eigen::Ref<const Eigen::MatrixXd>& B) n
       W.col(j).head(k + 1) += t * W.col(k).head(k + 1);
     }
   }
-  // Reverse in place: F(i, j) = W(n-1-i, n-1-j).
-  W.reverseInPlace();
+  return true;
+}
+
+// P B P = L L' (P reverses the order), W = L^-T in F's place, then F = P W P.
+bool LowerInverseFactor::factorise(const Eigen::Ref<const Eigen::MatrixXd>& B) noexcept {
+  const int n = int(B.rows());
+  if (n < 1 || n > n_max_ || B.cols() != n) return false;
+  n_ = n;
+  auto L = work_.topLeftCorner(n, n);
+  L = B.reverse();
+  auto W = F_.topLeftCorner(n, n);
+  if (!cholesky_inverse_transpose(L, W)) return false;
+  W.reverseInPlace();  // F(i, j) = W(n-1-i, n-1-j)
   return true;
 }
 

@@ -19,10 +19,14 @@ StagewiseHessian::StagewiseHessian(const StageStructure& structure)
 
 void StagewiseHessian::reset(double mu) noexcept {
   mu_ = mu;
-  B_.setZero();
-  if (N_ == 0) return;
-  B_.topLeftCorner(b_, b_).diagonal().setConstant(mu);                                            // stage 0: z_0 = x_0
-  for (int k = 1; k < N_; ++k) B_.block(b_, k * 2 * b_ + b_, b_, b_).diagonal().setConstant(mu);  // the x_k block
+  for (int k = 0; k < N_; ++k) restart_stage(k);
+}
+
+// B_k = diag(0, mu I) on (v_k, x_k); B_0 = mu I on z_0 = x_0.
+void StagewiseHessian::restart_stage(int k) noexcept {
+  auto B = B_.middleCols(k * 2 * b_, 2 * b_);
+  B.setZero();
+  (k == 0 ? B.topLeftCorner(b_, b_) : B.bottomRightCorner(b_, b_)).diagonal().setConstant(mu_);
 }
 
 // Powell's damped BFGS (damped_bfgs.hpp) on B_k's leading block. A stage whose matrix lost its semidefiniteness to
@@ -34,13 +38,7 @@ void StagewiseHessian::update_stage(int k, int size) noexcept {
   Bs.noalias() = B * s;
   // Negative curvature along s_k is kept out of the stage's (positive definite) matrix.
   if (!damped_bfgs_update(B, s, y, Bs, true)) return;
-  if (!(B.diagonal().minCoeff() >= 0.0) || !B.allFinite()) {
-    B.setZero();
-    if (k == 0)
-      B.diagonal().setConstant(mu_);
-    else
-      B.bottomRightCorner(b_, b_).diagonal().setConstant(mu_);
-  }
+  if (!(B.diagonal().minCoeff() >= 0.0) || !B.allFinite()) restart_stage(k);
 }
 
 void StagewiseHessian::update(const Eigen::VectorXd& s, const Eigen::MatrixXd& G0, const Eigen::MatrixXd& G1,

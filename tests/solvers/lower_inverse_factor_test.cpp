@@ -3,6 +3,7 @@
 // factor's O(n^2) column rotations.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "holotrack/solvers/lower_inverse_factor.hpp"
@@ -77,6 +78,38 @@ TEST(LowerInverseFactor, RefusesWhatItCannotFactor) {
   EXPECT_NEAR(
       (F * F.transpose() - Eigen::Vector3d(0.5, 1.0, 1.0).asDiagonal().toDenseMatrix()).lpNorm<Eigen::Infinity>(), 0.0,
       1e-15);
+}
+
+// The shared step of DenseQp's start factor and factorise(): L L' = B and W = L^-T, upper triangular, against the
+// products themselves; and the refusals of the pivot test (a NaN among them, which Cholesky alone lets through).
+TEST(CholeskyInverseTranspose, FactorsAndInvertsWhatIsPositiveDefinite) {
+  std::mt19937 rng(62);
+  std::normal_distribution<double> g;
+  double worst_product = 0.0, worst_inverse = 0.0;
+  for (int trial = 0; trial < test::scaled_count(40); ++trial) {
+    const int n = std::uniform_int_distribution<int>(1, 40)(rng);
+    const Eigen::MatrixXd M = test::gaussian_matrix(rng, g, n, n);
+    const Eigen::MatrixXd B = M * M.transpose() / n + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    Eigen::MatrixXd L = B, W(n, n);
+    L.triangularView<Eigen::StrictlyUpper>().setConstant(7.0);  // only the lower triangle may be read
+    ASSERT_TRUE(solvers::cholesky_inverse_transpose(L, W));
+    const Eigen::MatrixXd lower = L.triangularView<Eigen::Lower>();
+    EXPECT_EQ(strictly_upper_max(W.transpose()), 0.0);  // W upper triangular, exactly
+    worst_product = std::max(worst_product, (lower * lower.transpose() - B).lpNorm<Eigen::Infinity>());
+    worst_inverse =
+        std::max(worst_inverse, (W.transpose() * lower - Eigen::MatrixXd::Identity(n, n)).lpNorm<Eigen::Infinity>());
+  }
+  // Rounding only: |B| is O(1) and cond(B) below about 1e3 (the 0.1 I), so 1e-12 leaves a margin of 100 over eps n.
+  EXPECT_LT(worst_product, 1e-12);
+  EXPECT_LT(worst_inverse, 1e-12);
+
+  Eigen::MatrixXd L(2, 2), W(2, 2);
+  L << 1.0, 0.0, 0.0, -1.0;
+  EXPECT_FALSE(solvers::cholesky_inverse_transpose(L, W));  // indefinite
+  L << 1.0, 0.0, 0.0, 1e-30;
+  EXPECT_FALSE(solvers::cholesky_inverse_transpose(L, W));  // pivot^2 below 16 n eps max(B_ii)
+  L << 1.0, 0.0, std::nan(""), 1.0;
+  EXPECT_FALSE(solvers::cholesky_inverse_transpose(L, W));  // not finite
 }
 
 }  // namespace

@@ -17,12 +17,18 @@
 
 namespace holotrack::solvers {
 
+// W = L^-T (upper triangular) for B = L L': L (n x n) holds B's lower triangle on entry and its Cholesky factor on
+// exit, W (n x n) receives the inverse, by the column sweep of LINPACK's dtrdi (n^3 / 3 flops). False, W unusable,
+// when B is not numerically positive definite (Cholesky fails or a pivot^2 <= 16 n eps max(B_ii)) or not finite.
+// DenseQp's start factor and LowerInverseFactor::factorise's. Allocates nothing.
+bool cholesky_inverse_transpose(Eigen::Ref<Eigen::MatrixXd> L, Eigen::Ref<Eigen::MatrixXd> W) noexcept;
+
 class LowerInverseFactor {
  public:
   explicit LowerInverseFactor(int n_max);
 
   // F from B (n = B.rows() <= n_max; the lower triangle of B is read). False, and F unusable, when B is not
-  // numerically positive definite: Cholesky fails or a pivot^2 <= 16 n eps max(B_ii) (DenseQp's test).
+  // numerically positive definite (cholesky_inverse_transpose's test).
   bool factorise(const Eigen::Ref<const Eigen::MatrixXd>& B) noexcept;
   // F for the BFGS update of B along step s and gradient change y (size n), which must have s'y > 0
   // (e.g. Powell-damped). False, leaving F unusable, when s'y <= 0 or a diagonal entry of the result is zero or

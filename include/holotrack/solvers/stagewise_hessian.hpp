@@ -48,6 +48,7 @@ class StagewiseHessian {
 
  private:
   void update_stage(int k, int size) noexcept;  // B_k's leading size x size block from s_, y_
+  void restart_stage(int k) noexcept;           // B_k at its start (header)
 
   StageStructure structure_;
   int N_ = 0, b_ = 0;
