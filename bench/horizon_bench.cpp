@@ -9,7 +9,9 @@
 // dense BFGS model of the Hessian in place of the stagewise one.
 // horizon_floor: on the kinematic states at N = 10, 20 and 50, the least work of any SQP with exact first derivatives
 // (support/step_floor.hpp; docs/performance.md, "The floor of a step"): two evaluations of the program and one QP
-// subproblem, from the controller's own warm starts. riccati_pass: one Riccati factorisation and solve over 10, 20 and
+// subproblem, from the controller's own warm starts. horizon_working_set: that QP's final working set solved over the
+// stages by a Riccati recursion with stage constraints (support/stage_kkt.hpp), what a warm-started active-set QP over
+// the stages pays per working set. riccati_pass: one Riccati factorisation and solve over 10, 20 and
 // 50 stages with the horizon's dimensions (support/riccati_pass.hpp), what one iteration of a stagewise QP costs at
 // least (docs/performance.md, "A stagewise QP at these sizes"). horizon_newton: the iterations an SQP with the exact
 // Hessian takes on the kinematic states (support/newton_bound.hpp; docs/performance.md, "The N = 10 step at 1e-8").
@@ -51,6 +53,14 @@ void horizon_floor(benchmark::State& state, int horizon, double tolerance) {
   const auto method = horizon_example_method(horizon, tolerance);
   const auto states = loop_states(problem, method, true);
   time_step_floor(state, problem, method.sqp, states, controller_warm_starts(problem, method.sqp, states));
+}
+
+// The first QP's working set solved over the stages (support/step_floor.hpp), on the same states.
+void horizon_working_set(benchmark::State& state, int horizon, double tolerance) {
+  const auto problem = thesis_4_5_problem(0.05);
+  const auto method = horizon_example_method(horizon, tolerance);
+  const auto states = loop_states(problem, method, true);
+  time_stage_working_set(state, problem, method.sqp, states, controller_warm_starts(problem, method.sqp, states));
 }
 
 // The iterations of an SQP with the exact Hessian on the same states from the same warm starts (support/
@@ -116,6 +126,9 @@ BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_10_tol1e-6, 10, 1e-6)->Unit(b
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_10_tol1e-8, 10, 1e-8)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_floor, kinematic_horizon_50_tol1e-6, 50, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_working_set, kinematic_horizon_10_tol1e-6, 10, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_working_set, kinematic_horizon_20_tol1e-6, 20, 1e-6)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(horizon_working_set, kinematic_horizon_50_tol1e-6, 50, 1e-6)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(horizon_newton, kinematic_horizon_10_tol1e-8_rho0, 10, 1e-8, 0.0)->Iterations(400);
 BENCHMARK_CAPTURE(horizon_newton, kinematic_horizon_10_tol1e-8_rho10, 10, 1e-8, 10.0)->Iterations(400);
 BENCHMARK_CAPTURE(horizon_newton, kinematic_horizon_10_tol1e-6_rho10, 10, 1e-6, 10.0)->Iterations(400);

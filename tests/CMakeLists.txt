@@ -36,9 +36,10 @@ foreach(dir ${HOLOTRACK_TEST_DIRS})
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 
-# The stagewise pass of bench/support (docs/performance.md, "A stagewise QP at these sizes") is checked here, so a
-# wrong pass fails the suite rather than waiting for someone to run the benchmark.
-target_sources(holotrack_solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/support/riccati_pass.cpp)
+# The stagewise pass and working-set solve of bench/support (docs/performance.md, "A stagewise QP at these sizes")
+# are checked here, so a wrong one fails the suite rather than waiting for someone to run the benchmark.
+target_sources(holotrack_solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/support/riccati_pass.cpp
+  ${PROJECT_SOURCE_DIR}/bench/support/stage_kkt.cpp)
 target_include_directories(holotrack_solvers_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
 # The house format (tests/format/check_format.py): clang-format as .clang-format says, no line over 120 characters.

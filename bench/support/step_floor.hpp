@@ -30,4 +30,12 @@ void time_step_floor(benchmark::State& state, const task::TrackingProblem& probl
                      const control::SqpSettings& settings, const std::vector<LoopState>& states,
                      const std::vector<Eigen::VectorXd>& starts);
 
+// The working set of the same first QP (the equalities, the rows and bounds the dense QP leaves active) solved over
+// the stages by StageKkt (support/stage_kkt.hpp): median_us, p99_us, max_us of that solve alone, solved_fraction (it
+// resolved the stages and its step is the dense QP's to 1e-8 relative) and max_difference. What a warm-started
+// active-set QP over the stages pays per working set (docs/performance.md, "A stagewise QP at these sizes").
+void time_stage_working_set(benchmark::State& state, const task::TrackingProblem& problem,
+                            const control::SqpSettings& settings, const std::vector<LoopState>& states,
+                            const std::vector<Eigen::VectorXd>& starts);
+
 }  // namespace holotrack::bench
